@@ -1,0 +1,31 @@
+# Two commands: `make demo` (the main job) and `make test` (creates .venv on first use).
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: test demo bench lint clean
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	# torch first, pinned, so pip takes the CPU build from local disk (never a CUDA build)
+	$(PY) -m pip install -q torch==2.13.0
+	$(PY) -m pip install -q -e '.[dev,mlp]'
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m ruff check graspsim tests bench
+	$(PY) -m pytest -q
+
+demo: $(STAMP)
+	$(VENV)/bin/graspsim demo
+
+bench: $(STAMP)
+	@for f in bench/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
+
+lint: $(STAMP)
+	$(PY) -m ruff check graspsim tests bench
+
+clean:
+	rm -rf $(VENV) demo-out .pytest_cache

@@ -1,0 +1,5 @@
+"""Run the command line with ``python -m graspsim``."""
+
+from graspsim.cli import main
+
+raise SystemExit(main())

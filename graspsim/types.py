@@ -1,0 +1,114 @@
+"""Shared vocabulary and the small frozen dataclasses that stages pass to each other.
+
+Arrays always travel with their names (``channels``, ``joint_names``); never rely on bare
+positional meaning across module boundaries. SI units and radians inside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: The five grasp types of seed 002, in a fixed order used for tables and class indices.
+GRASP_TYPES: tuple[str, ...] = ("hook", "power", "cylindrical", "lateral_pinch", "chuck")
+
+#: Label used when a classifier is not confident enough.
+UNKNOWN = "unknown"
+
+#: CyberGlove-22 sensors in byte order (facts.md section 1). The human hand model uses the
+#: same strings as its joint names, so glove channels map one-to-one onto human joints.
+CYBERGLOVE22_CHANNELS: tuple[str, ...] = (
+    "thumb.rotation",
+    "thumb.mcp",
+    "thumb.ip",
+    "thumb_index.abduction",
+    "index.mcp",
+    "index.pip",
+    "index.dip",
+    "middle.mcp",
+    "middle.pip",
+    "middle.dip",
+    "middle_index.abduction",
+    "ring.mcp",
+    "ring.pip",
+    "ring.dip",
+    "ring_middle.abduction",
+    "little.mcp",
+    "little.pip",
+    "little.dip",
+    "little_ring.abduction",
+    "palm.arch",
+    "wrist.flexion",
+    "wrist.abduction",
+)
+
+#: The 18-sensor glove drops the four DIP sensors and keeps the rest in order.
+CYBERGLOVE18_CHANNELS: tuple[str, ...] = tuple(
+    c for c in CYBERGLOVE22_CHANNELS if not c.endswith(".dip")
+)
+
+#: The 15 finger sensors of the CyberGlove-18: seed 002's 15-D feature vector.
+FINGER15_CHANNELS: tuple[str, ...] = tuple(
+    c for c in CYBERGLOVE18_CHANNELS if not c.startswith(("palm.", "wrist."))
+)
+
+#: Phases of a grasp trial in a glove recording (per-frame ``phase`` column).
+GRASP_PHASES: tuple[str, ...] = ("rest", "reach", "close", "hold", "release")
+
+
+@dataclass(frozen=True)
+class GloveFrame:
+    """One glove sample: time (s), sequence number, values in layout order, status byte."""
+
+    time: float
+    seq: int
+    values: np.ndarray
+    channels: tuple[str, ...]
+    units: str = "raw"
+    status: int | None = None
+
+
+@dataclass(frozen=True)
+class Recording:
+    """A glove recording held in memory: ``values`` is (frames, channels).
+
+    ``labels`` and ``phases`` are optional per-frame strings; ``meta`` carries free-form
+    information such as subject, trial and object names.
+    """
+
+    times: np.ndarray
+    values: np.ndarray
+    channels: tuple[str, ...]
+    units: str = "raw"
+    layout: str = "custom"
+    rate_hz: float | None = None
+    labels: tuple[str, ...] | None = None
+    phases: tuple[str, ...] | None = None
+    meta: dict = field(default_factory=dict)
+    source: str = "<memory>"
+
+    def __len__(self) -> int:
+        return int(self.values.shape[0])
+
+    def channel(self, name: str) -> np.ndarray:
+        """Values of one channel over time."""
+        return self.values[:, self.channels.index(name)]
+
+
+@dataclass(frozen=True)
+class GraspPrediction:
+    """A recognised grasp type with the class probabilities it came from."""
+
+    label: str
+    probabilities: dict[str, float]
+    time: float | None = None
+
+
+@dataclass(frozen=True)
+class JointTargets:
+    """Named joint position targets (radians) for one hand."""
+
+    hand: str
+    names: tuple[str, ...]
+    positions: np.ndarray
