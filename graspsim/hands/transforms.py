@@ -1,0 +1,66 @@
+"""Rigid-transform helpers in numpy (URDF rpy convention: R = Rz(yaw) Ry(pitch) Rx(roll))."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def rpy_to_matrix(rpy: Sequence[float]) -> np.ndarray:
+    """Rotation matrix of URDF roll-pitch-yaw angles (fixed axes x, y, z)."""
+    r, p, y = (float(a) for a in rpy)
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def matrix_to_rpy(rot: np.ndarray) -> tuple[float, float, float]:
+    """URDF roll-pitch-yaw of a rotation matrix (inverse of rpy_to_matrix)."""
+    sp = -float(rot[2, 0])
+    pitch = float(np.arcsin(np.clip(sp, -1.0, 1.0)))
+    if abs(sp) > 1 - 1e-12:  # gimbal lock: put everything in yaw
+        roll = 0.0
+        yaw = float(np.arctan2(-rot[0, 1], rot[1, 1]))
+    else:
+        roll = float(np.arctan2(rot[2, 1], rot[2, 2]))
+        yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
+    return roll, pitch, yaw
+
+
+def transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
+    """4x4 homogeneous transform from a translation and URDF rpy."""
+    out = np.eye(4)
+    out[:3, :3] = rpy_to_matrix(rpy)
+    out[:3, 3] = np.asarray(xyz, dtype=float)
+    return out
+
+
+def axis_angle_matrices(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) about a unit axis for an array of angles (Rodrigues)."""
+    angles = np.asarray(angles, dtype=float)
+    x, y, z = (float(a) for a in axis)
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    s = np.sin(angles)[..., None, None]
+    c = np.cos(angles)[..., None, None]
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+def segment_pose(start: Sequence[float], end: Sequence[float]) -> tuple[np.ndarray, tuple, float]:
+    """Centre, rpy and length of a z-aligned shape spanning the segment start→end."""
+    a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    d = b - a
+    length = float(np.linalg.norm(d))
+    if length < 1e-12:
+        return a, (0.0, 0.0, 0.0), 0.0
+    z = d / length
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return (a + b) / 2.0, matrix_to_rpy(np.column_stack([x, y, z])), length

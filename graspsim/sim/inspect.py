@@ -1,0 +1,152 @@
+"""Load a hand in PyBullet to check it (DOF, limits, masses, self-collisions) and render it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.errors import SimulationError
+from graspsim.hands.spec import HandSpec
+from graspsim.sim.bullet import connect_direct, pybullet
+
+#: Penetration (m) beyond which two non-adjacent links count as self-colliding.
+SELF_COLLISION_DEPTH = 1e-3
+
+
+class LoadedHand:
+    """A hand loaded with a fixed base at the identity in its own DIRECT client."""
+
+    def __init__(self, hand: HandSpec, client: int | None = None):
+        self.hand = hand
+        self.client = connect_direct() if client is None else client
+        self._own_client = client is None
+        flags = pybullet.URDF_USE_INERTIA_FROM_FILE
+        self.body = pybullet.loadURDF(str(hand.urdf_path), [0, 0, 0], [0, 0, 0, 1],
+                                      useFixedBase=True, flags=flags, physicsClientId=self.client)
+        if self.body < 0:
+            raise SimulationError(f"pybullet could not load {hand.urdf_path}")
+        n = pybullet.getNumJoints(self.body, physicsClientId=self.client)
+        self.joint_info = [pybullet.getJointInfo(self.body, i, physicsClientId=self.client)
+                           for i in range(n)]
+        self.link_index = {info[12].decode(): i for i, info in enumerate(self.joint_info)}
+        self.link_index[hand.palm_link] = -1
+        by_name = {info[1].decode(): i for i, info in enumerate(self.joint_info)}
+        self.joint_index = [by_name[n] for n in hand.joint_names]
+
+    def close(self) -> None:
+        """Disconnect the client if this object opened it."""
+        if self._own_client:
+            pybullet.disconnect(self.client)
+
+    def __enter__(self) -> LoadedHand:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def set_joints(self, q: np.ndarray) -> None:
+        """Reset every movable joint (over hand.joint_names) to the given angles."""
+        for idx, value in zip(self.joint_index, np.asarray(q, dtype=float), strict=False):
+            pybullet.resetJointState(self.body, idx, float(value), physicsClientId=self.client)
+
+    def link_frames(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """URDF link frames (position, quaternion xyzw) of every link, palm included."""
+        out = {self.hand.palm_link: (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))}
+        idx = list(range(len(self.joint_info)))
+        states = pybullet.getLinkStates(self.body, idx, computeForwardKinematics=True,
+                                        physicsClientId=self.client)
+        for name, i in self.link_index.items():
+            if i >= 0:
+                out[name] = (np.array(states[i][4]), np.array(states[i][5]))
+        return out
+
+    def masses(self) -> dict[str, float]:
+        """Mass of each link as PyBullet sees it."""
+        return {name: pybullet.getDynamicsInfo(self.body, i, physicsClientId=self.client)[0]
+                for name, i in self.link_index.items()}
+
+    def self_collisions(self, depth: float = SELF_COLLISION_DEPTH) -> list[tuple[str, str, float]]:
+        """Pairs of links that are not parent/child and penetrate deeper than ``depth``."""
+        names = {i: n for n, i in self.link_index.items()}
+        parent = {self.link_index[j.child]: self.link_index[j.parent] for j in self.hand.all_joints}
+        pybullet.performCollisionDetection(physicsClientId=self.client)
+        found = {}
+        ids = sorted(names)
+        for a_pos, a in enumerate(ids):
+            for b in ids[a_pos + 1:]:
+                if parent.get(a) == b or parent.get(b) == a:
+                    continue
+                pts = pybullet.getClosestPoints(self.body, self.body, 0.0, a, b,
+                                                physicsClientId=self.client)
+                worst = min((p[8] for p in pts), default=0.0)
+                if worst < -depth:
+                    found[(names[a], names[b])] = float(worst)
+        return [(a, b, d) for (a, b), d in sorted(found.items())]
+
+
+def check_hand(hand: HandSpec) -> dict:
+    """Load the hand in PyBullet and report DOF, limits, masses and self-collisions."""
+    with LoadedHand(hand) as loaded:
+        limits = {}
+        for name, idx in zip(hand.joint_names, loaded.joint_index, strict=False):
+            info = loaded.joint_info[idx]
+            limits[name] = [float(info[8]), float(info[9])]
+        masses = loaded.masses()
+        postures = {"zero": hand.posture("zero")}
+        for gtype, g in hand.grasps.items():
+            postures[f"{gtype}.preshape"] = hand.expand(g.preshape)
+        collisions = {}
+        for label, q in postures.items():
+            loaded.set_joints(q)
+            collisions[label] = [
+                {"links": [a, b], "depth_mm": round(-d * 1000, 2)}
+                for a, b, d in loaded.self_collisions()
+            ]
+        return {
+            "name": hand.name,
+            "urdf": str(hand.urdf_path),
+            "dof": len(hand.independent_joints),
+            "joints": len(hand.joint_names),
+            "bullet_joints": len(loaded.joint_info),
+            "fingers": [f.name for f in hand.fingers],
+            "limits": limits,
+            "total_mass": round(float(sum(masses.values())), 4),
+            "masses": {k: round(v, 5) for k, v in masses.items()},
+            "self_collisions": collisions,
+        }
+
+
+def render_hand(hand: HandSpec, q: np.ndarray, path: Path, width: int = 640,
+                height: int = 480) -> Path:
+    """Render the hand at joint angles q with the tiny renderer to a PNG framing the hand."""
+    import cv2
+
+    from graspsim.hands.kinematics import HandKinematics
+
+    poses = HandKinematics(hand).link_poses(q)
+    pts = np.array([p[:3, 3] for p in poses.values()])
+    lo, hi = pts.min(axis=0) - 0.03, pts.max(axis=0) + 0.03
+    centre = (lo + hi) / 2.0
+    radius = float(np.linalg.norm(hi - lo)) / 2.0
+    with LoadedHand(hand) as loaded:
+        loaded.set_joints(q)
+        ax = np.asarray(hand.approach_axis)
+        view_dir = ax + np.array([0.0, 0.0, 0.0])
+        up = np.array([0.0, 0.0, 1.0]) if abs(ax[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        side = np.cross(up, view_dir)
+        eye = centre + 2.2 * radius * (0.8 * view_dir + 0.45 * side / max(
+            np.linalg.norm(side), 1e-9) + 0.35 * up)
+        view = pybullet.computeViewMatrix(eye.tolist(), centre.tolist(), up.tolist(),
+                                          physicsClientId=loaded.client)
+        proj = pybullet.computeProjectionMatrixFOV(45, width / height, 0.01, 10 * radius + 1,
+                                                   physicsClientId=loaded.client)
+        _, _, rgba, _, _ = pybullet.getCameraImage(
+            width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER,
+            lightDirection=(eye - centre).tolist(), physicsClientId=loaded.client)
+    img = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(path), cv2.cvtColor(img, cv2.COLOR_RGBA2BGR)):
+        raise SimulationError(f"could not write {path}")
+    return path

@@ -1,0 +1,340 @@
+# SAH hand spec (graspsim hand.yaml). Angles in degrees, lengths in metres.
+name: sah
+description: 'Schunk Anthropomorphic Hand (SAH), after seed 000 and facts.md section 2: four identical
+  fingers (thumb, index, middle, ring), each base abduction, proximal (inner) and middle (outer) flexion
+  plus a distal joint coupled 1:1 to the middle one; the thumb sits on a palm ''thumb roll'' joint (0..90
+  deg). 13 independent joints in seed 000 Table II order. Palm frame: z along the fingers, y toward the
+  thumb/index side, x out of the palm (fingers flex toward +x). Finger base positions and the thumb base
+  offset/orientation are the Simox figures; the thumb-roll frame is turned 180 deg about y so that the
+  thumb base lands on the index side below the finger bases (our reading of the Simox frames). Collision
+  shapes are capsules; masses are estimates (about 2.3 kg in all).'
+units: deg
+palm:
+  link: palm
+  mass: 1.0
+  color: [0.55, 0.57, 0.62, 1]
+  collision:
+  - type: box
+    size: [0.03, 0.104, 0.14]
+    origin:
+      xyz: [-0.003, 0.0, 0.075]
+palm_frame:
+  xyz: [0.012, 0.0, 0.09]
+  rpy: [0, 0, 0]
+approach_axis: [1, 0, 0]
+joints: []
+fingers:
+- name: thumb
+  tip:
+    link: thumb_distal
+    point: [0, 0, 0.029]
+  joints:
+  - name: thumb.roll
+    origin:
+      xyz: [-0.003, 0.0271, 0.0]
+      rpy: [0, 180, 0]
+    axis: [0, 0, 1]
+    limits: [0, 90]
+    effort: 4.0
+    velocity: 1.5
+    link:
+      name: thumb_palm
+      mass: 0.35
+      collision:
+      - type: capsule
+        radius: 0.016
+        from: [0, 0.012, -0.045]
+        to: [0, 0.07, -0.092]
+  - name: thumb.abduction
+    origin:
+      xyz: [0, 0.0855, -0.10282]
+      rpy: [-179.3, 35, 90]
+    axis: [1, 0, 0]
+    limits: [-15, 15]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: thumb_base
+      mass: 0.06
+      collision: []
+      visual:
+      - {type: sphere, radius: 0.009}
+  - name: thumb.inner
+    axis: [0, 1, 0]
+    limits: [-4, 75]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: thumb_proximal
+      mass: 0.18
+      collision:
+      - type: capsule
+        radius: 0.0105
+        from: [0, 0, 0.012]
+        to: [0, 0, 0.0638]
+  - name: thumb.outer
+    origin:
+      xyz: [0, 0, 0.0678]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    link:
+      name: thumb_middle
+      mass: 0.07
+      collision:
+      - type: capsule
+        radius: 0.0095
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.026]
+  - name: thumb.distal
+    origin:
+      xyz: [0, 0, 0.03]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    follows: thumb.outer
+    ratio: 1.0
+    link:
+      name: thumb_distal
+      mass: 0.05
+      collision:
+      - type: capsule
+        radius: 0.009
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.02]
+- name: index
+  tip:
+    link: index_distal
+    point: [0, 0, 0.029]
+  joints:
+  - name: index.abduction
+    origin:
+      xyz: [-0.003, 0.04025, 0.15584]
+    axis: [1, 0, 0]
+    limits: [-15, 15]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: index_base
+      mass: 0.06
+      collision: []
+      visual:
+      - {type: sphere, radius: 0.009}
+  - name: index.inner
+    axis: [0, 1, 0]
+    limits: [-4, 75]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: index_proximal
+      mass: 0.18
+      collision:
+      - type: capsule
+        radius: 0.0105
+        from: [0, 0, 0.012]
+        to: [0, 0, 0.0638]
+  - name: index.outer
+    origin:
+      xyz: [0, 0, 0.0678]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    link:
+      name: index_middle
+      mass: 0.07
+      collision:
+      - type: capsule
+        radius: 0.0095
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.026]
+  - name: index.distal
+    origin:
+      xyz: [0, 0, 0.03]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    follows: index.outer
+    ratio: 1.0
+    link:
+      name: index_distal
+      mass: 0.05
+      collision:
+      - type: capsule
+        radius: 0.009
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.02]
+- name: middle
+  tip:
+    link: middle_distal
+    point: [0, 0, 0.029]
+  joints:
+  - name: middle.abduction
+    origin:
+      xyz: [-0.003, 0.0, 0.16056]
+    axis: [1, 0, 0]
+    limits: [-15, 15]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: middle_base
+      mass: 0.06
+      collision: []
+      visual:
+      - {type: sphere, radius: 0.009}
+  - name: middle.inner
+    axis: [0, 1, 0]
+    limits: [-4, 75]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: middle_proximal
+      mass: 0.18
+      collision:
+      - type: capsule
+        radius: 0.0105
+        from: [0, 0, 0.012]
+        to: [0, 0, 0.0638]
+  - name: middle.outer
+    origin:
+      xyz: [0, 0, 0.0678]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    link:
+      name: middle_middle
+      mass: 0.07
+      collision:
+      - type: capsule
+        radius: 0.0095
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.026]
+  - name: middle.distal
+    origin:
+      xyz: [0, 0, 0.03]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    follows: middle.outer
+    ratio: 1.0
+    link:
+      name: middle_distal
+      mass: 0.05
+      collision:
+      - type: capsule
+        radius: 0.009
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.02]
+- name: ring
+  tip:
+    link: ring_distal
+    point: [0, 0, 0.029]
+  joints:
+  - name: ring.abduction
+    origin:
+      xyz: [-0.003, -0.04025, 0.15584]
+    axis: [1, 0, 0]
+    limits: [-15, 15]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: ring_base
+      mass: 0.06
+      collision: []
+      visual:
+      - {type: sphere, radius: 0.009}
+  - name: ring.inner
+    axis: [0, 1, 0]
+    limits: [-4, 75]
+    effort: 3.0
+    velocity: 2.0
+    link:
+      name: ring_proximal
+      mass: 0.18
+      collision:
+      - type: capsule
+        radius: 0.0105
+        from: [0, 0, 0.012]
+        to: [0, 0, 0.0638]
+  - name: ring.outer
+    origin:
+      xyz: [0, 0, 0.0678]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    link:
+      name: ring_middle
+      mass: 0.07
+      collision:
+      - type: capsule
+        radius: 0.0095
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.026]
+  - name: ring.distal
+    origin:
+      xyz: [0, 0, 0.03]
+    axis: [0, 1, 0]
+    limits: [4, 75]
+    effort: 1.5
+    velocity: 2.0
+    follows: ring.outer
+    ratio: 1.0
+    link:
+      name: ring_distal
+      mass: 0.05
+      collision:
+      - type: capsule
+        radius: 0.009
+        from: [0, 0, 0.004]
+        to: [0, 0, 0.02]
+poses:
+  zero: {}
+  open: {thumb.roll: 90, thumb.abduction: 0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0, index.inner: 0,
+    index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: 0, ring.inner: 0,
+    ring.outer: 4}
+  closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 50, thumb.outer: 45, index.abduction: 0.0,
+    index.inner: 65, index.outer: 60, middle.abduction: 0.0, middle.inner: 65, middle.outer: 60, ring.abduction: 0.0,
+    ring.inner: 65, ring.outer: 60}
+grasps:
+  hook:
+    preshape: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 0, index.outer: 20, middle.abduction: 0.0, middle.inner: 0, middle.outer: 20, ring.abduction: 0.0,
+      ring.inner: 0, ring.outer: 20}
+    closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 10, index.outer: 75, middle.abduction: 0.0, middle.inner: 10, middle.outer: 75, ring.abduction: 0.0,
+      ring.inner: 10, ring.outer: 75}
+  power:
+    preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 5, thumb.outer: 5, index.abduction: 0.0,
+      index.inner: 5, index.outer: 5, middle.abduction: 0.0, middle.inner: 5, middle.outer: 5, ring.abduction: 0.0,
+      ring.inner: 5, ring.outer: 5}
+    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 45, thumb.outer: 40, index.abduction: 0.0,
+      index.inner: 60, index.outer: 55, middle.abduction: 0.0, middle.inner: 60, middle.outer: 55, ring.abduction: 0.0,
+      ring.inner: 60, ring.outer: 55}
+  cylindrical:
+    preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 5, thumb.outer: 10, index.abduction: 0.0,
+      index.inner: 10, index.outer: 10, middle.abduction: 0.0, middle.inner: 10, middle.outer: 10, ring.abduction: 0.0,
+      ring.inner: 10, ring.outer: 10}
+    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 40, thumb.outer: 45, index.abduction: 0.0,
+      index.inner: 50, index.outer: 60, middle.abduction: 0.0, middle.inner: 50, middle.outer: 60, ring.abduction: 0.0,
+      ring.inner: 50, ring.outer: 60}
+  lateral_pinch:
+    preshape: {thumb.roll: 20, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 45, index.outer: 60, middle.abduction: 0.0, middle.inner: 45, middle.outer: 60, ring.abduction: 0.0,
+      ring.inner: 45, ring.outer: 60}
+    closed: {thumb.roll: 20, thumb.abduction: 0.0, thumb.inner: 30, thumb.outer: 20, index.abduction: 0.0,
+      index.inner: 50, index.outer: 65, middle.abduction: 0.0, middle.inner: 50, middle.outer: 65, ring.abduction: 0.0,
+      ring.inner: 50, ring.outer: 65}
+  chuck:
+    preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 15, thumb.outer: 15, index.abduction: 0.0,
+      index.inner: 20, index.outer: 20, middle.abduction: 0.0, middle.inner: 20, middle.outer: 20, ring.inner: 70,
+      ring.outer: 70}
+    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 30, index.abduction: 0.0,
+      index.inner: 40, index.outer: 35, middle.abduction: 0.0, middle.inner: 40, middle.outer: 35, ring.inner: 70,
+      ring.outer: 70}
+mapping: {}
