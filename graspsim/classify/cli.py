@@ -1,0 +1,259 @@
+"""``graspsim classify train | eval | predict``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.errors import GraspSimError, SpecError
+
+MODEL_TYPES = ("gmm", "mlp")
+
+
+def make_estimator(model_type: str, seed: int, params: dict | None = None):
+    """A fresh GMM or MLP estimator with optional hyperparameters."""
+    params = dict(params or {})
+    params["random_state"] = seed
+    if model_type == "gmm":
+        from graspsim.classify.gmm import GMMGraspClassifier
+
+        return GMMGraspClassifier(**params)
+    if model_type == "mlp":
+        try:
+            from graspsim.classify.mlp import MLPGraspClassifier
+        except ModuleNotFoundError as exc:
+            raise GraspSimError(f"--model mlp needs torch ({exc})") from None
+        return MLPGraspClassifier(**params)
+    raise GraspSimError(f"unknown model type {model_type!r} (known: gmm, mlp)")
+
+
+def _add_data_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--data", nargs="+", required=True, metavar="PATH",
+                   help="recording files or folders (searched recursively)")
+    p.add_argument("--column-map", metavar="MAP", help="column-map YAML for third-party text files")
+    p.add_argument("--labels", metavar="FILE", help="sidecar CSV of 'file,label' rows")
+    p.add_argument("--features", metavar="JSON", help="feature spec JSON (default: 15 finger "
+                   "sensors at the hold key frame minus rest, calibrated when possible)")
+
+
+def _spec_from(args):
+    from graspsim.classify.features import FeatureSpec
+
+    if not getattr(args, "features", None):
+        return FeatureSpec()
+    path = Path(args.features)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise SpecError(path, None, f"cannot read feature spec JSON ({exc})") from None
+    return FeatureSpec.from_dict(data, source=str(path))
+
+
+def _hyper(args) -> dict:
+    out = {}
+    if getattr(args, "n_components", None):
+        nc = args.n_components
+        out["n_components"] = nc if nc == "bic" else int(nc)
+    for name in ("covariance_type", "reg_covar"):
+        if getattr(args, name, None) is not None:
+            out[name] = getattr(args, name)
+    return out
+
+
+def _load(args, spec):
+    from graspsim.classify.dataset import load_dataset
+
+    return load_dataset(args.data, spec, column_map=args.column_map, labels_file=args.labels)
+
+
+def _layout_of(paths, column_map) -> str:
+    from graspsim.classify.dataset import list_recordings
+    from graspsim.glove import read_recording
+
+    first = list_recordings(paths)[0][0]
+    return read_recording(first, column_map=column_map).layout
+
+
+def cmd_train(args) -> int:
+    from graspsim.classify.dataset import with_thresholds
+    from graspsim.classify.evaluate import evaluate, splits_for
+    from graspsim.classify.store import save_model
+
+    spec = _spec_from(args)
+    data = _load(args, spec)
+    spec = with_thresholds(spec, data)
+    hyper = _hyper(args)
+    model = make_estimator(args.model, args.seed, hyper).fit(data.X, data.y)
+    metrics = {"train_accuracy": float(np.mean(model.predict(data.X) == data.y))}
+    protocol = args.cv
+    if protocol == "auto":
+        protocol = "loso" if len(set(data.groups)) > 1 else "kfold"
+    if protocol != "none":
+        rng = np.random.default_rng(args.seed)
+        splits = splits_for(protocol, data.y, data.groups, rng, folds=5)
+        res = evaluate(lambda i: make_estimator(args.model, args.seed + i, hyper),
+                       data.X, data.y, splits, protocol)
+        metrics["cv"] = {"protocol": protocol, "seed": args.seed, **res.to_json()}
+    out = save_model(args.output, model, spec, data.summary(), metrics,
+                     layout=_layout_of(args.data, args.column_map), name=args.name)
+    summary = {"model": str(out), "model_type": args.model, "classes": list(model.classes_),
+               "n_samples": int(len(data.y)), **{k: v for k, v in metrics.items() if k != "cv"}}
+    if "cv" in metrics:
+        summary["cv_accuracy"] = metrics["cv"]["accuracy"]
+        summary["cv_protocol"] = metrics["cv"]["protocol"]
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"trained {args.model} on {summary['n_samples']} grasps of "
+              f"{len(model.classes_)} classes -> {out}")
+        print(f"training accuracy {100 * metrics['train_accuracy']:.1f} %"
+              + (f"; {protocol} accuracy {100 * summary['cv_accuracy']:.1f} %"
+                 if "cv" in metrics else ""))
+    return 0
+
+
+def cmd_eval(args) -> int:
+    from graspsim.classify.evaluate import EvalResult, evaluate, plot_confusion, splits_for
+
+    if args.model:
+        from graspsim.classify.store import load_model
+
+        stored = load_model(args.model)
+        spec, model_type = stored.spec, stored.manifest["model_type"]
+        hyper = {k: v for k, v in stored.classifier.get_params().items() if k != "random_state"}
+    else:
+        spec, model_type, hyper = _spec_from(args), args.model_type, _hyper(args)
+    data = _load(args, spec)
+    rng = np.random.default_rng(args.seed)
+    if args.protocol == "none":
+        if not args.model:
+            raise GraspSimError("--protocol none (test a trained model as is) needs --model")
+        classes = tuple(sorted(set(map(str, data.y)) | set(stored.classes)))
+        index = {c: i for i, c in enumerate(classes)}
+        cm = np.zeros((len(classes), len(classes)), dtype=int)
+        pred = stored.classifier.predict(data.X)
+        for t, p in zip(data.y, pred, strict=True):
+            cm[index[str(t)], index[str(p)]] += 1
+        res = EvalResult(classes, cm, [float(np.mean(pred == data.y))], "none")
+    else:
+        splits = splits_for(args.protocol, data.y, data.groups, rng, folds=args.folds,
+                            repeats=args.repeats)
+        res = evaluate(lambda i: make_estimator(model_type, args.seed + i, hyper),
+                       data.X, data.y, splits, args.protocol)
+    if args.plot:
+        plot_confusion(res, args.plot, f"{model_type} {args.protocol}: "
+                       f"{100 * res.accuracy:.1f} %")
+    if args.json:
+        print(json.dumps(res.to_json()))
+    else:
+        print(f"{model_type} on {len(data.y)} grasps, {len(set(data.groups))} subject(s)")
+        print(res.table())
+    return 0
+
+
+def cmd_predict(args) -> int:
+    from graspsim.classify.dataset import one_grasp_segment
+    from graspsim.classify.features import (
+        feature_vector,
+        find_calibration,
+        load_calibration,
+        rate_of,
+        recording_angles,
+    )
+    from graspsim.classify.online import OnlineGraspClassifier
+    from graspsim.classify.store import load_model
+    from graspsim.glove import read_recording
+
+    stored = load_model(args.model)
+    rec = read_recording(args.recording, column_map=args.column_map)
+    cal_path = find_calibration(args.recording) if stored.spec.calibrate else None
+    cal = load_calibration(cal_path) if cal_path is not None else None
+    results = []
+    if args.stream:
+        online = OnlineGraspClassifier.from_model(stored, rate_of(rec), rec.channels, cal,
+                                                  rec.units)
+        for t, v in zip(rec.times, rec.values, strict=True):
+            pred = online.push(v, float(t))
+            if pred is not None:
+                results.append(pred)
+    else:
+        values, units = recording_angles(rec, stored.spec, cal)
+        seg = one_grasp_segment(rec, values, units, stored.spec)
+        x = feature_vector(values, seg, stored.spec)
+        p = stored.classifier.predict_proba(x[None, :])[0]
+        from graspsim.types import GraspPrediction
+
+        classes = stored.classes
+        results.append(GraspPrediction(classes[int(np.argmax(p))],
+                                       {c: float(v) for c, v in zip(classes, p, strict=True)},
+                                       float(rec.times[seg.key])))
+    if args.json:
+        print(json.dumps([{"label": r.label, "time": r.time, "probabilities": r.probabilities}
+                          for r in results]))
+    else:
+        if not results:
+            print("no grasp found", file=sys.stderr)
+        for r in results:
+            top = sorted(r.probabilities.items(), key=lambda kv: -kv[1])[:3]
+            alts = ", ".join(f"{c} {p:.2f}" for c, p in top)
+            print(f"t={r.time:.2f}s  {r.label}  ({alts})")
+    return 0 if results else 1
+
+
+def register(subparsers) -> None:
+    """Add ``graspsim classify`` and its sub-commands."""
+    p = subparsers.add_parser("classify", help="grasp-type recognition: train, evaluate, predict",
+                              description="Train, evaluate and apply grasp-type classifiers "
+                              "(per-class GMM of seed 002, or a torch MLP).")
+    sub = p.add_subparsers(dest="classify_command", metavar="COMMAND")
+
+    t = sub.add_parser("train", help="train a classifier on labelled recordings",
+                       description="Labels come from a 'label' column, --labels FILE, or "
+                       "folders DATA/<label>/*.txt (one grasp per file).")
+    _add_data_args(t)
+    t.add_argument("--model", choices=MODEL_TYPES, required=True)
+    t.add_argument("-o", "--output", required=True, metavar="DIR")
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--name", help="model name in the manifest (default: folder name)")
+    t.add_argument("--cv", choices=("auto", "loso", "kfold", "none"), default="auto",
+                   help="evaluation recorded in the manifest (auto: loso if several subjects)")
+    _add_gmm_args(t)
+    t.add_argument("--json", action="store_true")
+    t.set_defaults(func=cmd_train)
+
+    e = sub.add_parser("eval", help="evaluate a classifier under a protocol")
+    who = e.add_mutually_exclusive_group(required=True)
+    who.add_argument("--model", metavar="DIR", help="stored model: its features and settings")
+    who.add_argument("--model-type", choices=MODEL_TYPES)
+    _add_data_args(e)
+    e.add_argument("--protocol", choices=("seed002", "loso", "kfold", "none"), required=True,
+                   help="seed002: 20 train/10 test per class; loso: leave one subject out; "
+                   "kfold: stratified; none: test a stored model as is")
+    e.add_argument("--folds", type=int, default=5)
+    e.add_argument("--repeats", type=int, default=None)
+    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--plot", metavar="PNG", help="write the confusion matrix as a PNG")
+    _add_gmm_args(e)
+    e.add_argument("--json", action="store_true")
+    e.set_defaults(func=cmd_eval)
+
+    r = sub.add_parser("predict", help="recognise the grasp in a recording")
+    r.add_argument("--model", required=True, metavar="DIR")
+    r.add_argument("recording")
+    r.add_argument("--column-map", metavar="MAP")
+    r.add_argument("--stream", action="store_true",
+                   help="treat the file as a continuous stream (online, every grasp)")
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=cmd_predict)
+
+    p.set_defaults(func=lambda _a: (p.print_help(), 2)[1])
+
+
+def _add_gmm_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--n-components", metavar="N|bic", help="GMM components per class")
+    p.add_argument("--covariance-type", choices=("full", "tied", "diag", "spherical"))
+    p.add_argument("--reg-covar", type=float)

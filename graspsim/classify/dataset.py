@@ -1,0 +1,233 @@
+"""Labelled grasp feature sets from recordings on disk (any layout, any class names).
+
+Labels come from, in order: a sidecar CSV (``file,label``), the recording's per-frame
+``label`` column, its ``grasp_type`` / ``label`` metadata, or the folder it sits in
+(``DATA/<label>/*.txt``, one grasp per file). Subjects come from ``meta["subject"]`` or the
+folder name.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import os
+from collections import Counter
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.classify.features import (
+    FeatureSpec,
+    feature_vector,
+    find_calibration,
+    load_calibration,
+    rate_of,
+    recording_angles,
+)
+from graspsim.classify.segmentation import find_segments, segment_by_phases
+from graspsim.errors import RecordingError, SpecError
+from graspsim.types import Recording
+
+RECORDING_SUFFIXES = (".csv", ".npz", ".txt", ".tsv", ".dat", ".log")
+NON_GRASP_LABELS = ("", "rest", "unknown", "none", "-")
+
+
+@dataclass(frozen=True)
+class Dataset:
+    """Feature matrix ``X`` (n, d), labels ``y``, subjects ``groups`` and where each came from."""
+
+    X: np.ndarray
+    y: np.ndarray
+    groups: np.ndarray
+    sources: tuple[str, ...]
+    file_sha256: dict
+    units: str
+    spec: FeatureSpec
+
+    def sha256(self) -> str:
+        """Hash of the training data: each file's content hash with its labels, in order."""
+        h = hashlib.sha256()
+        for src, label in zip(self.sources, self.y, strict=True):
+            h.update(f"{self.file_sha256[src]}:{label}\n".encode())
+        return h.hexdigest()
+
+    def summary(self) -> dict:
+        """Counts per class and subject, for the manifest."""
+        return {
+            "sha256": self.sha256(),
+            "n_samples": int(len(self.y)),
+            "n_files": len(self.file_sha256),
+            "per_class": {str(k): int(v) for k, v in sorted(Counter(self.y).items())},
+            "subjects": sorted({str(g) for g in self.groups}),
+            "units": self.units,
+        }
+
+
+def list_recordings(paths, exclude=()) -> list[tuple[Path, Path]]:
+    """(file, root it was found under) for every recording file under the given paths."""
+    excluded = {Path(p).resolve() for p in exclude}
+    found = []
+    for p in paths:
+        p = Path(p)
+        if p.is_file():
+            found.append((p, p.parent))
+        elif p.is_dir():
+            for f in sorted(p.rglob("*")):
+                if (
+                    f.is_file()
+                    and f.suffix.lower() in RECORDING_SUFFIXES
+                    and not f.name.startswith((".", "calibration"))
+                    and f.resolve() not in excluded
+                ):
+                    found.append((f, p))
+        else:
+            raise RecordingError(f"{p}: no such file or directory")
+    if not found:
+        raise RecordingError(f"no recording files under {[str(p) for p in paths]}")
+    return found
+
+
+def read_label_file(path: str | os.PathLike) -> dict[str, str]:
+    """A sidecar CSV of ``file,label`` rows (optional header) -> {file: label}."""
+    path = Path(path)
+    if not path.is_file():
+        raise SpecError(path, None, "no such labels file")
+    out: dict[str, str] = {}
+    with path.open(newline="") as fh:
+        for lineno, row in enumerate(csv.reader(fh), start=1):
+            if not row or row[0].strip().startswith("#"):
+                continue
+            if len(row) != 2 or not row[0].strip() or not row[1].strip():
+                raise SpecError(path, f"line {lineno}", "expected 'file,label'")
+            if lineno == 1 and [c.strip().lower() for c in row] == ["file", "label"]:
+                continue
+            out[row[0].strip()] = row[1].strip()
+    return out
+
+
+def _label_from_table(table: dict[str, str], table_dir: Path, f: Path) -> str | None:
+    keys = [str(f), f.name, f.stem]
+    try:
+        keys.insert(0, str(f.resolve().relative_to(table_dir.resolve())))
+    except ValueError:
+        pass
+    for k in keys:
+        if k in table:
+            return table[k]
+    return None
+
+
+def _frame_labels(rec: Recording) -> list[str]:
+    if rec.labels is None:
+        return []
+    return sorted({lab for lab in rec.labels if lab.strip().lower() not in NON_GRASP_LABELS})
+
+
+def one_grasp_segment(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpec):
+    """The grasp of a one-grasp recording: from phases, else the most displaced velocity hold."""
+    rate = rate_of(rec)
+    use_phases = spec.segmentation == "phases" or (
+        spec.segmentation == "auto" and rec.phases is not None and "hold" in rec.phases
+    )
+    if use_phases:
+        if rec.phases is None:
+            raise RecordingError(f"{rec.source}: no phase column (segmentation: phases)")
+        return segment_by_phases(rec.phases, rate, spec, rec.source)
+    if units not in ("rad", "deg") and (spec.quiet_speed is None or spec.min_displacement is None):
+        # raw values, no thresholds given: scale them by this file's own largest excursion
+        n0 = max(1, int(round(spec.rest_s * rate)))
+        d = values - values[:n0].mean(axis=0)
+        peak = float(np.sqrt(np.mean(d * d, axis=1)).max()) or 1.0
+        spec = replace(spec, quiet_speed=spec.quiet_speed or peak,
+                       min_displacement=spec.min_displacement or 0.3 * peak)
+    segs = find_segments(values, rate, spec, units)
+    if not segs:
+        raise RecordingError(f"{rec.source}: no grasp found (rest -> motion -> hold) in the stream")
+    return max(segs, key=lambda s: _displacement(values, s))
+
+
+def _displacement(values: np.ndarray, seg) -> float:
+    d = values[seg.key] - values[seg.rest_start : seg.rest_end].mean(axis=0)
+    return float(np.sqrt(np.mean(d * d)))
+
+
+def load_dataset(
+    paths,
+    spec: FeatureSpec | None = None,
+    column_map=None,
+    labels_file=None,
+) -> Dataset:
+    """Read every recording under ``paths`` into a labelled feature set."""
+    from graspsim.glove import read_recording
+
+    spec = spec or FeatureSpec()
+    table = read_label_file(labels_file) if labels_file else None
+    table_dir = Path(labels_file).parent if labels_file else Path(".")
+    calibrations: dict[Path, object] = {}
+    X, y, groups, sources, hashes, units_seen = [], [], [], [], {}, set()
+    for f, root in list_recordings(paths, exclude=[labels_file] if labels_file else ()):
+        rec = read_recording(f, column_map=column_map)
+        cal = None
+        if spec.calibrate and rec.units == "raw":
+            cal_path = find_calibration(f)
+            if cal_path is not None:
+                if cal_path not in calibrations:
+                    calibrations[cal_path] = load_calibration(cal_path)
+                cal = calibrations[cal_path]
+        values, units = recording_angles(rec, spec, cal)
+        units_seen.add(units)
+        label, from_folder = _file_label(rec, f, root, table, table_dir)
+        subject = rec.meta.get("subject")
+        if subject is None:
+            folder = f.parent.parent if from_folder else f.parent
+            subject = folder.name
+        seg = one_grasp_segment(rec, values, units, spec)
+        X.append(feature_vector(values, seg, spec))
+        y.append(label)
+        groups.append(str(subject))
+        sources.append(str(f))
+        hashes[str(f)] = hashlib.sha256(f.read_bytes()).hexdigest()
+    if len(units_seen) > 1:
+        raise RecordingError(f"mixed units across recordings: {sorted(units_seen)} "
+                             "(calibrate all or none)")
+    return Dataset(
+        np.array(X), np.array(y), np.array(groups), tuple(sources), hashes,
+        units_seen.pop(), spec,
+    )
+
+
+def _file_label(rec, f: Path, root: Path, table, table_dir) -> tuple[str, bool]:
+    if table is not None:
+        label = _label_from_table(table, table_dir, f)
+        if label is not None:
+            return label, False
+    labels = _frame_labels(rec)
+    if len(labels) == 1:
+        return labels[0], False
+    if len(labels) > 1:
+        raise RecordingError(
+            f"{f}: the label column holds several grasps {labels}; give one grasp per file"
+        )
+    for key in ("grasp_type", "label"):
+        if rec.meta.get(key):
+            return str(rec.meta[key]), False
+    if f.parent.resolve() != root.resolve():
+        return f.parent.name, True
+    raise RecordingError(
+        f"{f}: no label (give a label column, --labels FILE, or put it in DATA/<label>/)"
+    )
+
+
+def with_thresholds(spec: FeatureSpec, data: Dataset) -> FeatureSpec:
+    """The spec with velocity thresholds filled from the data's typical hold displacement."""
+    if spec.quiet_speed is not None and spec.min_displacement is not None:
+        return spec
+    typical = float(np.median(np.sqrt(np.mean(data.X**2, axis=1))))
+    if data.units == "rad" and spec.reference == "rest":
+        return spec  # angle defaults apply
+    return replace(
+        spec,
+        quiet_speed=spec.quiet_speed or 1.0 * typical,
+        min_displacement=spec.min_displacement or 0.3 * typical,
+    )

@@ -1,0 +1,168 @@
+"""Feature vectors of a grasp: the hold key-frame posture minus the rest posture (seed 002).
+
+A :class:`FeatureSpec` says which channels (by name, any layout), whether the key frame or a
+window mean is taken, whether values are deltas from rest or absolute, whether calibrated
+angles are used, and how segments are found. It round-trips through JSON for the manifest.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.errors import RecordingError, SpecError
+from graspsim.types import FINGER15_CHANNELS, Recording
+
+REDUCTIONS = ("keyframe", "window_mean")
+REFERENCES = ("rest", "absolute")
+SEGMENTATIONS = ("auto", "phases", "velocity")
+CALIBRATION_NAME = "calibration.yaml"
+
+
+@dataclass(frozen=True)
+class FeatureSpec:
+    """How a labelled grasp becomes a feature vector (serialisable, validated)."""
+
+    channels: tuple[str, ...] = FINGER15_CHANNELS
+    reduce: str = "keyframe"  # value at the key frame, or mean over the window ending there
+    reference: str = "rest"  # "rest": deltas from the rest posture; "absolute": raw posture
+    calibrate: bool = True  # calibrated angles when a calibration is available
+    settle_s: float = 0.3  # key frame = hold onset + settle_s (clamped inside the hold)
+    window_s: float = 0.2  # window length of "window_mean"
+    rest_s: float = 0.5  # length of rest averaged into the reference posture
+    segmentation: str = "auto"  # "phases" column, joint "velocity", or "auto" (phases if present)
+    smooth_s: float = 0.05  # velocity segmentation: moving-average length
+    lag_s: float = 0.1  # velocity segmentation: speed = displacement over this lag
+    min_quiet_s: float = 0.15  # velocity segmentation: quiet this long to count as still
+    quiet_speed: float | None = None  # RMS speed (units/s) under which the hand is still
+    min_displacement: float | None = None  # RMS distance from rest that makes a hold
+
+    def __post_init__(self):
+        src = "feature spec"
+        chans = tuple(self.channels)
+        object.__setattr__(self, "channels", chans)
+        if not chans or not all(isinstance(c, str) and c for c in chans):
+            raise SpecError(src, "channels", "expected a non-empty list of channel names")
+        if len(set(chans)) != len(chans):
+            raise SpecError(src, "channels", "channel names must be unique")
+        for name, allowed in (
+            ("reduce", REDUCTIONS),
+            ("reference", REFERENCES),
+            ("segmentation", SEGMENTATIONS),
+        ):
+            if getattr(self, name) not in allowed:
+                got = getattr(self, name)
+                raise SpecError(src, name, f"expected one of {allowed}, got {got!r}")
+        if not isinstance(self.calibrate, bool):
+            raise SpecError(src, "calibrate", "expected true or false")
+        for name in ("settle_s", "window_s", "rest_s", "smooth_s", "lag_s", "min_quiet_s"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
+                raise SpecError(src, name, f"expected a positive number, got {value!r}")
+        for name in ("quiet_speed", "min_displacement"):
+            value = getattr(self, name)
+            if value is not None and not (
+                isinstance(value, (int, float)) and math.isfinite(value) and value > 0
+            ):
+                raise SpecError(src, name, f"expected a positive number or null, got {value!r}")
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form (lists instead of tuples)."""
+        d = asdict(self)
+        d["channels"] = list(self.channels)
+        return d
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "feature spec") -> FeatureSpec:
+        """Validated spec from a dict; unknown keys are refused."""
+        if not isinstance(data, dict):
+            raise SpecError(source, None, "feature spec must be a mapping")
+        known = {f.name for f in fields(cls)}
+        extra = sorted(set(data) - known)
+        if extra:
+            raise SpecError(source, extra[0], f"unknown feature-spec key (known: {sorted(known)})")
+        try:
+            return cls(**{k: (tuple(v) if k == "channels" else v) for k, v in data.items()})
+        except SpecError as exc:
+            raise SpecError(source, exc.field, str(exc).split(": ", 2)[-1]) from None
+        except TypeError as exc:
+            raise SpecError(source, None, str(exc)) from None
+
+    @property
+    def n_features(self) -> int:
+        return len(self.channels)
+
+
+# -- calibration ---------------------------------------------------------------------------
+def find_calibration(path: str | os.PathLike) -> Path | None:
+    """The ``calibration.yaml`` beside a recording file (or in its parent folders, two up)."""
+    p = Path(path).resolve()
+    for folder in (p.parent, p.parent.parent, p.parent.parent.parent)[:3]:
+        candidate = folder / CALIBRATION_NAME
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def load_calibration(path: str | os.PathLike):
+    """Load a glove calibration (graspsim.glove.calibration.Calibration)."""
+    from graspsim.glove.calibration import Calibration
+
+    return Calibration.load(path)
+
+
+def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None) -> tuple[np.ndarray, str]:
+    """The spec's channels over time, (frames, n_features), and their units.
+
+    Calibrated radians when ``spec.calibrate`` and a calibration are given (or the recording
+    is already in angles), otherwise the raw values.
+    """
+    values, channels, units = rec.values, rec.channels, rec.units
+    if spec.calibrate and calibration is not None and units == "raw":
+        values, channels = apply_calibration(calibration, rec)
+        units = "rad"
+    elif units == "deg":
+        values, units = np.deg2rad(values), "rad"
+    missing = [c for c in spec.channels if c not in channels]
+    if missing:
+        raise RecordingError(
+            f"{rec.source}: recording lacks feature channel(s) {missing} (has {list(channels)})"
+        )
+    index = [channels.index(c) for c in spec.channels]
+    return np.asarray(values, dtype=np.float64)[:, index], units
+
+
+def apply_calibration(calibration, rec: Recording) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Calibrated values and their channel names for a whole recording."""
+    out = np.asarray(calibration.apply(rec.values, tuple(rec.channels)), dtype=np.float64)
+    if out.shape != rec.values.shape:
+        raise RecordingError(f"{rec.source}: calibration does not fit this recording's layout")
+    return out, tuple(rec.channels)
+
+
+def rate_of(rec: Recording) -> float:
+    """Frame rate in Hz (declared, else from the median time step)."""
+    if rec.rate_hz:
+        return float(rec.rate_hz)
+    dt = np.diff(np.asarray(rec.times, dtype=np.float64))
+    dt = dt[dt > 0]
+    if len(dt) == 0:
+        raise RecordingError(f"{rec.source}: cannot tell the frame rate (no increasing times)")
+    return float(1.0 / np.median(dt))
+
+
+def feature_vector(values: np.ndarray, segment, spec: FeatureSpec) -> np.ndarray:
+    """The feature vector of one segment of (frames, n_features) values."""
+    key = segment.key
+    if spec.reduce == "keyframe":
+        x = values[key].copy()
+    else:
+        start = max(segment.hold_start, key - segment.window_frames + 1)
+        x = values[start : key + 1].mean(axis=0)
+    if spec.reference == "rest":
+        x = x - values[segment.rest_start : segment.rest_end].mean(axis=0)
+    return x

@@ -1,0 +1,162 @@
+"""A small torch MLP grasp classifier with the same API as the GMM (CPU, seeded).
+
+torch lives in the ``mlp`` extra and is imported only inside this module's functions, so
+``import graspsim.classify`` works without it. Full-batch Adam on standardised features,
+early stopping on a stratified validation split (the best epoch's weights are kept).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.utils.multiclass import check_classification_targets
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from graspsim.classify.gmm import _seed_from
+
+
+def _torch():
+    try:
+        import torch
+    except ModuleNotFoundError as exc:  # pragma: no cover - depends on the install
+        raise ModuleNotFoundError(
+            "the MLP classifier needs torch: pip install 'graspsim[mlp]'", name="torch"
+        ) from exc
+    return torch
+
+
+def build_network(n_in: int, hidden: tuple[int, ...], n_out: int, dropout: float = 0.0):
+    """The torch module: Linear-ReLU(-Dropout) blocks and a linear output layer."""
+    torch = _torch()
+    layers, width = [], n_in
+    for h in hidden:
+        layers += [torch.nn.Linear(width, int(h)), torch.nn.ReLU()]
+        if dropout > 0:
+            layers.append(torch.nn.Dropout(dropout))
+        width = int(h)
+    layers.append(torch.nn.Linear(width, n_out))
+    return torch.nn.Sequential(*layers).to(torch.float64)
+
+
+class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
+    """Multi-layer perceptron over standardised features, early-stopped, seeded."""
+
+    def __init__(
+        self,
+        hidden: tuple[int, ...] = (64, 64),
+        learning_rate: float = 1e-2,
+        weight_decay: float = 1e-3,
+        dropout: float = 0.1,
+        max_epochs: int = 600,
+        patience: int = 60,
+        validation_fraction: float = 0.2,
+        random_state: int | np.random.Generator | None = None,
+    ):
+        self.hidden = hidden
+        self.learning_rate = learning_rate
+        self.weight_decay = weight_decay
+        self.dropout = dropout
+        self.max_epochs = max_epochs
+        self.patience = patience
+        self.validation_fraction = validation_fraction
+        self.random_state = random_state
+
+    def fit(self, X, y) -> MLPGraspClassifier:
+        """Train with Adam on the full batch; stop when validation loss stops improving."""
+        torch = _torch()
+        X, y = validate_data(self, X, y, dtype=np.float64, ensure_min_samples=2)
+        check_classification_targets(y)
+        self.classes_, y_idx = np.unique(y, return_inverse=True)
+        if len(self.classes_) < 2:
+            raise ValueError("MLPGraspClassifier needs at least 2 classes")
+        if not 0 <= float(self.validation_fraction) < 1:
+            raise ValueError("validation_fraction must be in [0, 1)")
+        seed = _seed_from(self.random_state)
+        rng = np.random.default_rng(seed)
+        self.scaler_mean_ = X.mean(axis=0)
+        scale = X.std(axis=0)
+        self.scaler_scale_ = np.where(scale > 1e-12 * max(1.0, np.abs(X).max()), scale, 1.0)
+        Z = (X - self.scaler_mean_) / self.scaler_scale_
+        train, val = _stratified_split(y_idx, float(self.validation_fraction), rng)
+        gen = torch.Generator().manual_seed(seed)
+        net = build_network(X.shape[1], tuple(self.hidden), len(self.classes_), self.dropout)
+        with torch.no_grad():
+            for p in net.parameters():
+                if p.ndim == 2:
+                    torch.nn.init.kaiming_uniform_(p, a=np.sqrt(5), generator=gen)
+                else:
+                    bound = 1.0 / np.sqrt(p.shape[0])
+                    p.copy_(torch.rand(p.shape, generator=gen, dtype=p.dtype) * 2 * bound - bound)
+        opt = torch.optim.Adam(
+            net.parameters(), lr=float(self.learning_rate), weight_decay=float(self.weight_decay)
+        )
+        Zt, yt = torch.from_numpy(Z), torch.from_numpy(y_idx.astype(np.int64))
+        loss_fn = torch.nn.CrossEntropyLoss()
+        best_state, best_loss, since, epochs = None, np.inf, 0, 0
+        torch_state = torch.random.get_rng_state()
+        torch.manual_seed(seed)  # dropout masks; restored below so callers' RNG is untouched
+        try:
+            for epoch in range(int(self.max_epochs)):
+                net.train()
+                opt.zero_grad()
+                loss = loss_fn(net(Zt[train]), yt[train])
+                loss.backward()
+                opt.step()
+                epochs = epoch + 1
+                if len(val) == 0:
+                    continue
+                net.eval()
+                with torch.no_grad():
+                    v = float(loss_fn(net(Zt[val]), yt[val]))
+                if v < best_loss - 1e-6:
+                    best_loss, since = v, 0
+                    best_state = {k: t.detach().clone() for k, t in net.state_dict().items()}
+                else:
+                    since += 1
+                    if since >= int(self.patience):
+                        break
+        finally:
+            torch.random.set_rng_state(torch_state)
+        if best_state is not None:
+            net.load_state_dict(best_state)
+        net.eval()
+        self.network_ = net
+        self.n_iter_ = epochs
+        self.best_validation_loss_ = float(best_loss) if np.isfinite(best_loss) else None
+        return self
+
+    def decision_function_raw(self, X) -> np.ndarray:
+        """Network logits for raw features, shape (n, n_classes)."""
+        torch = _torch()
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=np.float64, reset=False)
+        Z = (X - self.scaler_mean_) / self.scaler_scale_
+        with torch.no_grad():
+            return self.network_(torch.from_numpy(Z)).numpy()
+
+    def predict_proba(self, X) -> np.ndarray:
+        """Softmax class probabilities (columns follow ``classes_``)."""
+        logits = self.decision_function_raw(X)
+        logits = logits - logits.max(axis=1, keepdims=True)
+        p = np.exp(logits)
+        return p / p.sum(axis=1, keepdims=True)
+
+    def predict(self, X) -> np.ndarray:
+        """Class of the largest logit."""
+        check_is_fitted(self)
+        return self.classes_[np.argmax(self.decision_function_raw(X), axis=1)]
+
+    def score_one(self, x: np.ndarray) -> np.ndarray:
+        """Class probabilities of one raw feature vector (streaming path)."""
+        return self.predict_proba(np.asarray(x, dtype=np.float64)[None, :])[0]
+
+
+def _stratified_split(y_idx: np.ndarray, fraction: float, rng: np.random.Generator):
+    """Indices (train, validation) holding out ``fraction`` of each class (never all of it)."""
+    train, val = [], []
+    for k in np.unique(y_idx):
+        idx = rng.permutation(np.flatnonzero(y_idx == k))
+        n_val = int(round(fraction * len(idx))) if len(idx) >= 3 else 0
+        val.extend(idx[:n_val])
+        train.extend(idx[n_val:])
+    return np.sort(np.array(train, dtype=int)), np.sort(np.array(val, dtype=int))

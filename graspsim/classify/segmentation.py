@@ -1,0 +1,172 @@
+"""Find grasp segments (rest -> motion -> hold) in glove streams.
+
+Two ways: from a recording's per-frame ``phase`` column, or from joint velocities with a
+causal state machine (:class:`StreamSegmenter`) that sees one frame at a time — the offline
+:func:`find_segments` runs the very same machine, so live and offline segments agree.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from graspsim.classify.features import FeatureSpec
+from graspsim.errors import RecordingError
+
+#: Default thresholds for angle data (radians, RMS over the feature channels).
+RAD_QUIET_SPEED = 0.12
+RAD_MIN_DISPLACEMENT = 0.12
+
+
+@dataclass(frozen=True)
+class GraspSegment:
+    """Frame indices of one grasp: rest window [rest_start, rest_end), hold onset, key frame."""
+
+    rest_start: int
+    rest_end: int
+    hold_start: int
+    key: int
+    window_frames: int = 1
+    hold_end: int | None = None
+
+
+def frames(seconds: float, rate_hz: float) -> int:
+    """A duration in whole frames (at least one)."""
+    return max(1, int(round(seconds * rate_hz)))
+
+
+def thresholds(spec: FeatureSpec, units: str) -> tuple[float, float]:
+    """(quiet_speed, min_displacement) for the spec, defaulting for angle data."""
+    if spec.quiet_speed is not None and spec.min_displacement is not None:
+        return float(spec.quiet_speed), float(spec.min_displacement)
+    if units not in ("rad", "deg"):
+        raise RecordingError(
+            "velocity segmentation of raw (uncalibrated) values needs quiet_speed and "
+            "min_displacement in the feature spec (set from training data by the trainer)"
+        )
+    return (
+        float(spec.quiet_speed or RAD_QUIET_SPEED),
+        float(spec.min_displacement or RAD_MIN_DISPLACEMENT),
+    )
+
+
+def segment_by_phases(phases, rate_hz: float, spec: FeatureSpec, source: str = "") -> GraspSegment:
+    """The grasp of a one-grasp recording from its ``phase`` column."""
+    ph = np.asarray(phases)
+    hold = np.flatnonzero(ph == "hold")
+    if len(hold) == 0:
+        raise RecordingError(f"{source}: no 'hold' frames in the phase column")
+    h0 = int(hold[0])
+    h1 = h0 + 1
+    while h1 < len(ph) and ph[h1] == "hold":
+        h1 += 1
+    before = np.flatnonzero(ph[:h0] != "rest")
+    rest_end = int(before[0]) if len(before) else h0
+    if rest_end == 0:
+        raise RecordingError(f"{source}: no 'rest' frames before the grasp")
+    rest_start = max(0, rest_end - frames(spec.rest_s, rate_hz))
+    key = min(h0 + frames(spec.settle_s, rate_hz), h1 - 1)
+    return GraspSegment(rest_start, rest_end, h0, key, frames(spec.window_s, rate_hz), h1)
+
+
+class StreamSegmenter:
+    """Causal rest/motion/hold detector over one frame at a time.
+
+    ``push(x)`` returns a :class:`GraspSegment` (indices counted from the first frame pushed)
+    on the frame that is the hold's key frame, else ``None``.
+    """
+
+    def __init__(self, spec: FeatureSpec, rate_hz: float, units: str = "rad"):
+        self.spec, self.rate_hz = spec, float(rate_hz)
+        self.quiet_speed, self.min_displacement = thresholds(spec, units)
+        self.n_smooth = frames(spec.smooth_s, rate_hz)
+        self.n_lag = frames(spec.lag_s, rate_hz)
+        self.n_quiet = frames(spec.min_quiet_s, rate_hz)
+        self.n_settle = frames(spec.settle_s, rate_hz)
+        self.n_rest = frames(spec.rest_s, rate_hz)
+        self.n_window = frames(spec.window_s, rate_hz)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything (a new stream)."""
+        self.t = -1
+        self.state = "init"
+        self._raw = deque(maxlen=self.n_smooth)
+        self._sum = None
+        self._smooth = deque(maxlen=self.n_lag + 1)
+        self._quiet_run = 0
+        self.rest_ref: np.ndarray | None = None
+        self.rest_span = (0, 0)
+        self._rest_sum = None
+        self._rest_frames = deque(maxlen=self.n_rest + self.n_lag)
+        self.hold_start = -1
+        self.speed = np.inf
+
+    def _rms(self, v: np.ndarray) -> float:
+        return float(np.sqrt(np.dot(v, v) / len(v)))
+
+    def push(self, x: np.ndarray) -> GraspSegment | None:
+        """Feed one frame (feature channels); return the segment when its key frame is reached."""
+        self.t += 1
+        if len(self._raw) == self._raw.maxlen:
+            self._sum = self._sum - self._raw[0] + x
+        else:
+            self._sum = x.copy() if self._sum is None else self._sum + x
+        self._raw.append(x)
+        smooth = self._sum / len(self._raw)
+        self._smooth.append(smooth)
+        if len(self._smooth) > self.n_lag:
+            self.speed = self._rms(smooth - self._smooth[0]) * self.rate_hz / self.n_lag
+        quiet = self.speed < self.quiet_speed
+        self._quiet_run = self._quiet_run + 1 if quiet else 0
+        state, t = self.state, self.t
+        if state in ("init", "rest"):
+            if quiet and self._quiet_run >= self.n_quiet:
+                self.state = "rest"
+                self._rest_frames.append((t, x))
+            elif state == "rest" and not quiet:
+                self._freeze_rest()
+                self.state = "motion"
+            return None
+        if state == "motion":
+            if self._quiet_run >= self.n_quiet:
+                if self._rms(smooth - self.rest_ref) > self.min_displacement:
+                    self.state = "hold"
+                    self.hold_start = t - self._quiet_run + 1
+                else:
+                    self.state = "rest"
+                    self._rest_frames.clear()
+            return None
+        # hold
+        if not quiet:
+            self.state = "motion"
+            return None
+        key = self.hold_start + self.n_settle
+        if t == key:
+            r0, r1 = self.rest_span
+            return GraspSegment(r0, r1, self.hold_start, key, self.n_window)
+        return None
+
+    def _freeze_rest(self) -> None:
+        # the speed lags motion onset by up to n_lag frames: leave those out of the rest posture
+        kept = list(self._rest_frames)
+        if len(kept) > self.n_lag:
+            kept = kept[: len(kept) - self.n_lag]
+        kept = kept[-self.n_rest :]
+        ts = [t for t, _ in kept]
+        self.rest_ref = np.mean([x for _, x in kept], axis=0)
+        self.rest_span = (ts[0], ts[-1] + 1)
+        self._rest_frames.clear()
+
+
+def find_segments(values: np.ndarray, rate_hz: float, spec: FeatureSpec, units: str = "rad"):
+    """All grasp segments of a continuous stream (frames, n_features), causally detected."""
+    seg = StreamSegmenter(spec, rate_hz, units)
+    found = []
+    for x in np.asarray(values, dtype=np.float64):
+        s = seg.push(x)
+        if s is not None:
+            found.append(s)
+    return found
