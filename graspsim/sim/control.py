@@ -1,0 +1,74 @@
+"""Hand control on a World: palm trajectories, closing until stall, squeezing.
+
+Per-step Python work is kept small: targets are sent once per phase (the palm target once
+per batch of steps), and contacts or stall are checked once per batch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from graspsim.sim.world import World
+
+
+def move_palm(world: World, start: np.ndarray, end: np.ndarray, quat: np.ndarray,
+              speed: float, batch: int = 4, stop_on_contact: bool = False) -> bool:
+    """Drive the palm target in a straight line from start to end at ``speed`` (m/s).
+
+    Returns True when the motion stopped early because the hand touched the object.
+    """
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    distance = float(np.linalg.norm(end - start))
+    steps = max(1, int(np.ceil(distance / (speed * world.settings.timestep))))
+    done = 0
+    while done < steps:
+        n = min(batch, steps - done)
+        done += n
+        world.set_palm_target(start + (end - start) * (done / steps), quat)
+        world.step(n)
+        if stop_on_contact and world.has_contact():
+            return True
+    return False
+
+
+def hold_palm(world: World, steps: int, batch: int = 60) -> None:
+    """Keep the palm target where it is for a number of steps."""
+    done = 0
+    while done < steps:
+        n = min(batch, steps - done)
+        world.step(n)
+        done += n
+
+
+def close_until_stall(world: World, closed, effort_scale: float = 1.0, max_steps: int = 240,
+                      min_steps: int = 24, batch: int = 8, stall_velocity: float = 0.05) -> int:
+    """Drive the joints toward the closed posture until they stall; returns steps taken."""
+    world.set_joint_targets(closed, effort_scale=effort_scale)
+    taken = 0
+    while taken < max_steps:
+        n = min(batch, max_steps - taken)
+        world.step(n)
+        taken += n
+        if taken >= min_steps and np.max(np.abs(world.joint_velocities())) < stall_velocity:
+            break
+    return taken
+
+
+def squeeze_targets(world: World, preshape, closed, amount: float) -> np.ndarray:
+    """Targets moved ``amount`` rad further in, from the current posture, along the closing way.
+
+    Works on independent joints and re-applies the couplings.
+    """
+    hand = world.hand
+    q_now = world.joint_array()
+    ind = [world.joint_names.index(n) for n in hand.independent_joints]
+    way = np.sign(world.full_posture(closed) - world.full_posture(preshape))[ind]
+    return hand.expand(q_now[ind] + way * amount)
+
+
+def squeeze(world: World, preshape, closed, amount: float, steps: int,
+            effort_scale: float = 1.0) -> None:
+    """Push the fingers further in than where they stalled, for a number of steps."""
+    world.set_joint_targets(squeeze_targets(world, preshape, closed, amount),
+                            effort_scale=effort_scale)
+    world.step(steps)

@@ -1,0 +1,201 @@
+"""Default grasp plans per grasp type, so trials run without a caller-given hand pose.
+
+A plan is the pre-shape, the closed posture and the palm pose at the end of the approach,
+plus the approach direction and stand-off. The per-type choices live in the ``APPROACH``
+table below; everything else is derived from the hand's pre-shape geometry (as pybullet
+sees it) and the object's collision mesh at its resting pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from graspsim.errors import SimulationError, UnknownNameError
+from graspsim.types import GRASP_TYPES
+
+
+@dataclass(frozen=True)
+class ApproachRule:
+    """How one grasp type approaches an object.
+
+    side: ``top`` (move along -z), ``side`` (horizontal, across the object's long axis) or
+      ``auto`` (side for objects taller than wide, else top).
+    orient: ``spread_long`` (the line of finger bases along the object's long axis),
+      ``fingers_down`` (open fingers point down), ``squeeze_thin`` (thumb-to-fingers line
+      along the object's thinnest horizontal axis).
+    reach: ``palm`` (palm frame stops ``clearance`` short of the object's surface) or
+      ``tips`` (pre-shape fingertip centroid at the target point, ``clearance`` beyond it).
+    along_fingers: when the thumb does not take part, the target sits this fraction of the
+      way out to the moving fingertips (otherwise midway between thumb and fingertips).
+    target: ``com`` or ``top`` (``top_depth`` below the object's top, capped at half height).
+    """
+
+    side: str
+    orient: str
+    reach: str
+    clearance: float
+    along_fingers: float = 0.0
+    target: str = "com"
+    top_depth: float = 0.0
+    standoff: float = 0.05
+
+
+#: The per-grasp-type table (tuned with ``graspsim trial`` on the shipped hands and objects).
+APPROACH: dict[str, ApproachRule] = {
+    "hook": ApproachRule("side", "fingers_down", "palm", 0.03, along_fingers=0.65,
+                         target="top", top_depth=0.012),
+    "power": ApproachRule("auto", "spread_long", "palm", 0.004, along_fingers=0.3),
+    "cylindrical": ApproachRule("side", "spread_long", "palm", 0.004, along_fingers=0.3),
+    "lateral_pinch": ApproachRule("top", "squeeze_thin", "tips", 0.0, target="top",
+                                  top_depth=0.015),
+    "chuck": ApproachRule("top", "squeeze_thin", "tips", 0.0, target="top", top_depth=0.015),
+}
+
+
+@dataclass(frozen=True)
+class GraspPlan:
+    """Postures over independent joints and the palm pose where the approach ends."""
+
+    preshape: dict[str, float]
+    closed: dict[str, float]
+    palm_position: np.ndarray  # world xyz of the palm frame at the end of the approach
+    palm_orientation: np.ndarray  # quaternion xyzw
+    approach: np.ndarray  # unit world direction the palm moves in during the approach
+    standoff: float  # m the approach starts back from palm_position
+
+    def start_position(self) -> np.ndarray:
+        """Palm position where the approach starts."""
+        return self.palm_position - self.approach * self.standoff
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    if n < 1e-9:
+        raise SimulationError("degenerate direction while planning a grasp")
+    return v / n
+
+
+def _align(a: np.ndarray, v: np.ndarray, d: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Rotation matrix taking palm vector a to world d and v (made orthogonal to a) toward t."""
+    a, d = _unit(a), _unit(d)
+    v = v - a * (v @ a)
+    t = t - d * (t @ d)
+    if np.linalg.norm(t) < 1e-6:  # any perpendicular
+        t = np.cross(d, [1.0, 0.0, 0.0] if abs(d[0]) < 0.9 else [0.0, 1.0, 0.0])
+    v, t = _unit(v), _unit(t)
+    palm = np.column_stack([a, v, np.cross(a, v)])
+    world = np.column_stack([d, t, np.cross(d, t)])
+    return world @ palm.T
+
+
+def moving_fingers(hand, preshape: dict, closed: dict) -> list[int]:
+    """Indices of fingers whose joints move between pre-shape and closed posture."""
+    q0, q1 = hand.expand(preshape), hand.expand(closed)
+    moved = []
+    for k, finger in enumerate(hand.fingers):
+        idx = [hand.joint_names.index(j) for j in finger.joints if j in hand.joint_names]
+        if idx and np.max(np.abs(q1[idx] - q0[idx])) > 0.05:
+            moved.append(k)
+    return moved or list(range(len(hand.fingers)))
+
+
+def _thumb_index(hand) -> int:
+    for k, finger in enumerate(hand.fingers):
+        if "thumb" in finger.name.lower():
+            return k
+    return 0
+
+
+def default_postures(hand, grasp_type: str) -> tuple[dict, dict]:
+    """Pre-shape and closed posture of a grasp type from the hand spec."""
+    if grasp_type not in GRASP_TYPES:
+        raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
+    posture = hand.grasps.get(grasp_type)
+    if posture is None:
+        raise UnknownNameError(f"grasp type of hand {hand.name}", grasp_type, list(hand.grasps))
+    return dict(posture.preshape), dict(posture.closed)
+
+
+def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
+               closed: dict | None = None) -> GraspPlan:
+    """Default plan for the world's hand and object (object at its resting pose).
+
+    Leaves the hand's joints at the pre-shape; a trial resets the world afterwards.
+    """
+    hand, obj = world.hand, world.object
+    if grasp_type not in APPROACH:
+        raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
+    d_pre, d_closed = default_postures(hand, grasp_type)
+    preshape = d_pre if preshape is None else dict(preshape)
+    closed = d_closed if closed is None else dict(closed)
+    rule = APPROACH[grasp_type]
+
+    # hand geometry in the palm frame at the pre-shape
+    world.teleport_hand(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+    world.set_joint_positions(preshape)
+    tips = np.array(list(world.fingertip_positions().values()))  # palm frame = world here
+    fingers = moving_fingers(hand, preshape, closed)
+    centroid = tips[fingers].mean(axis=0)
+    a = _unit(np.asarray(hand.approach_axis, dtype=float))
+    f = centroid - a * (centroid @ a)  # the direction the pre-shaped fingers reach out in
+    if np.linalg.norm(f) < 1e-6:
+        f = tips.mean(axis=0) - a * (tips.mean(axis=0) @ a)
+    f = _unit(f)
+    w = np.cross(a, f)  # the line the finger bases spread along
+    thumb = _thumb_index(hand)
+    others = [k for k in fingers if k != thumb] or [k for k in range(len(tips)) if k != thumb]
+    squeeze = tips[others].mean(axis=0) - tips[thumb] if others else w
+
+    # object geometry at rest (world frame)
+    rest_xyz, rest_quat = obj.rest_pose
+    verts = Rotation.from_quat(rest_quat).apply(obj.trimesh().vertices) + np.asarray(rest_xyz)
+    lo, hi = verts.min(axis=0), verts.max(axis=0)
+    ext = hi - lo
+    centre = (lo + hi) / 2.0
+    com = Rotation.from_quat(rest_quat).apply(np.asarray(obj.com)) + np.asarray(rest_xyz)
+    long_axis = np.eye(3)[int(np.argmax(ext))]
+    thin_h = np.eye(3)[int(np.argmin(ext[:2]))]
+    side = rule.side
+    if side == "auto":
+        side = "side" if ext[2] > 1.3 * max(ext[0], ext[1]) else "top"
+    if side == "top":
+        d = np.array([0.0, 0.0, -1.0])
+    else:
+        horiz = long_axis.copy()
+        horiz[2] = 0.0
+        if np.linalg.norm(horiz) < 1e-6:  # standing object: come from +x
+            d = np.array([-1.0, 0.0, 0.0])
+        else:
+            d = -_unit(np.cross([0.0, 0.0, 1.0], horiz))
+    if rule.orient == "spread_long":
+        target_axis = long_axis if abs(long_axis @ d) < 0.9 else np.eye(3)[0]
+        rot = _align(a, w, d, target_axis)
+        if (rot @ (tips[thumb] - tips.mean(axis=0)))[2] < -1e-6:  # keep the thumb up
+            rot = _align(a, -w, d, target_axis)
+    elif rule.orient == "fingers_down":
+        rot = _align(a, f, d, np.array([0.0, 0.0, -1.0]))
+    elif rule.orient == "squeeze_thin":
+        rot = _align(a, squeeze, d, thin_h)
+    else:
+        raise SimulationError(f"unknown orient rule {rule.orient!r}")
+
+    target = com.copy() if rule.target == "com" else centre.copy()
+    if rule.target == "top":
+        target[2] = hi[2] - min(rule.top_depth, ext[2] / 2.0)
+    # where the target point sits in the palm frame: between the thumb and the fingers
+    if thumb in fingers and others:
+        middle = 0.5 * (tips[thumb] + tips[others].mean(axis=0))
+    else:
+        middle = rule.along_fingers * centroid
+    if rule.reach == "tips":
+        depth = float(middle @ a) + rule.clearance
+    else:
+        half = 0.5 * float(np.abs(ext) @ np.abs(d)) if rule.target == "com" else 0.0
+        depth = half + rule.clearance
+    in_palm = middle - a * float(middle @ a) + a * depth
+    palm = target - rot @ in_palm
+    quat = Rotation.from_matrix(rot).as_quat()
+    return GraspPlan(preshape, closed, palm, quat, d, rule.standoff)

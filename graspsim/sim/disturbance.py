@@ -1,0 +1,49 @@
+"""The six-direction disturbance test run from a held grasp (facts.md section 5).
+
+Gravity is switched off and a force m*a pushes the object's centre of mass along +x, -x,
++y, -y, +z, -z in turn; the held state is restored before each direction. The object's
+motion is measured relative to the palm.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from graspsim.sim.results import DIRECTIONS, DirectionResult
+from graspsim.sim.world import Snapshot, World
+
+_AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
+         "+z": (0, 0, 1), "-z": (0, 0, -1)}
+
+
+def relative_pose(world: World) -> np.ndarray:
+    """Palm-from-object 4x4 transform."""
+    return np.linalg.inv(world.palm_matrix()) @ world.object_matrix()
+
+
+def motion_between(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:
+    """Displacement (m) and rotation (degrees) between two palm-from-object transforms."""
+    shift = float(np.linalg.norm(after[:3, 3] - before[:3, 3]))
+    turn = Rotation.from_matrix(before[:3, :3].T @ after[:3, :3]).magnitude()
+    return shift, float(np.degrees(turn))
+
+
+def disturbance_test(world: World, held: Snapshot, accel: float, steps: int,
+                     max_displacement: float, max_rotation: float,
+                     directions: tuple[str, ...] = DIRECTIONS) -> dict[str, DirectionResult]:
+    """Push the held object along each direction; returns the motion per direction."""
+    mass = world.object_mass()
+    results = {}
+    try:
+        for name in directions:
+            world.restore(held)
+            world.set_gravity(False)
+            before = relative_pose(world)
+            world.step(steps, object_force=mass * accel * np.asarray(_AXES[name], float))
+            shift, turn = motion_between(before, relative_pose(world))
+            results[name] = DirectionResult(
+                shift, turn, shift < max_displacement and turn < max_rotation)
+    finally:
+        world.set_gravity(True)
+    return results

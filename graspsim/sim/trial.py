@@ -1,0 +1,216 @@
+"""The grasp-trial protocol: reset, place, pre-shape, approach, close, squeeze, lift, hold, disturb.
+
+``run_trial`` receives a World that already holds a hand and an object (it never builds
+one), so a caller reuses one world across many trials; ``TrialRunner`` keeps one world per
+(hand, object) pair for callers that do not want to manage worlds.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from graspsim.errors import DivergenceError, UnknownNameError
+from graspsim.sim import control
+from graspsim.sim.defaults import GraspPlan, plan_grasp
+from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
+from graspsim.sim.results import DIRECTIONS, PhaseStats, Quality, TrialResult
+from graspsim.sim.world import PhysicsSettings, World
+from graspsim.types import GRASP_TYPES
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """Protocol parameters (SI units; angles in degrees where named so)."""
+
+    accel: float = 9.81  # m/s^2 of the disturbance force m*a
+    max_displacement: float = 0.02  # m, object relative to the palm
+    max_rotation_deg: float = 15.0
+    lift_height: float = 0.10
+    lift_speed: float = 0.4  # m/s
+    hold_time: float = 0.5  # s
+    approach_speed: float = 0.4  # m/s
+    stop_on_contact: bool = True  # the approach stops when the hand first touches the object
+    settle_steps: int = 8  # steps after placing the object and pre-shaping
+    close_max_time: float = 0.8  # s
+    stall_velocity: float = 0.05  # rad/s: all joints slower than this = stalled
+    squeeze: float = 0.3  # rad the targets move further in after the stall
+    squeeze_steps: int = 24
+    disturbance_time: float = 0.25  # s per direction
+    effort_scale: float = 1.0  # multiplies the hand's motor torque limits
+    jitter_xy: float = 0.002  # m, uniform object position jitter (seeded)
+    jitter_yaw_deg: float = 2.0  # uniform object yaw jitter (seeded)
+    check_every: int = 8  # steps between contact/stall checks
+
+
+def _phase(world: World, start_steps: int, start_time: float) -> PhaseStats:
+    return PhaseStats(world.steps - start_steps, time.perf_counter() - start_time)
+
+
+def _contact_summary(world: World):
+    contacts = world.contacts()
+    per_link: dict[str, int] = {}
+    force: dict[str, float] = {}
+    for c in contacts:
+        per_link[c.link] = per_link.get(c.link, 0) + 1
+        force[c.link] = force.get(c.link, 0.0) + c.normal_force
+    return contacts, per_link, force
+
+
+def _quality(world: World, contacts, mu: float) -> Quality | None:
+    from graspsim.sim.quality import grasp_quality
+
+    if not contacts:
+        return None
+    points = np.array([c.position for c in contacts])
+    normals = np.array([c.normal for c in contacts])
+    q = grasp_quality(points, normals, world.object_com(), world.object.max_radius, mu)
+    return Quality(float(q.epsilon), float(q.volume), bool(q.force_closure), int(q.n_contacts))
+
+
+def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
+              config: TrialConfig | None = None, rng: np.random.Generator | None = None,
+              seed: int | None = None) -> TrialResult:
+    """Run one full grasp trial in ``world`` and report what happened.
+
+    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``);
+    ``rng`` drives the object pose jitter (default: ``np.random.default_rng(seed)``).
+    """
+    if grasp_type not in GRASP_TYPES:
+        raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
+    cfg = config or TrialConfig()
+    rng = rng if rng is not None else np.random.default_rng(seed)
+    dt = world.settings.timestep
+    phases: dict[str, PhaseStats] = {}
+    state = {"lift": (0.0, 0.0), "directions": {}, "per_link": {}, "force": {}, "quality": None}
+
+    def finish(success: bool, reason: str | None, detail: str = "") -> TrialResult:
+        lift_d, lift_r = state["lift"]
+        return TrialResult(
+            hand=world.hand.name, object=world.object.name, grasp_type=grasp_type, seed=seed,
+            success=success, reason=reason, lift_displacement=lift_d, lift_rotation=lift_r,
+            directions=state["directions"], contacts_per_link=state["per_link"],
+            normal_force_per_link=state["force"], quality=state["quality"], phases=phases,
+            accel=cfg.accel, detail=detail)
+
+    try:
+        s0, t0 = world.steps, time.perf_counter()
+        world.reset()
+        if plan is None:
+            if grasp_type not in world.plans:
+                world.plans[grasp_type] = plan_grasp(world, grasp_type)
+            plan = world.plans[grasp_type]
+        phases["reset"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        rest_xyz, rest_quat = world.object.rest_pose
+        jitter = np.array([*rng.uniform(-cfg.jitter_xy, cfg.jitter_xy, 2), 0.0])
+        yaw = Rotation.from_euler("z", rng.uniform(-cfg.jitter_yaw_deg, cfg.jitter_yaw_deg),
+                                  degrees=True)
+        quat = (yaw * Rotation.from_quat(rest_quat)).as_quat()
+        world.place_object((np.asarray(rest_xyz) + jitter, quat))
+        phases["place"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        start = plan.start_position()
+        world.teleport_hand(start, plan.palm_orientation)
+        world.set_joint_positions(plan.preshape)
+        world.set_joint_targets(plan.preshape, effort_scale=cfg.effort_scale)
+        world.step(cfg.settle_steps)
+        phases["preshape"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        control.move_palm(world, start, plan.palm_position, plan.palm_orientation,
+                          cfg.approach_speed, batch=4, stop_on_contact=cfg.stop_on_contact)
+        phases["approach"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        control.close_until_stall(world, plan.closed, cfg.effort_scale,
+                                  max_steps=int(round(cfg.close_max_time / dt)),
+                                  batch=cfg.check_every, stall_velocity=cfg.stall_velocity)
+        phases["close"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        control.squeeze(world, plan.preshape, plan.closed, cfg.squeeze, cfg.squeeze_steps,
+                        cfg.effort_scale)
+        contacts, state["per_link"], state["force"] = _contact_summary(world)
+        state["quality"] = _quality(world, contacts, world.object_friction[0])
+        phases["squeeze"] = _phase(world, s0, t0)
+        if not contacts:
+            return finish(False, "no_contact")
+
+        s0, t0 = world.steps, time.perf_counter()
+        grasped = relative_pose(world)
+        palm_xyz = world.palm_target[0]
+        control.move_palm(world, palm_xyz, palm_xyz + np.array([0.0, 0.0, cfg.lift_height]),
+                          world.palm_target[1], cfg.lift_speed, batch=8)
+        phases["lift"] = _phase(world, s0, t0)
+
+        s0, t0 = world.steps, time.perf_counter()
+        control.hold_palm(world, int(round(cfg.hold_time / dt)))
+        state["lift"] = motion_between(grasped, relative_pose(world))
+        phases["hold"] = _phase(world, s0, t0)
+        lift_d, lift_r = state["lift"]
+        if (lift_d >= cfg.max_displacement or lift_r >= cfg.max_rotation_deg
+                or not world.has_contact()):
+            return finish(False, "slipped_in_lift")
+        if grasp_type == "hook":
+            return finish(True, None)
+
+        s0, t0 = world.steps, time.perf_counter()
+        held = world.save()
+        try:
+            state["directions"] = disturbance_test(
+                world, held, cfg.accel, int(round(cfg.disturbance_time / dt)),
+                cfg.max_displacement, cfg.max_rotation_deg)
+        finally:
+            world.forget(held)
+        phases["disturbance"] = _phase(world, s0, t0)
+        for name in DIRECTIONS:
+            if not state["directions"][name].held:
+                return finish(False, f"lost_under_{name}")
+        return finish(True, None)
+    except DivergenceError as exc:
+        world.set_gravity(True)
+        return finish(False, "diverged", str(exc))
+
+
+class TrialRunner:
+    """Keeps one World per (hand, object) and runs trials in it."""
+
+    def __init__(self, settings: PhysicsSettings | None = None,
+                 config: TrialConfig | None = None):
+        self.settings = settings
+        self.config = config or TrialConfig()
+        self._worlds: dict[tuple[str, str], World] = {}
+
+    def world(self, hand, obj) -> World:
+        """The world holding this hand and object (built on first use)."""
+        key = (str(hand.source), str(obj.source))
+        if key not in self._worlds:
+            world = World(self.settings)
+            world.add_hand(hand)
+            world.add_object(obj)
+            self._worlds[key] = world
+        return self._worlds[key]
+
+    def run(self, hand, obj, grasp_type: str, seed: int | None = None,
+            plan: GraspPlan | None = None, **overrides) -> TrialResult:
+        """One trial; keyword overrides replace TrialConfig fields for this trial."""
+        cfg = replace(self.config, **overrides) if overrides else self.config
+        return run_trial(self.world(hand, obj), grasp_type, plan=plan, config=cfg, seed=seed)
+
+    def close(self) -> None:
+        """Close every world."""
+        for world in self._worlds.values():
+            world.close()
+        self._worlds.clear()
+
+    def __enter__(self) -> TrialRunner:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
