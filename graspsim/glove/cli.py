@@ -1,0 +1,124 @@
+"""``graspsim glove ...``: emulate, record, replay, calibrate, synth."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def register(subparsers) -> None:
+    """Add the ``glove`` command group."""
+    p = subparsers.add_parser("glove", help="CyberGlove input: emulate, record, replay, "
+                              "calibrate, synthesise", description="CyberGlove input: live "
+                              "serial glove, emulated glove on a pty, recordings, calibration, "
+                              "synthetic subjects.")
+    sub = p.add_subparsers(dest="glove_command", metavar="SUBCOMMAND")
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+    e = sub.add_parser("emulate", help="emulated glove on a pseudo-terminal",
+                       description="Open a pty that speaks the CyberGlove protocol (G, S, "
+                       "Ctrl-C, t). Prints the device path as the first line on stdout.")
+    e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
+    e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
+    e.add_argument("--rate", type=float, default=100.0, help="stream rate in Hz (default 100)")
+    e.add_argument("--status", action="store_true", help="send the status byte")
+    e.add_argument("--corrupt", type=float, default=0.0, help="probability a record is corrupted")
+    e.add_argument("--drop", type=float, default=0.0, help="probability a record is dropped")
+    e.add_argument("--stall-after", type=float, default=None, metavar="S",
+                   help="stop sending data after S seconds of streaming")
+    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--duration", type=float, default=None, help="exit after this many seconds")
+    e.set_defaults(func=_emulate)
+
+    r = sub.add_parser("record", help="record frames from a glove to a file",
+                       description="Record from a serial glove (or emulator) to graspsim CSV.")
+    r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
+    g = r.add_mutually_exclusive_group(required=True)
+    g.add_argument("--frames", type=int)
+    g.add_argument("--seconds", type=float)
+    r.add_argument("-o", "--output", required=True)
+    r.add_argument("--baud", type=int, default=115200)
+    r.add_argument("--rate", type=float, default=None, help="set the glove sample rate (Hz)")
+    r.add_argument("--mode", choices=("stream", "poll"), default="stream")
+    r.add_argument("--timeout", type=float, default=2.0, help="seconds without data = error")
+    r.add_argument("--calibration", help="calibration YAML: write radians instead of raw")
+    r.add_argument("--json", action="store_true", help="print a JSON summary")
+    r.set_defaults(func=_record)
+
+    p_replay = sub.add_parser("replay", help="summarise a recording",
+                              description="Read a recording (graspsim CSV, .npz, or any text "
+                              "file with --column-map) and print a summary.")
+    p_replay.add_argument("file")
+    p_replay.add_argument("--column-map", help="column-map YAML for third-party text files")
+    p_replay.add_argument("--lenient", action="store_true", help="skip malformed lines")
+    p_replay.add_argument("--json", action="store_true")
+    p_replay.set_defaults(func=_replay)
+
+    c = sub.add_parser("calibrate", help="fit a calibration from a calibration recording",
+                       description="Fit gain/offset per sensor plus the thumb cross-coupling "
+                       "term from a recording whose label column names the pose.")
+    c.add_argument("recording")
+    c.add_argument("-o", "--output", required=True)
+    c.add_argument("--column-map")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=_calibrate)
+
+    s = sub.add_parser("synth", help="write a synthetic recording set",
+                       description="Synthetic subjects x grasp types x trials, plus a "
+                       "calibration recording and fitted calibration per subject.")
+    s.add_argument("--subjects", type=int, default=8)
+    s.add_argument("--trials", type=int, default=10)
+    s.add_argument("--seed", type=int, default=2004)
+    s.add_argument("--rate", type=float, default=50.0)
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_synth)
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from graspsim.glove.recording_io import read_recording, summarize
+
+    rec = read_recording(args.file, column_map=args.column_map, lenient=args.lenient)
+    summary = summarize(rec)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        for key, value in summary.items():
+            print(f"{key}: {value}")
+    return 0
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    from graspsim.glove.calibration import Calibration
+    from graspsim.glove.recording_io import read_recording
+
+    rec = read_recording(args.recording, column_map=args.column_map)
+    cal = Calibration.fit(rec)
+    cal.save(args.output)
+    info = {"output": args.output, "channels": len(cal.channels), **cal.meta}
+    print(json.dumps(info) if args.json else
+          f"wrote {args.output}: {len(cal.channels)} channels, poses {', '.join(cal.meta['poses'])}"
+          f", rms residual {cal.meta['rms_residual_deg']:.2f} deg")
+    return 0
+
+
+def _synth(args: argparse.Namespace) -> int:
+    from graspsim.glove.synthetic import write_synthetic_set
+
+    info = write_synthetic_set(args.output, args.subjects, args.trials, args.seed, args.rate)
+    print(json.dumps(info) if args.json else
+          f"wrote {info['files']} files for {info['subjects']} subjects to {args.output}")
+    return 0
+
+
+def _emulate(args: argparse.Namespace) -> int:
+    from graspsim.glove.emulator import run_emulator_cli
+
+    return run_emulator_cli(args)
+
+
+def _record(args: argparse.Namespace) -> int:
+    from graspsim.glove.record import record_cli
+
+    return record_cli(args, out=sys.stdout)
