@@ -93,6 +93,9 @@ def check_hand(hand: HandSpec) -> dict:
             info = loaded.joint_info[idx]
             limits[name] = [float(info[8]), float(info[9])]
         masses = loaded.masses()
+        if hand.links is not None:  # a fixed base reports mass 0 in PyBullet: use the spec's
+            masses[hand.palm_link] = hand.links[hand.palm_link].mass
+        spec_mass = float(sum(masses.values()))
         postures = {"zero": hand.posture("zero")}
         for gtype, g in hand.grasps.items():
             postures[f"{gtype}.preshape"] = hand.expand(g.preshape)
@@ -111,7 +114,7 @@ def check_hand(hand: HandSpec) -> dict:
             "bullet_joints": len(loaded.joint_info),
             "fingers": [f.name for f in hand.fingers],
             "limits": limits,
-            "total_mass": round(float(sum(masses.values())), 4),
+            "spec_mass": round(spec_mass, 4),
             "masses": {k: round(v, 5) for k, v in masses.items()},
             "self_collisions": collisions,
         }

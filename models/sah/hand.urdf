@@ -19,18 +19,18 @@
   </link>
   <link name="thumb_palm">
     <inertial>
-      <origin xyz="0 0.041 -0.0685" rpy="2.128203686 0.6810170104 1.570796327"/>
+      <origin xyz="0 0.035 -0.0635" rpy="-2.425806387 0.6773864387 1.570796327"/>
       <mass value="0.35"/>
-      <inertia ixx="4.280859561e-05" ixy="0" ixz="0" iyy="0.0002950291515" iyz="0" izz="0.0002950291515"/>
+      <inertia ixx="3.265196373e-05" ixy="0" ixz="0" iyy="0.0001961661962" iyz="0" izz="0.0001961661962"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.041 -0.0685" rpy="3.141592654 -0.8897793163 1.570796327"/>
-      <geometry><capsule radius="0.016" length="0.07465252842"/></geometry>
+      <origin xyz="0 0.035 -0.0635" rpy="3.141592654 -0.8934098881 1.570796327"/>
+      <geometry><capsule radius="0.014" length="0.05903388857"/></geometry>
       <material name="thumb_palm_color"><color rgba="0.7 0.7 0.7 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0.041 -0.0685" rpy="3.141592654 -0.8897793163 1.570796327"/>
-      <geometry><capsule radius="0.016" length="0.07465252842"/></geometry>
+      <origin xyz="0 0.035 -0.0635" rpy="3.141592654 -0.8934098881 1.570796327"/>
+      <geometry><capsule radius="0.014" length="0.05903388857"/></geometry>
     </collision>
   </link>
   <joint name="thumb.roll" type="revolute">

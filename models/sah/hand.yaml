@@ -42,9 +42,9 @@ fingers:
       mass: 0.35
       collision:
       - type: capsule
-        radius: 0.016
+        radius: 0.014
         from: [0, 0.012, -0.045]
-        to: [0, 0.07, -0.092]
+        to: [0, 0.058, -0.082]
   - name: thumb.abduction
     origin:
       xyz: [0, 0.0855, -0.10282]
@@ -303,10 +303,10 @@ poses:
     ring.inner: 65, ring.outer: 60}
 grasps:
   hook:
-    preshape: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+    preshape: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 0, index.outer: 20, middle.abduction: 0.0, middle.inner: 0, middle.outer: 20, ring.abduction: 0.0,
       ring.inner: 0, ring.outer: 20}
-    closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+    closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 10, index.outer: 75, middle.abduction: 0.0, middle.inner: 10, middle.outer: 75, ring.abduction: 0.0,
       ring.inner: 10, ring.outer: 75}
   power:
@@ -337,4 +337,25 @@ grasps:
     closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 30, index.abduction: 0.0,
       index.inner: 40, index.outer: 35, middle.abduction: 0.0, middle.inner: 40, middle.outer: 35, ring.inner: 70,
       ring.outer: 70}
-mapping: {}
+mapping:
+  # Direct joint mapping from the CyberGlove-22 (seed 000, 'approximate 1-1'): every SAH joint
+  # follows its glove counterpart; middle abduction is fixed at 0 because the glove measures
+  # abduction relative to the middle finger. Human abduction is positive when fingers spread;
+  # SAH index abduction is positive toward the middle finger, hence the -1.
+  source: cyberglove22
+  units: deg
+  fingers: {thumb: thumb, index: index, middle: middle, ring: ring}
+  joints:
+    thumb.roll: {from: thumb.rotation}
+    thumb.abduction: {from: thumb_index.abduction, gain: 0.5, offset: -10}
+    thumb.inner: {from: thumb.mcp}
+    thumb.outer: {from: {thumb.ip: 0.6, thumb.mcp: 0.2}}
+    index.abduction: {from: {middle_index.abduction: -1.0}}
+    index.inner: {from: index.mcp}
+    index.outer: {from: {index.pip: 0.55, index.dip: 0.45}}
+    middle.abduction: {fixed: 0}
+    middle.inner: {from: middle.mcp}
+    middle.outer: {from: {middle.pip: 0.55, middle.dip: 0.45}}
+    ring.abduction: {from: ring_middle.abduction}
+    ring.inner: {from: ring.mcp}
+    ring.outer: {from: {ring.pip: 0.55, ring.dip: 0.45}}

@@ -1,0 +1,139 @@
+"""`graspsim hands …`: list, build, check and render hands."""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import json
+import os
+import sys
+from pathlib import Path
+
+from graspsim.errors import SpecError
+
+
+def _drop_c_stdout_at_exit() -> None:
+    """pybullet's build-time line sits in a C stdio buffer written at exit: send it nowhere."""
+    sys.stdout.flush()
+    os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+
+
+def _inspect():
+    if not getattr(_inspect, "registered", False):
+        atexit.register(_drop_c_stdout_at_exit)
+        _inspect.registered = True
+    from graspsim.sim import inspect
+
+    return inspect
+
+
+def _list(args: argparse.Namespace) -> int:
+    from graspsim.hands import list_hands, load_hand
+
+    rows = [load_hand(n).summary() for n in list_hands()]
+    if args.json:
+        print(json.dumps(rows))
+        return 0
+    print(f"{'name':<12} {'dof':>4} {'joints':>7}  fingers")
+    for r in rows:
+        print(f"{r['name']:<12} {r['dof']:>4} {r['joints']:>7}  {', '.join(r['fingers'])}")
+    return 0
+
+
+def _build(args: argparse.Namespace) -> int:
+    from graspsim.hands import load_hand
+    from graspsim.hands.human import write_human_model
+    from graspsim.hands.urdf import write_urdf
+
+    human_params = {k: v for k, v in (("hand_length", args.hand_length),
+                                      ("alpha_deg", args.alpha), ("gamma_deg", args.gamma))
+                    if v is not None}
+    if args.bone_lengths:
+        try:
+            human_params["bone_lengths"] = json.loads(Path(args.bone_lengths).read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise SpecError(args.bone_lengths, None, f"cannot read bone lengths: {exc}") from None
+    if args.hand == "human" and human_params:
+        out = Path(args.output or "models/human")
+        path = write_human_model(out, **human_params)
+        print(f"wrote {path} and {path.parent / 'hand.urdf'}")
+        return 0
+    if human_params:
+        raise SpecError(args.hand, "--hand-length", "human parameters apply to `human` only")
+    hand = load_hand(args.hand, write_urdf=args.output is None)
+    if not hand.generated:
+        print(f"{hand.name}: references the external URDF {hand.urdf_path}; nothing to build")
+        return 0
+    text = write_urdf(hand)
+    target = hand.urdf_path
+    if args.output:
+        out = Path(args.output)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "hand.yaml").write_text(hand.source.read_text())
+        target = out / "hand.urdf"
+    target.write_text(text)
+    print(f"wrote {target}")
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from graspsim.hands import load_hand
+
+    hand = load_hand(args.hand)
+    report = _inspect().check_hand(hand)
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"{report['name']}: {report['dof']} independent DOF, {report['joints']} joints "
+          f"({report['bullet_joints']} in PyBullet), fingers {', '.join(report['fingers'])}")
+    print(f"  URDF {report['urdf']}; total mass {report['spec_mass']:.3f} kg")
+    for name, (lo, hi) in report["limits"].items():
+        print(f"  {name:<24} [{lo:+.3f}, {hi:+.3f}] rad")
+    for label, pairs in report["self_collisions"].items():
+        text = ", ".join(f"{p['links'][0]}-{p['links'][1]} {p['depth_mm']} mm" for p in pairs)
+        print(f"  self-collisions at {label:<22} {text or 'none'}")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    from graspsim.hands import load_hand
+
+    hand = load_hand(args.hand)
+    q = hand.posture(args.pose)
+    path = _inspect().render_hand(hand, q, Path(args.output), args.width, args.height)
+    print(f"wrote {path}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the `hands` command and its sub-commands."""
+    p = subparsers.add_parser("hands", help="list, build, check and render hands",
+                              description="Hands are data: models/<name>/hand.yaml (+ URDF).")
+    sub = p.add_subparsers(dest="hands_command", metavar="SUBCOMMAND")
+    p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
+
+    ls = sub.add_parser("list", help="shipped hands with DOF, joints and fingers")
+    ls.add_argument("--json", action="store_true", help="print JSON only")
+    ls.set_defaults(func=_list)
+
+    b = sub.add_parser("build", help="write the URDF of a hand (deterministic)")
+    b.add_argument("hand", help="hand name in models/ or path to a folder / hand.yaml")
+    b.add_argument("-o", "--output", help="output folder (hand.yaml + hand.urdf)")
+    b.add_argument("--hand-length", type=float, help="human hand: hand length in m")
+    b.add_argument("--alpha", type=float, help="human hand: thumb abduction offset (deg)")
+    b.add_argument("--gamma", type=float, help="human hand: thumb roll offset (deg)")
+    b.add_argument("--bone-lengths", help="human hand: JSON file finger -> lengths (m)")
+    b.set_defaults(func=_build)
+
+    c = sub.add_parser("check", help="load in PyBullet: DOF, limits, masses, self-collisions")
+    c.add_argument("hand")
+    c.add_argument("--json", action="store_true", help="print JSON only")
+    c.set_defaults(func=_check)
+
+    r = sub.add_parser("render", help="render a named pose to a PNG (tiny renderer)")
+    r.add_argument("hand")
+    r.add_argument("--pose", default="zero", help="zero, open, closed or another named pose")
+    r.add_argument("-o", "--output", default="hand.png")
+    r.add_argument("--width", type=int, default=640)
+    r.add_argument("--height", type=int, default=480)
+    r.set_defaults(func=_render)
