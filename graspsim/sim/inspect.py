@@ -50,6 +50,11 @@ class LoadedHand:
         for idx, value in zip(self.joint_index, np.asarray(q, dtype=float), strict=False):
             pybullet.resetJointState(self.body, idx, float(value), physicsClientId=self.client)
 
+    def joint_state(self, name: str) -> float:
+        """Current angle of a movable joint."""
+        idx = self.joint_index[self.hand.joint_names.index(name)]
+        return float(pybullet.getJointState(self.body, idx, physicsClientId=self.client)[0])
+
     def link_frames(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """URDF link frames (position, quaternion xyzw) of every link, palm included."""
         out = {self.hand.palm_link: (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))}
