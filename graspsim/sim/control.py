@@ -41,17 +41,22 @@ def hold_palm(world: World, steps: int, batch: int = 60) -> None:
 
 
 def close_until_stall(world: World, closed, effort_scale: float = 1.0, max_steps: int = 240,
-                      min_steps: int = 24, batch: int = 8, stall_velocity: float = 0.05) -> int:
-    """Drive the joints toward the closed posture until they stall; returns steps taken."""
+                      min_steps: int = 24, batch: int = 8,
+                      stall_velocity: float = 0.05) -> tuple[int, bool]:
+    """Drive the joints toward the closed posture until they stall.
+
+    Returns the steps taken and whether the hand touched the object at any check.
+    """
     world.set_joint_targets(closed, effort_scale=effort_scale)
-    taken = 0
+    taken, touched = 0, False
     while taken < max_steps:
         n = min(batch, max_steps - taken)
         world.step(n)
         taken += n
+        touched = touched or world.has_contact()
         if taken >= min_steps and np.max(np.abs(world.joint_velocities())) < stall_velocity:
             break
-    return taken
+    return taken, touched
 
 
 def squeeze_targets(world: World, preshape, closed, amount: float) -> np.ndarray:

@@ -28,8 +28,8 @@ class ApproachRule:
       along the object's thinnest horizontal axis).
     reach: ``palm`` (palm frame stops ``clearance`` short of the object's surface) or
       ``tips`` (pre-shape fingertip centroid at the target point, ``clearance`` beyond it).
-    along_fingers: when the thumb does not take part, the target sits this fraction of the
-      way out to the moving fingertips (otherwise midway between thumb and fingertips).
+    along_fingers: for ``palm`` reach, 0.5 puts the target at the centre of the loop the
+      closed fingers make (``tips`` reach: midway between thumb and fingers).
     target: ``com`` or ``top`` (``top_depth`` below the object's top, capped at half height).
     """
 
@@ -37,7 +37,7 @@ class ApproachRule:
     orient: str
     reach: str
     clearance: float
-    along_fingers: float = 0.0
+    along_fingers: float = 0.5
     target: str = "com"
     top_depth: float = 0.0
     standoff: float = 0.05
@@ -45,10 +45,10 @@ class ApproachRule:
 
 #: The per-grasp-type table (tuned with ``graspsim trial`` on the shipped hands and objects).
 APPROACH: dict[str, ApproachRule] = {
-    "hook": ApproachRule("side", "fingers_down", "palm", 0.03, along_fingers=0.65,
+    "hook": ApproachRule("side", "fingers_down", "palm", 0.03, along_fingers=0.6,
                          target="top", top_depth=0.012),
-    "power": ApproachRule("auto", "spread_long", "palm", 0.004, along_fingers=0.3),
-    "cylindrical": ApproachRule("side", "spread_long", "palm", 0.004, along_fingers=0.3),
+    "power": ApproachRule("auto", "spread_long", "palm", 0.004),
+    "cylindrical": ApproachRule("side", "spread_long", "palm", 0.004),
     "lateral_pinch": ApproachRule("top", "squeeze_thin", "tips", 0.0, target="top",
                                   top_depth=0.015),
     "chuck": ApproachRule("top", "squeeze_thin", "tips", 0.0, target="top", top_depth=0.015),
@@ -136,7 +136,13 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     # hand geometry in the palm frame at the pre-shape
     world.teleport_hand(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
     world.set_joint_positions(preshape)
-    tips = np.array(list(world.fingertip_positions().values()))  # palm frame = world here
+    world.set_joint_positions(closed)
+    closed_tips = np.array(list(world.fingertip_positions().values()))  # palm frame = world
+    links = world.link_positions()
+    loops = np.array([np.mean([links[hand.joint(j).child] for j in f.joints] + [closed_tips[k]],
+                              axis=0) for k, f in enumerate(hand.fingers)])
+    world.set_joint_positions(preshape)
+    tips = np.array(list(world.fingertip_positions().values()))
     fingers = moving_fingers(hand, preshape, closed)
     centroid = tips[fingers].mean(axis=0)
     a = _unit(np.asarray(hand.approach_axis, dtype=float))
@@ -185,11 +191,13 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     target = com.copy() if rule.target == "com" else centre.copy()
     if rule.target == "top":
         target[2] = hi[2] - min(rule.top_depth, ext[2] / 2.0)
-    # where the target point sits in the palm frame: between the thumb and the fingers
-    if thumb in fingers and others:
+    # where the target point sits in the palm frame: for tips reach, midway between the
+    # thumb tip and the other pre-shaped tips; for palm reach, the centre of the loop the
+    # wrapping (non-thumb) fingers make at the closed posture, scaled by along_fingers
+    if rule.reach == "tips" and thumb in fingers and others:
         middle = 0.5 * (tips[thumb] + tips[others].mean(axis=0))
     else:
-        middle = rule.along_fingers * centroid
+        middle = rule.along_fingers * 2.0 * loops[others].mean(axis=0)
     if rule.reach == "tips":
         depth = float(middle @ a) + rule.clearance
     else:

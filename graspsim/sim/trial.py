@@ -36,10 +36,10 @@ class TrialConfig:
     stop_on_contact: bool = True  # the approach stops when the hand first touches the object
     settle_steps: int = 8  # steps after placing the object and pre-shaping
     close_max_time: float = 0.8  # s
-    stall_velocity: float = 0.05  # rad/s: all joints slower than this = stalled
+    stall_velocity: float = 0.3  # rad/s: all joints slower than this = stalled
     squeeze: float = 0.3  # rad the targets move further in after the stall
     squeeze_steps: int = 24
-    disturbance_time: float = 0.25  # s per direction
+    disturbance_time: float = 0.2  # s per direction
     effort_scale: float = 1.0  # multiplies the hand's motor torque limits
     jitter_xy: float = 0.002  # m, uniform object position jitter (seeded)
     jitter_yaw_deg: float = 2.0  # uniform object yaw jitter (seeded)
@@ -124,11 +124,12 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
 
         s0, t0 = world.steps, time.perf_counter()
         control.move_palm(world, start, plan.palm_position, plan.palm_orientation,
-                          cfg.approach_speed, batch=4, stop_on_contact=cfg.stop_on_contact)
+                          cfg.approach_speed, batch=cfg.check_every,
+                          stop_on_contact=cfg.stop_on_contact)
         phases["approach"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
-        control.close_until_stall(world, plan.closed, cfg.effort_scale,
+        _, touched = control.close_until_stall(world, plan.closed, cfg.effort_scale,
                                   max_steps=int(round(cfg.close_max_time / dt)),
                                   batch=cfg.check_every, stall_velocity=cfg.stall_velocity)
         phases["close"] = _phase(world, s0, t0)
@@ -139,7 +140,7 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         contacts, state["per_link"], state["force"] = _contact_summary(world)
         state["quality"] = _quality(world, contacts, world.object_friction[0])
         phases["squeeze"] = _phase(world, s0, t0)
-        if not contacts:
+        if not contacts and not touched:
             return finish(False, "no_contact")
 
         s0, t0 = world.steps, time.perf_counter()

@@ -157,6 +157,8 @@ class World:
         self._link_from_palm = _frame(xyz, pybullet.getQuaternionFromEuler(rpy))
         self._inertial_from_palm = np.linalg.inv(self._link_from_inertial) @ self._link_from_palm
         self._palm_from_inertial = np.linalg.inv(self._inertial_from_palm)
+        self._palm_to_inertial = (list(self._palm_from_inertial[:3, 3]),
+                                  list(_quat(self._palm_from_inertial)))
         for link in self._link_index.values():
             self._call(pybullet.changeDynamics, body, link,
                        lateralFriction=self.settings.hand_friction)
@@ -228,7 +230,7 @@ class World:
 
     # ------------------------------------------------------------------ actuation
     def _inertial_target(self, xyz, quat) -> Pose:
-        return _pose(_frame(xyz, quat) @ self._palm_from_inertial)
+        return pybullet.multiplyTransforms(list(xyz), list(quat), *self._palm_to_inertial)
 
     def set_palm_target(self, xyz, quat, max_force: float | None = None) -> None:
         """Move the target of the constraint that holds the palm frame."""
@@ -359,6 +361,16 @@ class World:
         out = {}
         for name, state, point in zip(self.finger_names, states, self._tip_points, strict=True):
             out[name] = _frame(state[4], state[5])[:3, :3] @ point + np.asarray(state[4])
+        return out
+
+    def link_positions(self) -> dict[str, np.ndarray]:
+        """World positions of every hand link frame (URDF link origins), by link name."""
+        ids = [i for i in self._link_name if i >= 0]
+        states = self._call(pybullet.getLinkStates, self.hand_id, ids, computeForwardKinematics=1)
+        out = {self._link_name[-1]: self.palm_matrix() @ np.linalg.inv(self._link_from_palm)}
+        out[self._link_name[-1]] = out[self._link_name[-1]][:3, 3]
+        for i, state in zip(ids, states, strict=True):
+            out[self._link_name[i]] = np.array(state[4])
         return out
 
     def object_matrix(self) -> np.ndarray:
