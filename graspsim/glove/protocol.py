@@ -86,7 +86,7 @@ class RecordParser:
     """Incremental record parser: ``feed(bytes)`` returns the complete valid records so far.
 
     Counters: ``frames`` (valid records), ``dropped`` (corrupt records discarded, estimated
-    as the skipped bytes in record lengths, at least one per loss of sync), ``resyncs``
+    as the skipped bytes in record lengths rounded up, at least one per loss of sync), ``resyncs``
     (times sync was lost and regained), ``skipped_bytes``.
     """
 
@@ -185,7 +185,7 @@ class RecordParser:
                 skipped = self._lost + (p - pos)
                 self.skipped_bytes += p - pos
                 self.resyncs += 1
-                self.dropped += max(1, int(round(skipped / size)))
+                self.dropped += max(1, -(-skipped // size))  # ceil
                 self._lost = -1
                 return p, True
             p += 1
