@@ -1,0 +1,107 @@
+"""Glove benchmark: parser throughput, read -> calibrated angles latency, synthetic-set baseline.
+
+Run: .venv/bin/python bench/glove.py  (prints figures, then one JSON line)
+"""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+from graspsim.assets import data_dir
+from graspsim.glove.calibration import Calibration
+from graspsim.glove.protocol import RecordParser, encode_record, encode_records
+from graspsim.glove.recording_io import read_recording
+from graspsim.types import FINGER15_CHANNELS, GRASP_TYPES
+
+
+def parse_throughput(n_records: int = 200_000, chunk: int = 4096, corrupt: float = 0.0) -> float:
+    """Records parsed per second from a byte buffer fed in ``chunk``-byte reads."""
+    rng = np.random.default_rng(0)
+    data = bytearray(encode_records(rng.integers(1, 255, (n_records, 22))))
+    for i in np.flatnonzero(rng.random(n_records) < corrupt):
+        data[i * 24 + int(rng.integers(1, 23))] = 0
+    data = bytes(data)
+    parser = RecordParser(22)
+    t0 = time.perf_counter()
+    for i in range(0, len(data), chunk):
+        parser.feed(data[i:i + chunk])
+    dt = time.perf_counter() - t0
+    return parser.frames / dt
+
+
+def frame_latency(n: int = 20_000) -> tuple[float, float]:
+    """Per-frame latency (us) from one record's bytes to calibrated angles: p50, p99."""
+    rng = np.random.default_rng(1)
+    records = [encode_record(v) for v in rng.integers(1, 255, (n, 22))]
+    cal = Calibration.nominal()
+    parser = RecordParser(22)
+    out = np.empty(n)
+    clock = time.perf_counter_ns
+    for i, rec in enumerate(records):
+        t0 = clock()
+        parsed = parser.feed(rec)
+        cal.apply(parsed.values[0])
+        out[i] = clock() - t0
+    return float(np.percentile(out, 50) / 1e3), float(np.percentile(out, 99) / 1e3)
+
+
+def baseline_accuracy() -> dict:
+    """Leave-one-subject-out nearest-class-mean accuracy on the shipped synthetic set.
+
+    Features: the 15 finger channels of CyberGlove-18, calibrated with each subject's fitted
+    calibration.yaml, at the hold key frame (middle of the hold phase) minus the rest mean.
+    """
+    root = data_dir("recordings") / "synthetic"
+    feats, labels, groups = [], [], []
+    for folder in sorted(p for p in root.iterdir() if p.is_dir()):
+        cal = Calibration.load(folder / "calibration.yaml")
+        for path in sorted(folder.glob("*_[0-9][0-9].csv")):
+            rec = read_recording(path)
+            idx = [rec.channels.index(c) for c in FINGER15_CHANNELS]
+            ang = cal.apply(rec.values)[:, idx]
+            phases = np.asarray(rec.phases)
+            hold = np.flatnonzero(phases == "hold")
+            feats.append(ang[hold[len(hold) // 2]] - ang[phases == "rest"].mean(axis=0))
+            labels.append(GRASP_TYPES.index(rec.meta["grasp_type"]))
+            groups.append(folder.name)
+    x, y, g = np.degrees(feats), np.array(labels), np.array(groups)
+    ncm, qda = [], []
+    from sklearn.discriminant_analysis import QuadraticDiscriminantAnalysis
+
+    for subject in np.unique(g):
+        train, test = g != subject, g == subject
+        means = np.array([x[train & (y == k)].mean(axis=0) for k in range(len(GRASP_TYPES))])
+        pred = np.argmin(((x[test, None, :] - means[None]) ** 2).sum(-1), axis=1)
+        ncm.append(float(np.mean(pred == y[test])))
+        model = QuadraticDiscriminantAnalysis(reg_param=0.05).fit(x[train], y[train])
+        qda.append(float(model.score(x[test], y[test])))
+    return {"trials": int(len(y)), "subjects": int(len(np.unique(g))),
+            "ncm_loso_accuracy": float(np.mean(ncm)), "ncm_per_subject": ncm,
+            "qda_loso_accuracy": float(np.mean(qda))}
+
+
+def main() -> None:
+    """Run every figure and print a final JSON line."""
+    clean = parse_throughput()
+    dirty = parse_throughput(corrupt=0.01)
+    p50, p99 = frame_latency()
+    print(f"parser, clean stream, 4 KiB reads: {clean:,.0f} records/s (goal >= 50,000)")
+    print(f"parser, 1% corrupt records:        {dirty:,.0f} records/s")
+    print(f"read -> calibrated angles, one record per read: p50 {p50:.1f} us, p99 {p99:.1f} us "
+          "(goal p99 <= 50 us)")
+    result = {"records_per_s": clean, "records_per_s_1pct_corrupt": dirty,
+              "latency_p50_us": p50, "latency_p99_us": p99}
+    if (data_dir("recordings") / "synthetic").is_dir():
+        base = baseline_accuracy()
+        print(f"synthetic set ({base['subjects']} subjects, {base['trials']} trials), "
+              f"leave-one-subject-out: nearest-class-mean {100 * base['ncm_loso_accuracy']:.1f} %"
+              f", QDA {100 * base['qda_loso_accuracy']:.1f} %")
+        result.update({k: v for k, v in base.items() if k != "ncm_per_subject"})
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
