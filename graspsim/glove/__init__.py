@@ -11,8 +11,10 @@ from graspsim.glove.calibration import Calibration
 from graspsim.glove.layouts import CYBERGLOVE18, CYBERGLOVE22, Layout, get_layout
 from graspsim.glove.protocol import RecordParser
 from graspsim.glove.recording_io import RecordingWriter, read_recording, summarize, write_recording
+from graspsim.glove.source import GloveSource, RecordingSource
 
 __all__ = [
-    "CYBERGLOVE18", "CYBERGLOVE22", "Calibration", "Layout", "RecordParser", "RecordingWriter",
+    "CYBERGLOVE18", "CYBERGLOVE22", "Calibration", "GloveSource", "Layout", "RecordParser",
+    "RecordingSource", "RecordingWriter",
     "get_layout", "read_recording", "summarize", "write_recording",
 ]
