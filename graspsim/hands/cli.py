@@ -3,26 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import atexit
 import json
-import os
-import sys
 from pathlib import Path
 
 from graspsim.errors import SpecError
 
 
-def _drop_c_stdout_at_exit() -> None:
-    """pybullet's build-time line sits in a C stdio buffer written at exit: send it nowhere."""
-    sys.stdout.flush()
-    os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
-
-
 def _inspect():
-    if not getattr(_inspect, "registered", False):
-        atexit.register(_drop_c_stdout_at_exit)
-        _inspect.registered = True
-    from graspsim.sim import inspect
+    from graspsim.sim import inspect  # pybullet comes in quietly through graspsim.sim.bullet
 
     return inspect
 

@@ -232,7 +232,11 @@ def human_hand_data(
         "fingers": fingers,
         "poses": poses,
         "grasps": grasps,
-        "mapping": {},
+        "mapping": {  # the glove drives the human hand one-to-one (joints named like channels)
+            "source": "cyberglove22",
+            "fingers": {f: f for f in ("thumb", "index", "middle", "ring", "little")},
+            "joints": {name: {"from": name} for name in CYBERGLOVE22_CHANNELS},
+        },
     }
 
 

@@ -1,44 +1,66 @@
-"""The pybullet module and a quiet DIRECT connection.
+"""The pybullet module, imported quietly, and a quiet DIRECT connection.
 
-pybullet prints its build time on stdout (at C level) when a client connects; that would
-spoil machine-readable ``--json`` output, so ``connect_direct`` silences file descriptor 1
-for the duration of the call.
+pybullet writes a "pybullet build time" banner through C stdio when it is imported (on
+stderr with this wheel; other builds print on stdout, or at connect). Noise on either stream
+spoils machine-readable output and CLI messages, so this module imports pybullet, and
+``connect_direct`` connects, with file descriptors 1 and 2 pointed at /dev/null, flushing C
+stdio before giving them back.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import sys
 
-import pybullet
-import pybullet_data  # noqa: F401  (re-exported for callers that need plane.urdf etc.)
+__all__ = ["pybullet", "pybullet_data", "connect_direct", "quiet_output", "quiet_stdout"]
 
-__all__ = ["pybullet", "pybullet_data", "connect_direct", "quiet_stdout"]
+
+def _libc_fflush() -> None:
+    """Flush every C stdio stream (pybullet writes through printf)."""
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # no C library to ask: nothing buffered there to flush
+        return
 
 
 @contextlib.contextmanager
-def quiet_stdout():
-    """Redirect the process-level stdout to /dev/null inside the block."""
+def quiet_output():
+    """Redirect the process-level stdout and stderr to /dev/null inside the block."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
         yield
     finally:
         sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
+        sys.stderr.flush()
+        _libc_fflush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
+
+
+with quiet_output():
+    import pybullet
+    import pybullet_data  # noqa: F401  (re-exported for callers that need plane.urdf etc.)
 
 
 def connect_direct() -> int:
     """Open a new headless physics client and return its id."""
-    with quiet_stdout():
+    with quiet_output():
         client = pybullet.connect(pybullet.DIRECT)
     if client < 0:
         from graspsim.errors import SimulationError
 
         raise SimulationError("pybullet could not open a DIRECT client")
     return client
+
+
+#: Older name of :func:`quiet_output`.
+quiet_stdout = quiet_output

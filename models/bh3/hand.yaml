@@ -206,4 +206,21 @@ grasps:
       index.distal: 20, middle.lateral: 0.0, middle.proximal: 25, middle.distal: 20}
     closed: {thumb.lateral: 0.0, thumb.proximal: 40, thumb.distal: 30, index.lateral: 0.0, index.proximal: 45,
       index.distal: 35, middle.lateral: 0.0, middle.proximal: 45, middle.distal: 35}
-mapping: {}
+mapping:
+  # Direct joint mapping from the nine glove sensors seed 002 names: thumb rotation, thumb TMJ,
+  # thumb IJ, thumb abduction, index and middle flexion (the 18-sensor glove's two bend
+  # sensors per finger, MCP and PIP, read as seed 002's 'PIJ' and 'DIJ'), middle-index
+  # abduction. The index and middle fingers share the measured spread, half each.
+  source: cyberglove22
+  units: deg
+  fingers: {thumb: thumb, index: index, middle: middle}
+  joints:
+    thumb.lateral: {from: {thumb.rotation: 0.3, thumb_index.abduction: -0.3}}
+    thumb.proximal: {from: thumb.mcp}
+    thumb.distal: {from: thumb.ip}
+    index.lateral: {from: {middle_index.abduction: -0.5}}
+    index.proximal: {from: index.mcp}
+    index.distal: {from: index.pip}
+    middle.lateral: {from: {middle_index.abduction: 0.5}}
+    middle.proximal: {from: middle.mcp}
+    middle.distal: {from: middle.pip}

@@ -427,4 +427,29 @@ grasps:
     closed: {thumb.rotation: 65, thumb_index.abduction: 25, thumb.mcp: 25, thumb.ip: 20, index.mcp: 40,
       index.pip: 45, index.dip: 20, middle.mcp: 40, middle.pip: 45, middle.dip: 20, ring.mcp: 75, ring.pip: 95,
       ring.dip: 60, little.mcp: 75, little.pip: 95, little.dip: 60}
-mapping: {}
+mapping:
+  source: cyberglove22
+  fingers: {thumb: thumb, index: index, middle: middle, ring: ring, little: little}
+  joints:
+    thumb.rotation: {from: thumb.rotation}
+    thumb.mcp: {from: thumb.mcp}
+    thumb.ip: {from: thumb.ip}
+    thumb_index.abduction: {from: thumb_index.abduction}
+    index.mcp: {from: index.mcp}
+    index.pip: {from: index.pip}
+    index.dip: {from: index.dip}
+    middle.mcp: {from: middle.mcp}
+    middle.pip: {from: middle.pip}
+    middle.dip: {from: middle.dip}
+    middle_index.abduction: {from: middle_index.abduction}
+    ring.mcp: {from: ring.mcp}
+    ring.pip: {from: ring.pip}
+    ring.dip: {from: ring.dip}
+    ring_middle.abduction: {from: ring_middle.abduction}
+    little.mcp: {from: little.mcp}
+    little.pip: {from: little.pip}
+    little.dip: {from: little.dip}
+    little_ring.abduction: {from: little_ring.abduction}
+    palm.arch: {from: palm.arch}
+    wrist.flexion: {from: wrist.flexion}
+    wrist.abduction: {from: wrist.abduction}

@@ -2,7 +2,7 @@ import subprocess
 import sys
 
 
-def test_connect_direct_keeps_stdout_clean():
+def test_importing_and_connecting_prints_nothing():
     code = (
         "from graspsim.sim.bullet import connect_direct, pybullet as p\n"
         "c = connect_direct()\n"
@@ -11,3 +11,4 @@ def test_connect_direct_keeps_stdout_clean():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "ok 0"
+    assert "pybullet" not in out.stderr
