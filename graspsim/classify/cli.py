@@ -72,7 +72,7 @@ def _load(args, spec):
 
 def _layout_of(paths, column_map) -> str:
     from graspsim.classify.dataset import list_recordings
-    from graspsim.glove import read_recording
+    from graspsim.classify.dataset import read_recording
 
     first = list_recordings(paths)[0][0]
     return read_recording(first, column_map=column_map).layout
@@ -166,7 +166,7 @@ def cmd_predict(args) -> int:
     )
     from graspsim.classify.online import OnlineGraspClassifier
     from graspsim.classify.store import load_model
-    from graspsim.glove import read_recording
+    from graspsim.classify.dataset import read_recording
 
     stored = load_model(args.model)
     rec = read_recording(args.recording, column_map=args.column_map)

@@ -64,6 +64,15 @@ class Dataset:
         }
 
 
+def read_recording(path, column_map=None):
+    """graspsim.glove.read_recording (any supported file, optional column map)."""
+    try:
+        from graspsim.glove import read_recording as read
+    except ImportError:  # the glove package's re-export is optional; the reader is not
+        from graspsim.glove.recording_io import read_recording as read
+    return read(path, column_map=column_map)
+
+
 def list_recordings(paths, exclude=()) -> list[tuple[Path, Path]]:
     """(file, root it was found under) for every recording file under the given paths."""
     excluded = {Path(p).resolve() for p in exclude}
@@ -159,7 +168,6 @@ def load_dataset(
     labels_file=None,
 ) -> Dataset:
     """Read every recording under ``paths`` into a labelled feature set."""
-    from graspsim.glove import read_recording
 
     spec = spec or FeatureSpec()
     table = read_label_file(labels_file) if labels_file else None

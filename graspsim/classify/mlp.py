@@ -78,8 +78,23 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         self.scaler_scale_ = np.where(scale > 1e-12 * max(1.0, np.abs(X).max()), scale, 1.0)
         Z = (X - self.scaler_mean_) / self.scaler_scale_
         train, val = _stratified_split(y_idx, float(self.validation_fraction), rng)
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)  # tiny full-batch problems: threading only adds overhead
+        try:
+            with torch.random.fork_rng(devices=[]):  # callers' torch RNG stays untouched
+                torch.manual_seed(seed)
+                net, epochs, best_loss = self._train(torch, Z, y_idx, train, val, seed)
+        finally:
+            torch.set_num_threads(threads)
+        net.eval()
+        self.network_ = net
+        self.n_iter_ = epochs
+        self.best_validation_loss_ = float(best_loss) if np.isfinite(best_loss) else None
+        return self
+
+    def _train(self, torch, Z, y_idx, train, val, seed):
         gen = torch.Generator().manual_seed(seed)
-        net = build_network(X.shape[1], tuple(self.hidden), len(self.classes_), self.dropout)
+        net = build_network(Z.shape[1], tuple(self.hidden), len(self.classes_), self.dropout)
         with torch.no_grad():
             for p in net.parameters():
                 if p.ndim == 2:
@@ -93,37 +108,28 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         Zt, yt = torch.from_numpy(Z), torch.from_numpy(y_idx.astype(np.int64))
         loss_fn = torch.nn.CrossEntropyLoss()
         best_state, best_loss, since, epochs = None, np.inf, 0, 0
-        torch_state = torch.random.get_rng_state()
-        torch.manual_seed(seed)  # dropout masks; restored below so callers' RNG is untouched
-        try:
-            for epoch in range(int(self.max_epochs)):
-                net.train()
-                opt.zero_grad()
-                loss = loss_fn(net(Zt[train]), yt[train])
-                loss.backward()
-                opt.step()
-                epochs = epoch + 1
-                if len(val) == 0:
-                    continue
-                net.eval()
-                with torch.no_grad():
-                    v = float(loss_fn(net(Zt[val]), yt[val]))
-                if v < best_loss - 1e-6:
-                    best_loss, since = v, 0
-                    best_state = {k: t.detach().clone() for k, t in net.state_dict().items()}
-                else:
-                    since += 1
-                    if since >= int(self.patience):
-                        break
-        finally:
-            torch.random.set_rng_state(torch_state)
+        for epoch in range(int(self.max_epochs)):
+            net.train()
+            opt.zero_grad()
+            loss = loss_fn(net(Zt[train]), yt[train])
+            loss.backward()
+            opt.step()
+            epochs = epoch + 1
+            if len(val) == 0:
+                continue
+            net.eval()
+            with torch.no_grad():
+                v = float(loss_fn(net(Zt[val]), yt[val]))
+            if v < best_loss - 1e-6:
+                best_loss, since = v, 0
+                best_state = {k: t.detach().clone() for k, t in net.state_dict().items()}
+            else:
+                since += 1
+                if since >= int(self.patience):
+                    break
         if best_state is not None:
             net.load_state_dict(best_state)
-        net.eval()
-        self.network_ = net
-        self.n_iter_ = epochs
-        self.best_validation_loss_ = float(best_loss) if np.isfinite(best_loss) else None
-        return self
+        return net, epochs, best_loss
 
     def decision_function_raw(self, X) -> np.ndarray:
         """Network logits for raw features, shape (n, n_classes)."""
@@ -147,8 +153,21 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         return self.classes_[np.argmax(self.decision_function_raw(X), axis=1)]
 
     def score_one(self, x: np.ndarray) -> np.ndarray:
-        """Class probabilities of one raw feature vector (streaming path)."""
-        return self.predict_proba(np.asarray(x, dtype=np.float64)[None, :])[0]
+        """Class probabilities of one raw feature vector, pure numpy (streaming path)."""
+        layers = getattr(self, "_np_layers", None)
+        if layers is None or layers[0] is not self.network_:
+            linear = [m for m in self.network_ if type(m).__name__ == "Linear"]
+            mats = [(m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
+                    for m in linear]
+            self._np_layers = layers = (self.network_, mats)
+        h = (np.asarray(x, dtype=np.float64) - self.scaler_mean_) / self.scaler_scale_
+        mats = layers[1]
+        for w, b in mats[:-1]:
+            h = np.maximum(h @ w + b, 0.0)
+        w, b = mats[-1]
+        z = h @ w + b
+        z = np.exp(z - z.max())
+        return z / z.sum()
 
 
 def _stratified_split(y_idx: np.ndarray, fraction: float, rng: np.random.Generator):
