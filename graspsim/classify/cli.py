@@ -71,8 +71,7 @@ def _load(args, spec):
 
 
 def _layout_of(paths, column_map) -> str:
-    from graspsim.classify.dataset import list_recordings
-    from graspsim.classify.dataset import read_recording
+    from graspsim.classify.dataset import list_recordings, read_recording
 
     first = list_recordings(paths)[0][0]
     return read_recording(first, column_map=column_map).layout
@@ -156,7 +155,7 @@ def cmd_eval(args) -> int:
 
 
 def cmd_predict(args) -> int:
-    from graspsim.classify.dataset import one_grasp_segment
+    from graspsim.classify.dataset import one_grasp_segment, read_recording
     from graspsim.classify.features import (
         feature_vector,
         find_calibration,
@@ -166,7 +165,6 @@ def cmd_predict(args) -> int:
     )
     from graspsim.classify.online import OnlineGraspClassifier
     from graspsim.classify.store import load_model
-    from graspsim.classify.dataset import read_recording
 
     stored = load_model(args.model)
     rec = read_recording(args.recording, column_map=args.column_map)

@@ -4,9 +4,11 @@ One ``GaussianMixture`` per class, fitted by EM from a k-means start on standard
 features; a sample goes to the class of highest ``log p(x | lambda_v) + log P(v)``.
 ``n_components="bic"`` picks each class's mixture size (1..``max_components``) by BIC.
 
-Defaults (``covariance_type="diag"``, ``reg_covar=0.1``) are those chosen by cross-validation
-on the shipped recordings at seed 002's 20 samples per class (docs/classifiers.md): five
-full-covariance components on 20 samples are degenerate (facts.md section 9).
+Defaults (``n_components=5`` as in seed 002, ``covariance_type="tied"``, ``reg_covar=0.1``)
+were chosen by cross-validation on the shipped recordings at seed 002's 20 samples per class
+(docs/classifiers.md): five full-covariance components on 20 samples are degenerate
+(facts.md section 9); one covariance shared by a class's components, regularised by 0.1 on
+standardised features, keeps five means per class and stays well conditioned.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.mixture import GaussianMixture
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
+from threadpoolctl import threadpool_limits
 
 COVARIANCE_TYPES = ("full", "tied", "diag", "spherical")
 
@@ -27,7 +30,7 @@ class GMMGraspClassifier(ClassifierMixin, BaseEstimator):
     def __init__(
         self,
         n_components: int | str = 5,
-        covariance_type: str = "diag",
+        covariance_type: str = "tied",
         reg_covar: float = 0.1,
         max_components: int = 5,
         max_iter: int = 200,
@@ -87,9 +90,10 @@ class GMMGraspClassifier(ClassifierMixin, BaseEstimator):
         else:
             self.class_log_prior_ = np.full(len(self.classes_), -np.log(len(self.classes_)))
         self.mixtures_ = []
-        for k in range(len(self.classes_)):
-            Zk = Z[y_idx == k]
-            self.mixtures_.append(self._fit_class(Zk, seed + k))
+        # tiny matrices: multi-threaded BLAS only adds overhead (35x slower on a busy 2-core box)
+        with threadpool_limits(limits=1, user_api="blas"):
+            for k in range(len(self.classes_)):
+                self.mixtures_.append(self._fit_class(Z[y_idx == k], seed + k))
         self.n_components_ = np.array([m.n_components for m in self.mixtures_])
         self.n_iter_ = np.array([max(1, int(m.n_iter_)) for m in self.mixtures_])
         self._build_scorer()

@@ -50,6 +50,8 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         max_epochs: int = 600,
         patience: int = 60,
         validation_fraction: float = 0.2,
+        input_noise: float = 0.0,
+        refit: bool = False,
         random_state: int | np.random.Generator | None = None,
     ):
         self.hidden = hidden
@@ -59,6 +61,8 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         self.max_epochs = max_epochs
         self.patience = patience
         self.validation_fraction = validation_fraction
+        self.input_noise = input_noise
+        self.refit = refit
         self.random_state = random_state
 
     def fit(self, X, y) -> MLPGraspClassifier:
@@ -83,7 +87,14 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         try:
             with torch.random.fork_rng(devices=[]):  # callers' torch RNG stays untouched
                 torch.manual_seed(seed)
-                net, epochs, best_loss = self._train(torch, Z, y_idx, train, val, seed)
+                net, epochs, best_loss, best_epoch = self._train(torch, Z, y_idx, train, val,
+                                                                  seed)
+                if self.refit and len(val):
+                    # early stopping chose the epoch count; now learn from every sample
+                    everything = np.arange(len(y_idx))
+                    torch.manual_seed(seed)
+                    net, epochs, _, _ = self._train(torch, Z, y_idx, everything, everything[:0],
+                                                    seed, n_epochs=best_epoch)
         finally:
             torch.set_num_threads(threads)
         net.eval()
@@ -92,7 +103,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         self.best_validation_loss_ = float(best_loss) if np.isfinite(best_loss) else None
         return self
 
-    def _train(self, torch, Z, y_idx, train, val, seed):
+    def _train(self, torch, Z, y_idx, train, val, seed, n_epochs=None):
         gen = torch.Generator().manual_seed(seed)
         net = build_network(Z.shape[1], tuple(self.hidden), len(self.classes_), self.dropout)
         with torch.no_grad():
@@ -107,11 +118,15 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         )
         Zt, yt = torch.from_numpy(Z), torch.from_numpy(y_idx.astype(np.int64))
         loss_fn = torch.nn.CrossEntropyLoss()
-        best_state, best_loss, since, epochs = None, np.inf, 0, 0
-        for epoch in range(int(self.max_epochs)):
+        best_state, best_loss, since, epochs, best_epoch = None, np.inf, 0, 0, 0
+        noise = float(self.input_noise)
+        Ztr, ytr = Zt[train], yt[train]
+        for epoch in range(int(n_epochs or self.max_epochs)):
             net.train()
             opt.zero_grad()
-            loss = loss_fn(net(Zt[train]), yt[train])
+            inputs = Ztr + noise * torch.randn(Ztr.shape, generator=gen, dtype=Ztr.dtype) \
+                if noise > 0 else Ztr
+            loss = loss_fn(net(inputs), ytr)
             loss.backward()
             opt.step()
             epochs = epoch + 1
@@ -121,7 +136,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
             with torch.no_grad():
                 v = float(loss_fn(net(Zt[val]), yt[val]))
             if v < best_loss - 1e-6:
-                best_loss, since = v, 0
+                best_loss, since, best_epoch = v, 0, epochs
                 best_state = {k: t.detach().clone() for k, t in net.state_dict().items()}
             else:
                 since += 1
@@ -129,7 +144,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
                     break
         if best_state is not None:
             net.load_state_dict(best_state)
-        return net, epochs, best_loss
+        return net, epochs, best_loss, max(1, best_epoch)
 
     def decision_function_raw(self, X) -> np.ndarray:
         """Network logits for raw features, shape (n, n_classes)."""

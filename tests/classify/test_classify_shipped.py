@@ -1,0 +1,55 @@
+"""Contract tests over every shipped classifier in classifiers/ on the shipped recordings."""
+
+import numpy as np
+import pytest
+
+from graspsim.assets import data_dir, list_names
+from graspsim.classify.dataset import load_dataset, read_recording
+from graspsim.classify.features import find_calibration, load_calibration, rate_of
+from graspsim.classify.online import OnlineGraspClassifier
+from graspsim.classify.store import load_model
+from graspsim.types import GRASP_TYPES
+
+SHIPPED = list_names("classifiers", "manifest.json")
+SUBJECT = data_dir("recordings") / "synthetic" / "s03"
+
+
+def test_default_models_are_shipped():
+    assert {"default", "default-mlp"} <= set(SHIPPED)
+
+
+@pytest.fixture(scope="module")
+def subject_data():
+    return load_dataset([SUBJECT])
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_model_loads_and_recognises_the_shipped_recordings(name, subject_data):
+    if load_model(name).manifest["model_type"] == "mlp":
+        pytest.importorskip("torch")
+    stored = load_model(name)
+    assert stored.classes == tuple(sorted(GRASP_TYPES))
+    assert stored.manifest["training_data"]["n_samples"] == 400
+    # one subject's 50 trials (seen in training): a broken or shuffled model stays near 20 %
+    acc = np.mean(stored.classifier.predict(subject_data.X) == subject_data.y)
+    assert acc >= 0.9
+    cv = stored.manifest["metrics"]["cv"]
+    assert cv["protocol"] == "loso" and cv["accuracy"] > 0.85
+
+
+def test_default_model_online_over_a_continuous_stream():
+    """Ten recordings back to back, fed frame by frame, recognised as they happen."""
+    stored = load_model("default")
+    files = sorted(SUBJECT.glob("*_0[12].csv"))
+    recs = [read_recording(f) for f in files]
+    cal = load_calibration(find_calibration(files[0]))
+    online = OnlineGraspClassifier.from_model(stored, rate_of(recs[0]), recs[0].channels, cal)
+    got = []
+    for rec in recs:
+        for v in rec.values:
+            p = online.push(v)
+            if p is not None:
+                got.append(p.label)
+    truth = [r.meta["grasp_type"] for r in recs]
+    assert len(got) == len(truth)
+    assert np.mean(np.array(got) == np.array(truth)) >= 0.8
