@@ -1,0 +1,146 @@
+"""``graspsim objects ...``: list, import, render and rebuild objects."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from graspsim.errors import SpecError
+
+
+def _summary(spec) -> dict:
+    return {
+        "name": spec.name,
+        "grasp_types": list(spec.grasp_types),
+        "mass": spec.mass,
+        "size": [round(v, 6) for v in spec.size],
+        "shape": spec.shape_type,
+        "max_radius": round(spec.max_radius, 6),
+        "friction": list(spec.friction),
+        "urdf": str(spec.urdf_path),
+    }
+
+
+def _list(args: argparse.Namespace) -> int:
+    from graspsim.scene.spec import list_objects, load_object
+
+    rows = [_summary(load_object(n)) for n in list_objects()]
+    if args.json:
+        keys = ("name", "grasp_types", "mass", "size")
+        print(json.dumps([{k: r[k] for k in keys} for r in rows]))
+        return 0
+    print(f"{'name':<12} {'shape':<9} {'size (mm)':<18} {'mass (kg)':>9}  grasp types")
+    for r in rows:
+        size = " x ".join(f"{v * 1000:.0f}" for v in r["size"])
+        print(f"{r['name']:<12} {r['shape']:<9} {size:<18} {r['mass']:>9.3f}  "
+              f"{', '.join(r['grasp_types'])}")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    from graspsim.scene.spec import load_object
+
+    spec = load_object(args.name)
+    info = {**_summary(spec), "com": list(spec.com), "inertia": spec.inertia.tolist(),
+            "rest_pose": {"xyz": list(spec.rest_pose[0]), "quat_xyzw": list(spec.rest_pose[1])},
+            "source": str(spec.source), "description": spec.description}
+    if args.json:
+        print(json.dumps(info))
+    else:
+        for key, value in info.items():
+            print(f"{key:<12} {value}")
+    return 0
+
+
+def _import(args: argparse.Namespace) -> int:
+    from graspsim.scene.importer import import_mesh
+
+    spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
+                              out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
+                              overwrite=args.force)
+    if args.json:
+        print(json.dumps({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
+    else:
+        print(f"wrote {spec.folder} ({'; '.join(notes)})")
+        print(f"  mass {spec.mass:g} kg, size {' x '.join(f'{v:.4g}' for v in spec.size)} m, "
+              f"URDF {spec.urdf_path}")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    import cv2
+
+    from graspsim.scene.spec import load_object
+    from graspsim.sim.render import render_urdf_on_table
+
+    spec = load_object(args.name)
+    xyz, quat = spec.rest_pose
+    rgb = render_urdf_on_table(spec.urdf_path, xyz, quat, max(spec.size), args.width, args.height)
+    out = Path(args.output)
+    if not cv2.imwrite(str(out), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
+        raise SpecError(out, None, "cannot write the image (use a .png path in an existing folder)")
+    print(f"wrote {out}")
+    return 0
+
+
+def _build(args: argparse.Namespace) -> int:
+    from graspsim.scene.spec import list_objects, load_object
+    from graspsim.scene.urdf import object_urdf_text, write_object_urdf
+
+    stale = []
+    for name in args.names or list_objects():
+        spec = load_object(name, write_urdf=False)
+        if not spec.generated_urdf:
+            continue
+        current = spec.urdf_path.read_text() if spec.urdf_path.is_file() else None
+        if current != object_urdf_text(spec):
+            stale.append(spec.name)
+            if not args.check:
+                write_object_urdf(spec)
+    verb = "stale" if args.check else "rewrote"
+    print(f"{verb}: {', '.join(stale)}" if stale else "all object URDFs up to date",
+          file=sys.stderr if args.check and stale else sys.stdout)
+    return 1 if args.check and stale else 0
+
+
+def register(subparsers) -> None:
+    """Add the ``objects`` command and its sub-commands."""
+    p = subparsers.add_parser("objects", help="list, import and render graspable objects",
+                              description="The object library: objects/<name>/object.yaml.")
+    sub = p.add_subparsers(dest="objects_command", metavar="SUBCOMMAND")
+
+    q = sub.add_parser("list", help="list shipped objects")
+    q.add_argument("--json", action="store_true",
+                   help="JSON list of {name, grasp_types, mass, size}")
+    q.set_defaults(func=_list)
+
+    q = sub.add_parser("show", help="validate one object and print its properties")
+    q.add_argument("name", help="object name, folder or object.yaml path")
+    q.add_argument("--json", action="store_true", help="print JSON only")
+    q.set_defaults(func=_show)
+
+    q = sub.add_parser("import", help="check a mesh, decompose it if concave, write an object",
+                       description="Import a .obj/.stl/.ply mesh as an object folder.")
+    q.add_argument("mesh", help="mesh file (.obj, .stl, .ply)")
+    q.add_argument("--name", required=True, help="object name (folder name)")
+    q.add_argument("--mass", required=True, type=float, help="mass in kg")
+    q.add_argument("--scale", type=float, default=1.0, help="factor to metres (0.001 for mm)")
+    q.add_argument("--grasp-type", action="append", help="a grasp type it suits (repeatable)")
+    q.add_argument("-o", "--output", help="output folder (default objects/NAME)")
+    q.add_argument("--force", action="store_true", help="replace an existing object folder")
+    q.add_argument("--json", action="store_true", help="print the result as JSON")
+    q.set_defaults(func=_import)
+
+    q = sub.add_parser("render", help="render an object on the table to a PNG (tiny renderer)")
+    q.add_argument("name", help="object name or path")
+    q.add_argument("-o", "--output", required=True, help="PNG file to write")
+    q.add_argument("--width", type=int, default=640)
+    q.add_argument("--height", type=int, default=480)
+    q.set_defaults(func=_render)
+
+    q = sub.add_parser("build", help="regenerate object URDFs from their object.yaml")
+    q.add_argument("names", nargs="*", help="objects (default: all shipped)")
+    q.add_argument("--check", action="store_true", help="only report stale URDFs (exit 1)")
+    q.set_defaults(func=_build)

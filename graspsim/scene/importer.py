@@ -1,0 +1,150 @@
+"""Mesh import: check a mesh file, decompose it if concave, write an object folder.
+
+``graspsim objects import`` calls :func:`import_mesh`. The checks catch the usual problems
+of meshes found online: holes (not watertight), millimetre units, degenerate triangles.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+import yaml
+
+from graspsim.assets import data_dir
+from graspsim.errors import SpecError
+from graspsim.scene.geometry import load_mesh_file, write_obj
+from graspsim.scene.spec import CONCAVE_RATIO, MARKER, ObjectSpec, load_object
+from graspsim.types import GRASP_TYPES
+
+MESH_SUFFIXES = (".obj", ".stl", ".ply")
+#: Plausible bounding-box size of a hand-held object, metres.
+MIN_EXTENT, MAX_EXTENT = 0.005, 1.0
+DEFAULT_FRICTION = (0.8, 0.002, 0.0001)
+_NAME = re.compile(r"^[a-z0-9][a-z0-9_\-]*$")
+
+
+@dataclass(frozen=True)
+class MeshCheck:
+    """A mesh that passed the checks: scaled to metres, degenerate faces removed."""
+
+    mesh: trimesh.Trimesh
+    convex: bool
+    notes: tuple[str, ...]
+
+
+def _scale_hint(extent: float) -> str:
+    for scale, unit in ((0.001, "millimetres"), (0.01, "centimetres"), (0.0254, "inches")):
+        if MIN_EXTENT <= extent * scale <= MAX_EXTENT:
+            return f"if the mesh is in {unit} use --scale {scale:g}"
+    return "use --scale to convert it to metres"
+
+
+def check_mesh(path: str | Path, scale: float = 1.0) -> MeshCheck:
+    """Read and check a mesh (format, units, degenerate faces, watertight); raise SpecError."""
+    path = Path(path)
+    if path.suffix.lower() not in MESH_SUFFIXES:
+        raise SpecError(path, None, f"unsupported mesh format (use {', '.join(MESH_SUFFIXES)})")
+    if not path.is_file():
+        raise SpecError(path, None, "no such file")
+    if not (np.isfinite(scale) and scale > 0):
+        raise SpecError(path, "scale", f"must be > 0, got {scale:g}")
+    try:
+        mesh = load_mesh_file(path)
+    except ValueError as exc:
+        raise SpecError(path, None, str(exc)) from exc
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise SpecError(path, "vertices", "non-finite vertex coordinates")
+    mesh.apply_scale(scale)
+    notes = []
+    extent = float(np.max(mesh.extents))
+    if extent > MAX_EXTENT:
+        raise SpecError(path, "scale", f"bounding box is {extent:.3g} m across, too large for a "
+                        f"hand-held object; {_scale_hint(extent)}")
+    if extent < MIN_EXTENT:
+        raise SpecError(path, "scale", f"bounding box is {extent:.3g} m across, too small to "
+                        f"grasp; {_scale_hint(extent)}")
+    areas = mesh.area_faces
+    degenerate = areas <= 1e-10 * extent**2
+    if degenerate.all():
+        raise SpecError(path, "faces", f"all {len(areas)} faces are degenerate (zero area)")
+    if degenerate.any():
+        mesh.update_faces(~degenerate)
+        mesh.remove_unreferenced_vertices()
+        notes.append(f"removed {int(degenerate.sum())} degenerate faces")
+    if not mesh.is_watertight:
+        open_edges = len(trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1))
+        raise SpecError(path, "faces", f"mesh is not watertight ({open_edges} open edges); "
+                        "close its holes before import (mass properties need a closed surface)")
+    if not mesh.is_winding_consistent:
+        raise SpecError(path, "faces", "inconsistent face winding (inside and outside mixed)")
+    if mesh.volume < 0:
+        mesh.invert()
+        notes.append("faces pointed inward; inverted")
+    ratio = float(mesh.convex_hull.volume / mesh.volume)
+    convex = ratio <= CONCAVE_RATIO
+    notes.append("convex" if convex else f"concave (hull/volume {ratio:.3f})")
+    return MeshCheck(mesh=mesh, convex=convex, notes=tuple(notes))
+
+
+def import_mesh(
+    path: str | Path,
+    name: str,
+    mass: float,
+    scale: float = 1.0,
+    out_dir: str | Path | None = None,
+    grasp_types: tuple[str, ...] = (),
+    friction: tuple[float, float, float] = DEFAULT_FRICTION,
+    description: str = "",
+    color: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0),
+    overwrite: bool = False,
+) -> tuple[ObjectSpec, tuple[str, ...]]:
+    """Check a mesh, decompose it if concave, write object.yaml + URDF; returns (spec, notes)."""
+    if not _NAME.match(name):
+        raise SpecError("--name", None, f"{name!r}: use lower-case letters, digits, _ and -")
+    if not (np.isfinite(mass) and mass > 0):
+        raise SpecError("--mass", None, f"must be > 0 kg, got {mass:g}")
+    for g in grasp_types:
+        if g not in GRASP_TYPES:
+            known = ", ".join(GRASP_TYPES)
+            raise SpecError("--grasp-type", None, f"unknown {g!r} (known: {known})")
+    checked = check_mesh(path, scale)
+    folder = Path(out_dir) if out_dir else data_dir("objects") / name
+    if (folder / MARKER).exists() and not overwrite:
+        raise SpecError(folder / MARKER, None, "already exists (use --force to replace it)")
+    folder.mkdir(parents=True, exist_ok=True)
+    mesh_file = f"{name}.obj"
+    write_obj(checked.mesh, folder / mesh_file, comment=f"{name}, metres, from {Path(path).name}")
+    shape: dict = {"type": "mesh", "file": mesh_file}
+    notes = list(checked.notes)
+    if not checked.convex:
+        from graspsim.sim.decompose import convex_decomposition
+
+        parts = convex_decomposition(np.asarray(checked.mesh.vertices),
+                                     np.asarray(checked.mesh.faces))
+        (folder / "collision").mkdir(exist_ok=True)
+        for old in (folder / "collision").glob("part_*.obj"):
+            old.unlink()
+        names = []
+        for i, (verts, _faces) in enumerate(parts):
+            hull = trimesh.Trimesh(verts, process=False).convex_hull
+            names.append(f"collision/part_{i:02d}.obj")
+            write_obj(hull, folder / names[-1], comment=f"{name} convex part {i}")
+        shape["collision"] = names
+        notes.append(f"decomposed into {len(parts)} convex parts")
+    data = {
+        "description": description or f"imported from {Path(path).name}",
+        "shape": shape,
+        "mass": float(mass),
+        "friction": dict(zip(("lateral", "spinning", "rolling"), map(float, friction),
+                             strict=True)),
+        "grasp_types": list(grasp_types),
+        "color": [float(c) for c in color],
+    }
+    text = f"# written by graspsim objects import\nname: {name}\n"
+    text += yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+    (folder / MARKER).write_text(text)
+    return load_object(folder), tuple(notes)
