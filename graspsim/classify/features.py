@@ -35,9 +35,9 @@ class FeatureSpec:
     window_s: float = 0.2  # window length of "window_mean"
     rest_s: float = 0.5  # length of rest averaged into the reference posture
     segmentation: str = "auto"  # "phases" column, joint "velocity", or "auto" (phases if present)
-    smooth_s: float = 0.05  # velocity segmentation: moving-average length
-    lag_s: float = 0.1  # velocity segmentation: speed = displacement over this lag
-    min_quiet_s: float = 0.15  # velocity segmentation: quiet this long to count as still
+    smooth_s: float = 0.1  # velocity segmentation: moving-average length
+    lag_s: float = 0.2  # velocity segmentation: speed = displacement over this lag
+    min_quiet_s: float = 0.2  # velocity segmentation: quiet this long to count as still
     quiet_speed: float | None = None  # RMS speed (units/s) under which the hand is still
     min_displacement: float | None = None  # RMS distance from rest that makes a hold
 

@@ -1,8 +1,10 @@
 """A small torch MLP grasp classifier with the same API as the GMM (CPU, seeded).
 
 torch lives in the ``mlp`` extra and is imported only inside this module's functions, so
-``import graspsim.classify`` works without it. Full-batch Adam on standardised features,
-early stopping on a stratified validation split (the best epoch's weights are kept).
+``import graspsim.classify`` works without it. Full-batch Adam on standardised features
+with Gaussian input noise (0.3 standard deviations); early stopping on a stratified
+validation split picks the epoch count, then (``refit=True``) the network is retrained on
+all samples for that many epochs.
 """
 
 from __future__ import annotations
@@ -50,8 +52,8 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         max_epochs: int = 600,
         patience: int = 60,
         validation_fraction: float = 0.2,
-        input_noise: float = 0.0,
-        refit: bool = False,
+        input_noise: float = 0.3,
+        refit: bool = True,
         random_state: int | np.random.Generator | None = None,
     ):
         self.hidden = hidden

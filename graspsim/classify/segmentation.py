@@ -16,7 +16,7 @@ from graspsim.classify.features import FeatureSpec
 from graspsim.errors import RecordingError
 
 #: Default thresholds for angle data (radians, RMS over the feature channels).
-RAD_QUIET_SPEED = 0.12
+RAD_QUIET_SPEED = 0.2
 RAD_MIN_DISPLACEMENT = 0.12
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from graspsim.types import CYBERGLOVE22_CHANNELS, FINGER15_CHANNELS, Recording
+from graspsim.types import CYBERGLOVE22_CHANNELS, Recording
 
 RATE = 100.0
 CLASSES = ("alpha", "beta", "gamma")
@@ -78,7 +78,7 @@ def synth_data(synth_dir):
     return load_dataset([synth_dir])
 
 
-def gaussian_blobs(rng, n_per_class=20, d=len(FINGER15_CHANNELS), n_classes=5, sep=1.5):
+def gaussian_blobs(rng, n_per_class=20, d=15, n_classes=5, sep=1.5):
     """Overlapping Gaussian classes in feature space (X, y)."""
     means = rng.normal(0, sep, size=(n_classes, d))
     X = np.concatenate([rng.normal(m, 1.0, size=(n_per_class, d)) for m in means])
