@@ -22,6 +22,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
 COVARIANCE_TYPES = ("full", "tied", "diag", "spherical")
+_ONE = np.ones(1)
 
 
 class GMMGraspClassifier(ClassifierMixin, BaseEstimator):
@@ -126,30 +127,35 @@ class GMMGraspClassifier(ClassifierMixin, BaseEstimator):
 
     # -- scoring ---------------------------------------------------------------------------
     def _build_scorer(self) -> None:
-        """Stack every class's components into padded arrays for the numpy scoring path."""
+        """Fold standardisation, every component, weight and prior into one matrix.
+
+        Component k of class c scores a raw vector x as
+        ``s_k = log w_k + log P(c) + log N(x) = x1^T Q_k x1`` with ``x1 = [x, 1]`` (a
+        quadratic form: Mahalanobis term, linear term and constants), so one product of
+        ``outer(x1, x1)`` with the stacked ``Q_k`` scores all components at once.
+        """
         d = len(self.scaler_mean_)
-        n_cls, k_max = len(self.mixtures_), int(max(m.n_components for m in self.mixtures_))
-        means = np.zeros((n_cls, k_max, d))
-        prec = np.zeros((n_cls, k_max, d, d))
-        log_w = np.full((n_cls, k_max), -np.inf)
-        log_det = np.zeros((n_cls, k_max))
+        inv_scale = 1.0 / self.scaler_scale_
+        shift = self.scaler_mean_ * inv_scale
+        jac = -np.log(self.scaler_scale_).sum()
+        cols, member = [], []
         for c, gm in enumerate(self.mixtures_):
-            k = gm.n_components
-            means[c, :k] = gm.means_
             chol = _full_precision_cholesky(gm, d)
-            prec[c, :k] = chol
-            log_w[c, :k] = np.log(gm.weights_)
-            log_det[c, :k] = np.log(np.abs(np.diagonal(chol, axis1=1, axis2=2))).sum(axis=1)
-            # pad unused components with a copy of the first (zero weight: exp(-inf) = 0)
-            means[c, k:], prec[c, k:], log_det[c, k:] = means[c, 0], chol[0], log_det[c, 0]
-        self._means = means.reshape(n_cls * k_max, d)
-        self._prec = prec.reshape(n_cls * k_max, d, d)
-        # constant per component: log weight + log det(precision chol) - d/2 log(2 pi)
-        self._const = (log_w + log_det - 0.5 * d * np.log(2 * np.pi)).reshape(n_cls, k_max)
-        self._shape = (n_cls, k_max)
-        self._diag = self.covariance_type in ("diag", "spherical")
-        if self._diag:
-            self._prec_diag = np.diagonal(self._prec, axis1=1, axis2=2).copy()
+            for k in range(gm.n_components):
+                W = inv_scale[:, None] * chol[k]  # x @ W - b = (z - mu_k) @ P_k
+                bk = (shift + gm.means_[k]) @ chol[k]
+                log_det = np.log(np.abs(np.diag(chol[k]))).sum()
+                const = (np.log(gm.weights_[k]) + self.class_log_prior_[c] + log_det
+                         - 0.5 * d * np.log(2 * np.pi) + jac)
+                Q = np.empty((d + 1, d + 1))
+                Q[:d, :d] = -0.5 * (W @ W.T)
+                Q[:d, d] = Q[d, :d] = 0.5 * (W @ bk)
+                Q[d, d] = const - 0.5 * bk @ bk
+                cols.append(Q.ravel())
+                member.append(c)
+        self._Q = np.ascontiguousarray(np.array(cols).T)  # ((d+1)^2, n_components_total)
+        self._member = np.zeros((len(member), len(self.mixtures_)))
+        self._member[np.arange(len(member)), member] = 1.0
 
     def class_log_likelihood(self, X) -> np.ndarray:
         """Per-class ``log p(x | lambda_v)`` (eq. 3) of raw features, shape (n, n_classes)."""
@@ -179,17 +185,13 @@ class GMMGraspClassifier(ClassifierMixin, BaseEstimator):
 
     def score_one(self, x: np.ndarray) -> np.ndarray:
         """Posterior probabilities of one raw feature vector, pure numpy (streaming path)."""
-        z = (x - self.scaler_mean_) / self.scaler_scale_
-        diff = z - self._means
-        if self._diag:
-            y = diff * self._prec_diag
-        else:
-            y = np.matmul(diff[:, None, :], self._prec)[:, 0, :]
-        s = self._const - 0.5 * np.einsum("ij,ij->i", y, y).reshape(self._shape)
-        m = s.max(axis=1, keepdims=True)
-        ll = np.log(np.exp(s - m).sum(axis=1)) + m[:, 0] + self.class_log_prior_
-        ll = np.exp(ll - ll.max())
-        return ll / ll.sum()
+        x1 = np.concatenate((x, _ONE))
+        s = np.dot((x1[:, None] * x1).reshape(-1), self._Q)
+        s -= s.max()
+        np.exp(s, out=s)
+        p = np.dot(s, self._member)
+        p /= p.sum()
+        return p
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
