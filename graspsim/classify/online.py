@@ -70,24 +70,22 @@ class OnlineGraspClassifier:
             f = np.mean(list(self._recent)[-n:], axis=0)
         if self.spec.reference == "rest":
             f = f - self.segmenter.rest_ref
-        p = self.classifier.score_one(f)
-        k = int(np.argmax(p))
-        self.latest = GraspPrediction(
-            self._classes[k], {c: float(v) for c, v in zip(self._classes, p, strict=True)}, time
-        )
+        self.latest = self._prediction(self.classifier.score_one(f), time)
         return self.latest
+
+    def _prediction(self, p: np.ndarray, time) -> GraspPrediction:
+        probs = p.tolist()
+        k = probs.index(max(probs))
+        return GraspPrediction(self._classes[k], dict(zip(self._classes, probs, strict=True)), time)
 
     def current(self, time: float | None = None) -> GraspPrediction | None:
         """Prediction for the latest window against the last rest posture (any frame)."""
         if self.segmenter.rest_ref is None or not self._recent:
             return None
-        x = self._recent[-1]
         if self.spec.reduce == "window_mean":
             x = np.mean(self._recent, axis=0)
+        else:
+            x = self._recent[-1]
         if self.spec.reference == "rest":
             x = x - self.segmenter.rest_ref
-        p = self.classifier.score_one(x)
-        k = int(np.argmax(p))
-        return GraspPrediction(
-            self._classes[k], {c: float(v) for c, v in zip(self._classes, p, strict=True)}, time
-        )
+        return self._prediction(self.classifier.score_one(x), time)
