@@ -13,6 +13,7 @@ from graspsim.assets import list_names, resolve
 from graspsim.errors import SpecError
 from graspsim.hands.geometry import GEOMETRY_TYPES, Geometry, combined_mass_properties
 from graspsim.hands.spec import (
+    APPROACH_FIELDS,
     Coupling,
     FingerSpec,
     GraspPosture,
@@ -218,6 +219,35 @@ def _postures(r: _Reader, data, where: str, independent: tuple[str, ...]) -> dic
     return out
 
 
+def _approach(r: _Reader, data, where: str) -> dict[str, object]:
+    """The optional per-grasp approach overrides (see spec.APPROACH_FIELDS)."""
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise r.fail(where, "expected a mapping of approach settings")
+    out: dict[str, object] = {}
+    for key, value in data.items():
+        kind = APPROACH_FIELDS.get(key)
+        at = f"{where}.{key}"
+        if kind is None:
+            raise r.fail(at, f"unknown approach setting (known: {tuple(APPROACH_FIELDS)})")
+        if isinstance(kind, tuple):
+            if value not in kind:
+                raise r.fail(at, f"expected one of {kind}, got {value!r}")
+            out[key] = value
+        elif kind is bool:
+            if not isinstance(value, bool):
+                raise r.fail(at, f"expected true or false, got {value!r}")
+            out[key] = value
+        elif kind is tuple:
+            out[key] = r.vector(value, at)
+        elif key == "tilt":
+            out[key] = r.angle(value, at)
+        else:
+            out[key] = r.number(value, at)
+    return out
+
+
 def _dfs_order(r: _Reader, palm: str, joints: list[JointSpec], wheres: list[str]):
     children: dict[str, list[int]] = {}
     child_of: dict[str, int] = {}
@@ -280,6 +310,7 @@ def _finalise(r: _Reader, data: dict, name: str, source: Path, palm: str, all_jo
         grasps[g] = GraspPosture(
             _postures(r, r.get(gd, "preshape", f"grasps.{g}"), f"grasps.{g}.preshape", independent),
             _postures(r, r.get(gd, "closed", f"grasps.{g}"), f"grasps.{g}.closed", independent),
+            _approach(r, gd.get("approach"), f"grasps.{g}.approach"),
         )
     for g in grasps_data:
         if g not in GRASP_TYPES:

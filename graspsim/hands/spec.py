@@ -50,12 +50,35 @@ class FingerSpec:
     tip_point: Vec3
 
 
+#: Fields an optional per-grasp ``approach:`` entry of hand.yaml may set (the trial planner's
+#: approach rule, graspsim.sim.defaults.ApproachRule): name -> allowed strings, or the type.
+APPROACH_FIELDS: dict[str, tuple[str, ...] | type] = {
+    "side": ("top", "side", "auto"),
+    "orient": ("spread_long", "fingers_down", "squeeze_thin", "palm_up"),
+    "reach": ("palm", "tips"),
+    "target": ("com", "top"),
+    "move": ("approach", "down", "fingers"),
+    "clearance": float,  # m
+    "along_fingers": float,
+    "top_depth": float,  # m
+    "standoff": float,  # m
+    "offset": tuple,  # (x, y, z) m: where the target point sits in the palm frame
+    "flip": bool,  # turn the hand 180 deg about the approach direction
+    "tilt": float,  # radians (degrees in a deg file): pitch the hand about its spread line
+}
+
+
 @dataclass(frozen=True)
 class GraspPosture:
-    """Pre-shape and closed posture of one grasp type, over independent joints (radians)."""
+    """Pre-shape and closed posture of one grasp type, over independent joints (radians).
+
+    ``approach`` holds optional per-hand overrides of the planner's approach rule for this
+    grasp type (keys of APPROACH_FIELDS; lengths in m, ``tilt`` in radians); empty by default.
+    """
 
     preshape: dict[str, float]
     closed: dict[str, float]
+    approach: dict[str, object] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

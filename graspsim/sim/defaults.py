@@ -8,7 +8,7 @@ sees it) and the object's collision mesh at its resting pose.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -25,12 +25,23 @@ class ApproachRule:
       ``auto`` (side for objects taller than wide, else top).
     orient: ``spread_long`` (the line of finger bases along the object's long axis),
       ``fingers_down`` (open fingers point down), ``squeeze_thin`` (thumb-to-fingers line
-      along the object's thinnest horizontal axis).
+      along the object's thinnest horizontal axis), ``palm_up`` (palm facing up, fingers
+      pointing across the object's long axis: a hook from below, e.g. under a bar).
     reach: ``palm`` (palm frame stops ``clearance`` short of the object's surface) or
       ``tips`` (pre-shape fingertip centroid at the target point, ``clearance`` beyond it).
     along_fingers: for ``palm`` reach, 0.5 puts the target at the centre of the loop the
       closed fingers make (``tips`` reach: midway between thumb and fingers).
     target: ``com`` or ``top`` (``top_depth`` below the object's top, capped at half height).
+    offset: when given, the palm-frame point (m) where the target point ends up, instead of
+      the ``reach`` derivation.
+    flip: turn the hand 180 deg about the approach direction.
+    tilt: radians the hand is pitched about its spread line (the approach keeps its direction).
+    move: ``approach`` (the hand moves in along the approach direction), ``down`` (it comes
+      down from above onto its final pose) or ``fingers`` (it moves along its pointing
+      fingers, e.g. sliding them under a bar).
+
+    A hand overrides any field per grasp type with an ``approach:`` entry in its hand.yaml
+    grasp section (HandSpec.grasps[type].approach).
     """
 
     side: str
@@ -41,6 +52,10 @@ class ApproachRule:
     target: str = "com"
     top_depth: float = 0.0
     standoff: float = 0.05
+    offset: tuple[float, float, float] | None = None
+    flip: bool = False
+    tilt: float = 0.0
+    move: str = "approach"
 
 
 #: The per-grasp-type table (tuned with ``graspsim trial`` on the shipped hands and objects).
@@ -119,6 +134,17 @@ def default_postures(hand, grasp_type: str) -> tuple[dict, dict]:
     return dict(posture.preshape), dict(posture.closed)
 
 
+def approach_rule(hand, grasp_type: str) -> ApproachRule:
+    """The approach rule of a grasp type with the hand's per-grasp overrides applied."""
+    if grasp_type not in APPROACH:
+        raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
+    posture = hand.grasps.get(grasp_type)
+    overrides = dict(getattr(posture, "approach", None) or {})
+    if "offset" in overrides:
+        overrides["offset"] = tuple(float(v) for v in overrides["offset"])
+    return replace(APPROACH[grasp_type], **overrides)
+
+
 def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
                closed: dict | None = None) -> GraspPlan:
     """Default plan for the world's hand and object (object at its resting pose).
@@ -131,7 +157,7 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     d_pre, d_closed = default_postures(hand, grasp_type)
     preshape = d_pre if preshape is None else dict(preshape)
     closed = d_closed if closed is None else dict(closed)
-    rule = APPROACH[grasp_type]
+    rule = approach_rule(hand, grasp_type)
 
     # hand geometry in the palm frame at the pre-shape
     world.teleport_hand(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
@@ -185,8 +211,17 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
         rot = _align(a, f, d, np.array([0.0, 0.0, -1.0]))
     elif rule.orient == "squeeze_thin":
         rot = _align(a, squeeze, d, thin_h)
+    elif rule.orient == "palm_up":
+        across = np.cross([0.0, 0.0, 1.0], long_axis)
+        if np.linalg.norm(across) < 1e-6:
+            across = np.array([-1.0, 0.0, 0.0])
+        rot = _align(a, f, np.array([0.0, 0.0, 1.0]), -across)
     else:
         raise SimulationError(f"unknown orient rule {rule.orient!r}")
+    if rule.flip:
+        rot = Rotation.from_rotvec(np.pi * d).as_matrix() @ rot
+    if rule.tilt:
+        rot = Rotation.from_rotvec(rule.tilt * (rot @ w)).as_matrix() @ rot
 
     target = com.copy() if rule.target == "com" else centre.copy()
     if rule.target == "top":
@@ -204,6 +239,12 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
         half = 0.5 * float(np.abs(ext) @ np.abs(d)) if rule.target == "com" else 0.0
         depth = half + rule.clearance
     in_palm = middle - a * float(middle @ a) + a * depth
+    if rule.offset is not None:
+        in_palm = np.asarray(rule.offset, dtype=float)
     palm = target - rot @ in_palm
     quat = Rotation.from_matrix(rot).as_quat()
+    if rule.move == "down":
+        d = np.array([0.0, 0.0, -1.0])
+    elif rule.move == "fingers":
+        d = _unit(rot @ f)
     return GraspPlan(preshape, closed, palm, quat, d, rule.standoff)

@@ -10,7 +10,7 @@ targets are remembered so that ``restore`` can re-send them (``restoreState`` do
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,7 +73,13 @@ def _pose(frame: np.ndarray) -> Pose:
 
 
 class World:
-    """One pybullet DIRECT client with a table plane at z = 0, a hand and an object."""
+    """One pybullet DIRECT client with a table plane at z = 0, a hand and an object.
+
+    ``on_step``: an optional observer called with the world at the end of every ``step()``
+    call (after all the steps of that call, divergence checked); None costs nothing.
+    """
+
+    on_step: Callable[[World], None] | None = None
 
     def __init__(self, settings: PhysicsSettings | None = None):
         self.settings = settings or PhysicsSettings()
@@ -309,6 +315,8 @@ class World:
                 step(physicsClientId=cid)
         self.steps += n
         self.check_divergence()
+        if self.on_step is not None:
+            self.on_step(self)
 
     def check_divergence(self) -> None:
         """Raise DivergenceError on NaN, runaway speed or an object below the table."""

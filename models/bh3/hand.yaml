@@ -182,10 +182,13 @@ poses:
     index.distal: 60, middle.lateral: 0.0, middle.proximal: 70, middle.distal: 60}
 grasps:
   hook:
+    # a hook from below: palm up, straight fingers slide under the bar (along the finger
+    # direction), then curl up around it; 20/70 deg encloses the bar without pushing it over
     preshape: {thumb.lateral: 0.0, thumb.proximal: 0, thumb.distal: 0, index.lateral: 0.0, index.proximal: 0,
-      index.distal: 20, middle.lateral: 0.0, middle.proximal: 0, middle.distal: 20}
-    closed: {thumb.lateral: 0.0, thumb.proximal: 0, thumb.distal: 0, index.lateral: 0.0, index.proximal: 10,
-      index.distal: 85, middle.lateral: 0.0, middle.proximal: 10, middle.distal: 85}
+      index.distal: 0, middle.lateral: 0.0, middle.proximal: 0, middle.distal: 0}
+    closed: {thumb.lateral: 0.0, thumb.proximal: 0, thumb.distal: 0, index.lateral: 0.0, index.proximal: 20,
+      index.distal: 70, middle.lateral: 0.0, middle.proximal: 20, middle.distal: 70}
+    approach: {orient: palm_up, move: fingers, offset: [0.014, 0.0, 0.085], standoff: 0.08}
   power:
     preshape: {thumb.lateral: 0, thumb.proximal: 0, thumb.distal: 0, index.lateral: 8, index.proximal: 10,
       index.distal: 5, middle.lateral: -8, middle.proximal: 10, middle.distal: 5}

@@ -303,12 +303,15 @@ poses:
     ring.inner: 65, ring.outer: 60}
 grasps:
   hook:
-    preshape: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
-      index.inner: 0, index.outer: 20, middle.abduction: 0.0, middle.inner: 0, middle.outer: 20, ring.abduction: 0.0,
-      ring.inner: 0, ring.outer: 20}
-    closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
-      index.inner: 10, index.outer: 75, middle.abduction: 0.0, middle.inner: 10, middle.outer: 75, ring.abduction: 0.0,
-      ring.inner: 10, ring.outer: 75}
+    # a hook from below: palm up, straight fingers (drawn together) slide under the bar along
+    # their length, then curl up around it; the thumb stays lateral, out of the way
+    preshape: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 8,
+      index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: -8,
+      ring.inner: 0, ring.outer: 4}
+    closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 8,
+      index.inner: 20, index.outer: 60, middle.abduction: 0.0, middle.inner: 20, middle.outer: 60, ring.abduction: -8,
+      ring.inner: 20, ring.outer: 60}
+    approach: {orient: palm_up, move: fingers, offset: [0.011, 0.0, 0.15], standoff: 0.08}
   power:
     preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 5, thumb.outer: 5, index.abduction: 0.0,
       index.inner: 5, index.outer: 5, middle.abduction: 0.0, middle.inner: 5, middle.outer: 5, ring.abduction: 0.0,

@@ -90,7 +90,9 @@ def test_degrees_and_radians_agree(tmp_path):
             if "rpy" in j.get("origin", {}):
                 j["origin"]["rpy"] = [v * scale for v in j["origin"]["rpy"]]
     for section in (data["poses"], *[g for g in data["grasps"].values()]):
-        for posture in section.values():
+        for name, posture in section.items():
+            if name == "approach":  # per-grasp approach data: lengths, not angles
+                continue
             for k in posture:
                 posture[k] *= scale
     data["units"] = "rad"
