@@ -320,12 +320,15 @@ grasps:
       index.inner: 60, index.outer: 55, middle.abduction: 0.0, middle.inner: 60, middle.outer: 55, ring.abduction: 0.0,
       ring.inner: 60, ring.outer: 55}
   cylindrical:
-    preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 5, thumb.outer: 10, index.abduction: 0.0,
-      index.inner: 10, index.outer: 10, middle.abduction: 0.0, middle.inner: 10, middle.outer: 10, ring.abduction: 0.0,
-      ring.inner: 10, ring.outer: 10}
-    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 40, thumb.outer: 45, index.abduction: 0.0,
+    # the thumb starts half-rolled (above the object, out of the approach path) and rolls into
+    # opposition while the fingers wrap; the object sits against the palm below the finger bases
+    preshape: {thumb.roll: 45, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: 0.0,
+      ring.inner: 0, ring.outer: 4}
+    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 20, thumb.outer: 20, index.abduction: 0.0,
       index.inner: 50, index.outer: 60, middle.abduction: 0.0, middle.inner: 50, middle.outer: 60, ring.abduction: 0.0,
       ring.inner: 50, ring.outer: 60}
+    approach: {offset: [0.036, -0.015, 0.055]}
   lateral_pinch:
     preshape: {thumb.roll: 20, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 45, index.outer: 60, middle.abduction: 0.0, middle.inner: 45, middle.outer: 60, ring.abduction: 0.0,
