@@ -46,3 +46,15 @@ def test_torch_global_rng_is_left_alone():
     torch.manual_seed(123)
     MLPGraspClassifier(random_state=0, max_epochs=5).fit(X, y)
     assert torch.equal(torch.rand(3), expected)
+
+
+def _mlp_checks():
+    from sklearn.utils.estimator_checks import parametrize_with_checks
+
+    # No check is skipped for the MLP either.
+    return parametrize_with_checks([MLPGraspClassifier(max_epochs=20, patience=5)])
+
+
+@_mlp_checks()
+def test_sklearn_estimator_checks_mlp(estimator, check):
+    check(estimator)
