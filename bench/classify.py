@@ -115,7 +115,8 @@ def main() -> int:
         print(f"MLP numpy scoring p50 {m50:.1f}, p99 {m99:.1f} µs")
     goals = {"gmm_loso_ge_95": acc["gmm_loso"] >= 0.95,
              "mlp_ge_gmm": acc.get("mlp_loso", 0) >= acc["gmm_loso"],
-             "gmm_p99_le_50us": p99 <= 50}
+             "gmm_score_p99_le_50us": s99 <= 50,
+             "gmm_every_frame_pipeline_p99_le_50us": p99 <= 50}
     out["goals_met"] = goals
     print(json.dumps(out))
     return 0
