@@ -72,3 +72,36 @@ def test_unlabelled_file_is_refused_with_its_name(tmp_path, capsys):
     assert main(["classify", "train", "--data", str(tmp_path), "--model", "gmm",
                  "-o", str(tmp_path / "m")]) == 2
     assert "lonely.csv" in capsys.readouterr().err
+
+
+def test_third_party_text_files_through_a_column_map(tmp_path, capsys):
+    """Whitespace files, split date/time columns, CyberGlove-18 in degrees, a flag column,
+    one grasp per file in DATA/<label>/, no phase column (velocity segmentation)."""
+    from datetime import datetime, timedelta
+
+    from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS
+
+    rng = np.random.default_rng(9)
+    postures = class_postures(rng, 3)
+    keep = [CYBERGLOVE22_CHANNELS.index(c) for c in CYBERGLOVE18_CHANNELS]
+    t0 = datetime(2024, 5, 1, 9, 30)
+    for k, label in enumerate(("pinch", "wrap", "hang")):
+        for t in range(6):
+            rec = make_recording(rng, label, postures[k], "x", t)
+            lines = []
+            for i, row in enumerate(np.rad2deg(rec.values[:, keep])):
+                stamp = (t0 + timedelta(seconds=rec.times[i])).strftime("%Y-%m-%d %H:%M:%S.%f")
+                lines.append(stamp + " " + " ".join(f"{v:.2f}" for v in row) + " 1")
+            (tmp_path / "data" / label).mkdir(parents=True, exist_ok=True)
+            (tmp_path / "data" / label / f"t{t}.txt").write_text("\n".join(lines) + "\n")
+    cmap = tmp_path / "lab.columns.yaml"
+    cmap.write_text(
+        "delimiter: whitespace\nheader: false\n"
+        "time: {columns: [0, 1], format: '%Y-%m-%d %H:%M:%S.%f'}\n"
+        f"layout: cyberglove18\nchannels: {list(range(2, 20))}\nunits: deg\nignore: [20]\n")
+    out = tmp_path / "m"
+    assert main(["classify", "train", "--data", str(tmp_path / "data"), "--column-map",
+                 str(cmap), "--model", "gmm", "-o", str(out), "--cv", "kfold", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["classes"] == ["hang", "pinch", "wrap"] and summary["cv_accuracy"] > 0.9
+    assert json.loads((out / "manifest.json").read_text())["layout"] == "cyberglove18"
