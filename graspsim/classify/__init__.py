@@ -1,25 +1,33 @@
 """Grasp-type recognition: features, segmentation, GMM and MLP classifiers, model store.
 
-torch is needed only by the MLP (``graspsim.classify.mlp``), imported on first use.
+Names are imported on first use, so ``graspsim --help`` stays fast and torch is needed
+only by the MLP (``graspsim.classify.mlp``).
 """
 
-from graspsim.classify.choice import choose_preshape
-from graspsim.classify.features import FeatureSpec
-from graspsim.classify.gmm import GMMGraspClassifier
-from graspsim.classify.online import OnlineGraspClassifier
-from graspsim.classify.segmentation import GraspSegment, StreamSegmenter, find_segments
-from graspsim.classify.store import StoredModel, load_model, save_model
+from __future__ import annotations
 
-__all__ = [
-    "FeatureSpec", "GMMGraspClassifier", "GraspSegment", "OnlineGraspClassifier",
-    "StoredModel", "StreamSegmenter", "choose_preshape", "find_segments", "load_model",
-    "save_model", "MLPGraspClassifier",
-]
+import importlib
+
+_WHERE = {
+    "FeatureSpec": "features",
+    "GMMGraspClassifier": "gmm",
+    "MLPGraspClassifier": "mlp",
+    "GraspSegment": "segmentation",
+    "StreamSegmenter": "segmentation",
+    "find_segments": "segmentation",
+    "OnlineGraspClassifier": "online",
+    "StoredModel": "store",
+    "load_model": "store",
+    "save_model": "store",
+    "choose_preshape": "choice",
+    "load_dataset": "dataset",
+    "evaluate": "evaluate",
+}
+
+__all__ = sorted(_WHERE)
 
 
 def __getattr__(name: str):
-    if name == "MLPGraspClassifier":
-        from graspsim.classify.mlp import MLPGraspClassifier
-
-        return MLPGraspClassifier
-    raise AttributeError(name)
+    if name in _WHERE:
+        return getattr(importlib.import_module(f"graspsim.classify.{_WHERE[name]}"), name)
+    raise AttributeError(f"module 'graspsim.classify' has no attribute {name!r}")

@@ -81,7 +81,9 @@ class StreamSegmenter:
     def __init__(self, spec: FeatureSpec, rate_hz: float, units: str = "rad"):
         self.spec, self.rate_hz = spec, float(rate_hz)
         self.quiet_speed, self.min_displacement = thresholds(spec, units)
-        self.n_smooth = frames(spec.smooth_s, rate_hz)
+        # a running median (odd, at least 3 frames) rejects single-sample sensor dropouts,
+        # which a moving average turns into speed spikes that break up a rest or a hold
+        self.n_smooth = max(3, frames(spec.smooth_s, rate_hz) | 1)
         self.n_lag = frames(spec.lag_s, rate_hz)
         self.n_quiet = frames(spec.min_quiet_s, rate_hz)
         self.n_settle = frames(spec.settle_s, rate_hz)
@@ -94,7 +96,6 @@ class StreamSegmenter:
         self.t = -1
         self.state = "init"
         self._raw = deque(maxlen=self.n_smooth)
-        self._sum = None
         self._smooth = deque(maxlen=self.n_lag + 1)
         self._quiet_run = 0
         self.rest_ref: np.ndarray | None = None
@@ -103,6 +104,7 @@ class StreamSegmenter:
         self._rest_frames = deque(maxlen=self.n_rest + self.n_lag)
         self.hold_start = -1
         self.speed = np.inf
+        self._armed = False
 
     def _rms(self, v: np.ndarray) -> float:
         return float(np.sqrt(np.dot(v, v) / len(v)))
@@ -110,12 +112,8 @@ class StreamSegmenter:
     def push(self, x: np.ndarray) -> GraspSegment | None:
         """Feed one frame (feature channels); return the segment when its key frame is reached."""
         self.t += 1
-        if len(self._raw) == self._raw.maxlen:
-            self._sum = self._sum - self._raw[0] + x
-        else:
-            self._sum = x.copy() if self._sum is None else self._sum + x
         self._raw.append(x)
-        smooth = self._sum / len(self._raw)
+        smooth = np.median(self._raw, axis=0) if len(self._raw) >= 3 else x
         self._smooth.append(smooth)
         if len(self._smooth) > self.n_lag:
             self.speed = self._rms(smooth - self._smooth[0]) * self.rate_hz / self.n_lag
@@ -127,8 +125,12 @@ class StreamSegmenter:
                 self.state = "rest"
                 self._rest_frames.append((t, x))
             elif state == "rest" and not quiet:
-                self._freeze_rest()
-                self.state = "motion"
+                if self._rest_frames:
+                    self._freeze_rest()
+                    self._armed = True
+                    self.state = "motion"
+                elif self.rest_ref is not None:  # a brief rest: keep the last rest posture
+                    self.state = "motion"
             return None
         if state == "motion":
             if self._quiet_run >= self.n_quiet:
@@ -144,7 +146,8 @@ class StreamSegmenter:
             self.state = "motion"
             return None
         key = self.hold_start + self.n_settle
-        if t == key:
+        if t == key and self._armed:
+            self._armed = False  # one key frame per grasp: re-armed only by a new rest
             r0, r1 = self.rest_span
             return GraspSegment(r0, r1, self.hold_start, key, self.n_window)
         return None

@@ -11,7 +11,8 @@ from graspsim.classify.mlp import MLPGraspClassifier  # noqa: E402
 
 
 def test_import_classify_does_not_import_torch():
-    code = "import sys, graspsim.classify; assert 'torch' not in sys.modules"
+    code = ("import sys, graspsim.classify as c; c.load_model('default'); c.GMMGraspClassifier; "
+            "c.OnlineGraspClassifier; assert 'torch' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
