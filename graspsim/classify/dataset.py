@@ -236,6 +236,7 @@ def with_thresholds(spec: FeatureSpec, data: Dataset) -> FeatureSpec:
         return spec  # angle defaults apply
     return replace(
         spec,
-        quiet_speed=spec.quiet_speed or 1.0 * typical,
-        min_displacement=spec.min_displacement or 0.3 * typical,
+        # the ratios of the angle defaults (0.2 rad/s, 0.12 rad) to the shipped data's 0.59 rad
+        quiet_speed=spec.quiet_speed or 0.35 * typical,
+        min_displacement=spec.min_displacement or 0.2 * typical,
     )

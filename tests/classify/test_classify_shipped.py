@@ -77,3 +77,22 @@ def test_held_out_subject_accuracy_floor(all_data):
     held = all_data.groups == "s08"
     clf = GMMGraspClassifier(random_state=0).fit(all_data.X[~held], all_data.y[~held])
     assert np.mean(clf.predict(all_data.X[held]) == all_data.y[held]) >= 0.9
+
+
+def test_raw_uncalibrated_model_gets_stream_thresholds_from_its_data(tmp_path, capsys):
+    """Without calibration the velocity thresholds are in raw counts, set by the trainer."""
+    from graspsim.cli import main
+
+    spec = tmp_path / "raw.json"
+    spec.write_text('{"calibrate": false}')
+    rec_dir = data_dir("recordings") / "synthetic"
+    out = tmp_path / "raw"
+    assert main(["classify", "train", "--data", str(rec_dir / "s01"), str(rec_dir / "s02"),
+                 "--features", str(spec), "--model", "gmm", "-o", str(out), "--cv", "none"]) == 0
+    stored = load_model(out)
+    assert stored.spec.calibrate is False and stored.spec.quiet_speed > 1.0
+    capsys.readouterr()
+    assert main(["classify", "predict", "--model", str(out), "--stream", "--json",
+                 str(rec_dir / "s04" / "hook_03.csv")]) == 0
+    preds = json.loads(capsys.readouterr().out)
+    assert [p["label"] for p in preds] == ["hook"]
