@@ -12,6 +12,9 @@ from pathlib import Path
 from graspsim.errors import UnknownNameError
 
 DATA_KINDS = ("models", "objects", "classifiers", "recordings")
+#: What one entry of each data directory is called in messages.
+_ENTRY = {"models": "hand", "objects": "object", "classifiers": "classifier",
+          "recordings": "recording"}
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
@@ -46,4 +49,4 @@ def resolve(kind: str, name_or_path: str | os.PathLike, marker: str) -> Path:
     candidate = data_dir(kind) / str(name_or_path) / marker
     if candidate.is_file():
         return candidate
-    raise UnknownNameError(kind.rstrip("s"), str(name_or_path), list_names(kind, marker))
+    raise UnknownNameError(_ENTRY.get(kind, kind), str(name_or_path), list_names(kind, marker))

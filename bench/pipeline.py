@@ -1,0 +1,115 @@
+"""Pipeline benchmark: glove bytes -> robot joint targets latency, live real-time factor with
+three hands and logging at 240 Hz, rerun logging overhead, demo wall time.
+
+Run: .venv/bin/python bench/pipeline.py [--skip-demo]   (prints figures, then one JSON line)
+Goals (issue 6): latency p99 <= 200 us; real-time factor >= 3; logging overhead <= 1.15.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.classify.store import load_model
+from graspsim.estimate import HumanPoseCompleter
+from graspsim.glove.protocol import RecordParser, encode_records
+from graspsim.glove.synthetic import make_subject, synthesize_subject_set
+from graspsim.pipeline import Session, SessionConfig, build_mappings
+from graspsim.types import GloveFrame
+
+HANDS = ("human", "bh3", "sah")
+
+
+def synthetic_stream(rate_hz: float, seed: int = 7):
+    """Raw frames of one synthetic subject doing every grasp type once, and its calibration."""
+    rng = np.random.default_rng(seed)
+    subject = make_subject("bench", rng)
+    recs = synthesize_subject_set(subject, 1, rng, rate_hz=rate_hz)
+    return np.vstack([r.values for r in recs]), recs[0].channels, subject.sensor.true_calibration()
+
+
+def bytes_to_targets_latency(n: int = 5000) -> tuple[float, float]:
+    """Per-frame latency (us) from one record's bytes to robot joint targets (BH3 and SAH)."""
+    values, channels, cal = synthetic_stream(100.0)
+    values = np.resize(values, (n, values.shape[1]))
+    records = encode_records(values.astype(int))
+    size = len(records) // n
+    parser = RecordParser(len(channels))
+    completer = HumanPoseCompleter(channels)
+    mappings = [m for name, m in build_mappings(("bh3", "sah")).items()]
+    clock = time.perf_counter_ns
+    out = np.empty(n)
+    for i in range(n):
+        chunk = records[i * size:(i + 1) * size]
+        t0 = clock()
+        parsed = parser.feed(chunk)
+        human = completer.complete(cal.apply(parsed.values[0], channels))
+        for m in mappings:
+            m.full(human)
+        out[i] = clock() - t0
+    return float(np.percentile(out, 50) / 1e3), float(np.percentile(out, 99) / 1e3)
+
+
+def session_run(rate_hz: float, rrd: Path | None) -> dict:
+    """Wall time of a session over a synthetic stream, with or without a rerun sink."""
+    values, channels, cal = synthetic_stream(rate_hz)
+    model = load_model("default")
+    sink = None
+    if rrd is not None:
+        from graspsim.log.session import SessionLogger
+
+        sink = SessionLogger(rrd)
+    frames = [GloveFrame(i / rate_hz, i, v, channels, "raw") for i, v in enumerate(values)]
+    t0 = time.perf_counter()
+    with Session(SessionConfig(hands=HANDS), model, sink=sink) as session:
+        session.begin(channels, rate_hz, cal, "raw")
+        session.run(frames)
+        events = len(session.events)
+        trial_seconds = sum(o.result.seconds for e in session.events for o in e.outcomes
+                            if o.result is not None)
+    wall = time.perf_counter() - t0
+    stream_seconds = len(values) / rate_hz
+    return {"wall_s": wall, "stream_s": stream_seconds, "grasps": events,
+            "trial_s": trial_seconds, "realtime_factor": stream_seconds / wall}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--skip-demo", action="store_true", help="do not time the demo")
+    args = parser.parse_args()
+
+    p50, p99 = bytes_to_targets_latency()
+    print(f"glove bytes -> BH3+SAH joint targets: p50 {p50:.1f} us, p99 {p99:.1f} us "
+          "(goal p99 <= 200 us)")
+    with tempfile.TemporaryDirectory() as tmp:
+        bare = session_run(240.0, None)
+        logged = session_run(240.0, Path(tmp) / "bench.rrd")
+    overhead = logged["wall_s"] / bare["wall_s"]
+    print(f"live session, 3 hands, 240 Hz, with logging: real-time factor "
+          f"{logged['realtime_factor']:.2f} ({logged['stream_s']:.1f} s of glove data in "
+          f"{logged['wall_s']:.2f} s, {logged['grasps']} grasps tried) (goal >= 3)")
+    print(f"without logging: real-time factor {bare['realtime_factor']:.2f}; logging overhead "
+          f"ratio {overhead:.3f} (goal <= 1.15)")
+    result = {"latency_p50_us": round(p50, 2), "latency_p99_us": round(p99, 2),
+              "realtime_factor": round(logged["realtime_factor"], 3),
+              "realtime_factor_no_logging": round(bare["realtime_factor"], 3),
+              "logging_overhead": round(overhead, 4)}
+    if not args.skip_demo:
+        from graspsim.demo import run_demo
+
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            report = run_demo(Path(tmp), progress=False)
+            demo_s = time.perf_counter() - t0
+        print(f"demo: {len(report.events)} grasps in {demo_s:.1f} s (goal < 120 s)")
+        result["demo_s"] = round(demo_s, 2)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,218 @@
+"""The main job: replay recordings through the whole pipeline and report per grasp and hand.
+
+``run_demo`` picks shipped recordings (a few per grasp type, from different subjects), runs
+one :class:`~graspsim.pipeline.Session` over them, and writes ``results.csv`` and a rerun
+recording. ``run_sources`` is the general form behind ``graspsim run``.
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from graspsim import assets
+from graspsim.errors import GraspSimError
+from graspsim.pipeline import GraspEvent, Session, SessionConfig
+from graspsim.types import GRASP_TYPES
+
+#: Columns of results.csv, one row per (grasp, hand).
+RESULT_COLUMNS = ("grasp", "source", "true_type", "recognised", "probability", "chosen",
+                  "hand", "object", "success", "reason", "lift_displacement_mm",
+                  "epsilon", "force_closure", "steps", "trial_seconds")
+
+
+@dataclass
+class Report:
+    """Everything a session found, with the files it wrote."""
+
+    hands: tuple[str, ...]
+    events: list[GraspEvent] = field(default_factory=list)
+    frames: int = 0
+    dropped: int = 0
+    seconds: float = 0.0
+    results_path: Path | None = None
+    rrd_path: Path | None = None
+
+    def rows(self) -> list[dict]:
+        """One flat row per (grasp, hand)."""
+        rows = []
+        for e in self.events:
+            p = e.prediction.probabilities.get(e.prediction.label, 0.0)
+            for o in e.outcomes:
+                r = o.result
+                q = getattr(r, "quality", None)
+                rows.append({
+                    "grasp": e.index, "source": e.source, "true_type": e.true_label or "",
+                    "recognised": e.prediction.label, "probability": round(p, 4),
+                    "chosen": e.chosen, "hand": o.hand, "object": o.object or "",
+                    "success": "" if r is None else bool(r.success),
+                    "reason": o.skipped if r is None else (r.reason or ""),
+                    "lift_displacement_mm": "" if r is None else round(
+                        r.lift_displacement * 1000, 2),
+                    "epsilon": "" if q is None else round(q.epsilon, 5),
+                    "force_closure": "" if q is None else bool(q.force_closure),
+                    "steps": "" if r is None else r.steps,
+                    "trial_seconds": "" if r is None else round(r.seconds, 4),
+                })
+        return rows
+
+    def write_csv(self, path: Path) -> Path:
+        """Write results.csv."""
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "w", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=RESULT_COLUMNS)
+            writer.writeheader()
+            writer.writerows(self.rows())
+        self.results_path = path
+        return path
+
+    def recognition_accuracy(self) -> float | None:
+        """Share of grasps whose recognised type equals the true one (None without labels)."""
+        known = [e for e in self.events if e.true_label]
+        if not known:
+            return None
+        return sum(e.prediction.label == e.true_label for e in known) / len(known)
+
+    def success_rates(self) -> dict[str, float]:
+        """Per hand: share of its trials that succeeded."""
+        out = {}
+        for hand in self.hands:
+            ran = [e.success(hand) for e in self.events if e.success(hand) is not None]
+            out[hand] = sum(ran) / len(ran) if ran else float("nan")
+        return out
+
+    def table(self) -> str:
+        """The summary table: true vs recognised type and success per hand, per grasp."""
+        head = f"{'#':>3} {'true type':<14}{'recognised':<14}{'p':>5}  {'object':<11}"
+        head += "".join(f"{h:>17}" for h in self.hands)
+        lines = [head, "-" * len(head)]
+        for e in self.events:
+            p = e.prediction.probabilities.get(e.prediction.label, 0.0)
+            obj = next((o.object for o in e.outcomes if o.object), "") or ""
+            cells = []
+            for h in self.hands:
+                o = next((o for o in e.outcomes if o.hand == h), None)
+                if o is None or o.result is None:
+                    cells.append("skipped")
+                else:
+                    cells.append("ok" if o.result.success else (o.result.reason or "fail"))
+            lines.append(f"{e.index:>3} {(e.true_label or '-'):<14}{e.prediction.label:<14}"
+                         f"{p:5.2f}  {obj:<11}" + "".join(f"{c:>17}" for c in cells))
+        lines.append("-" * len(head))
+        acc = self.recognition_accuracy()
+        rates = self.success_rates()
+        lines.append(f"grasps: {len(self.events)}   recognised correctly: "
+                     + ("n/a" if acc is None else f"{acc * 100:.0f} %")
+                     + "   success: " + ", ".join(f"{h} {r * 100:.0f} %" for h, r in
+                                                  rates.items()))
+        lines.append(f"frames: {self.frames} (dropped {self.dropped})   "
+                     f"wall time: {self.seconds:.1f} s")
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary with one row per (grasp, hand)."""
+        return {"grasps": len(self.events), "frames": self.frames, "dropped": self.dropped,
+                "recognition_accuracy": self.recognition_accuracy(),
+                "success_rates": self.success_rates(), "seconds": round(self.seconds, 3),
+                "rows": self.rows()}
+
+
+class Progress:
+    """One status line on stderr, redrawn in place on a TTY; silent when disabled."""
+
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.done = total, 0
+        self.enabled = enabled and sys.stderr.isatty()
+
+    def step(self, text: str) -> None:
+        """Advance by one and show ``text``."""
+        self.done += 1
+        if self.enabled:
+            sys.stderr.write(f"\r[{self.done:>3}/{self.total}] {text[:70]:<70}")
+            sys.stderr.flush()
+
+    def finish(self) -> None:
+        """End the status line."""
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def _open_sink(rrd: str | Path | None, hands: Sequence[str]):
+    if not rrd:
+        return None
+    from graspsim.log.session import SessionLogger
+
+    return SessionLogger(Path(rrd))
+
+
+def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "default",
+                rrd: str | Path | None = None, video: str | Path | None = None,
+                progress: bool = True, seconds: float | None = None,
+                total: int | None = None) -> Report:
+    """Run one session over several sources (each a SessionSource) and report."""
+    from graspsim.classify.store import load_model
+
+    model = load_model(classifier)
+    report = Report(config.hands)
+    start = time.perf_counter()
+    sink = _open_sink(rrd, config.hands)
+    sources = list(sources) if total is None else sources
+    bar = Progress(total if total is not None else len(sources), progress)
+    session = Session(config, model, sink=sink)
+    try:
+        for source in sources:
+            try:
+                session.begin(source.channels, source.rate_hz, source.calibration, source.units,
+                              source.label, source.object, source.name)
+                events = session.run(source.frames, realtime=source.realtime)
+            finally:
+                source.close()
+            last = events[-1] if events else None
+            bar.step(f"{Path(source.name).name}: " + (
+                f"{last.prediction.label}" if last else "no grasp found"))
+        report.events = list(session.events)
+        report.frames, report.dropped = session.frames, session.dropped
+    finally:
+        session.close()
+        bar.finish()
+    report.seconds = time.perf_counter() - start
+    if rrd:
+        report.rrd_path = Path(rrd)
+    return report
+
+
+def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Path]:
+    """A few recordings per grasp type, taken round-robin from different subjects."""
+    root = Path(folder) if folder else assets.data_dir("recordings") / "synthetic"
+    subjects = sorted(p for p in root.iterdir() if p.is_dir()) if root.is_dir() else []
+    if not subjects:
+        raise GraspSimError(f"{root}: no subject folders with recordings")
+    picked = []
+    for k, grasp_type in enumerate(GRASP_TYPES):
+        for i in range(per_type):
+            subject = subjects[(k + i * 3) % len(subjects)]
+            files = sorted(subject.glob(f"{grasp_type}_*.csv"))
+            if files:
+                picked.append(files[i % len(files)])
+    return picked
+
+
+def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "bh3", "sah"),
+             classifier: str = "default", recordings: str | Path | None = None,
+             rrd: bool = True, progress: bool = True) -> Report:
+    """Replay shipped recordings through the pipeline; write results.csv and demo.rrd."""
+    from graspsim.pipeline_sources import replay_source
+
+    files = demo_recordings(per_type, recordings)
+    out.mkdir(parents=True, exist_ok=True)
+    rrd_path = out / "demo.rrd" if rrd else None
+    config = SessionConfig(hands=hands)
+    sources = (replay_source(f) for f in files)
+    report = run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
+                         total=len(files))
+    report.write_csv(out / "results.csv")
+    return report

@@ -1,0 +1,306 @@
+"""Glove stream → calibration → recognition → pre-shape → mapping → hands → physics trials.
+
+A :class:`Session` consumes glove frames one at a time (live or replayed). Every frame is
+calibrated, completed to a 22-joint human posture, mapped onto each robot hand and sent as
+joint targets to that hand's own PyBullet world, where the hand follows the glove. The
+online classifier watches the stream; at each hold key frame it names the grasp type, each
+robot hand takes the type's pre-shape and the physics trial runs on the session's object.
+Nothing here reaches back upstream: stages talk through frames, postures and predictions.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from graspsim.errors import GraspSimError, UnknownNameError
+from graspsim.estimate import HumanPoseCompleter
+from graspsim.hands import HandSpec, load_hand
+from graspsim.hands.mapping import JointMapping, compile_mapping
+from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
+
+#: Hands a session drives when none are named.
+DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """What a session drives and how it decides."""
+
+    hands: tuple[str, ...] = DEFAULT_HANDS
+    object: str | None = None  # None: the recording's object, else the type's default object
+    threshold: float = 0.5  # below this class probability the grasp type is ``unknown``
+    closing: str = "type"  # closing posture: the type's closed posture, or "mapped" from the glove
+    accel: float = 9.81
+    seed: int = 0
+    follow_steps: int = 1  # physics steps per glove frame while a hand follows the glove
+
+
+@dataclass(frozen=True)
+class HandOutcome:
+    """One robot hand's trial for one recognised grasp (``result`` None when skipped)."""
+
+    hand: str
+    grasp_type: str
+    object: str | None
+    result: object | None  # graspsim.sim.results.TrialResult
+    skipped: str = ""
+
+
+@dataclass(frozen=True)
+class GraspEvent:
+    """A grasp found in the stream: when, what it was, what was recognised, how hands did."""
+
+    index: int
+    time: float
+    true_label: str | None
+    prediction: GraspPrediction
+    chosen: str
+    outcomes: tuple[HandOutcome, ...]
+    source: str = ""
+    preliminary: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    def success(self, hand: str) -> bool | None:
+        """Whether ``hand``'s trial succeeded (None when it did not run)."""
+        for o in self.outcomes:
+            if o.hand == hand:
+                return None if o.result is None else bool(o.result.success)
+        return None
+
+
+def default_object_for(grasp_type: str) -> str:
+    """The library object a grasp type uses when the session names none."""
+    from graspsim.scene import list_objects, load_object
+
+    names = list_objects()
+    preferred = [n for n in names if grasp_type in load_object(n).grasp_types]
+    if not preferred:
+        raise UnknownNameError(f"object for grasp type {grasp_type}", grasp_type, names)
+    return preferred[0]
+
+
+class HandDriver:
+    """One hand in its own world: follows mapped glove postures and runs physics trials."""
+
+    def __init__(self, hand: HandSpec, mapping: JointMapping, config: SessionConfig):
+        from graspsim.sim.world import World
+
+        self.hand, self.mapping, self.config = hand, mapping, config
+        self.world = World()
+        self.world.add_hand(hand)
+        self._trial_worlds: dict[str, object] = {}
+        self.targets = np.zeros(len(hand.joint_names))
+        #: set by a logger: observer_factory(hand name, world) -> World.on_step callable
+        self.observer_factory: Callable | None = None
+
+    def follow(self, human22: np.ndarray) -> np.ndarray:
+        """Send the mapped posture as joint targets and step; returns the targets."""
+        self.targets = self.mapping.full(human22)
+        self.world.set_joint_targets(self.targets)
+        if self.config.follow_steps:
+            self.world.step(self.config.follow_steps)
+        return self.targets
+
+    def joint_positions(self) -> np.ndarray:
+        """Current joint angles over the hand's joint names."""
+        return self.world.joint_array()
+
+    def trial_world(self, object_name: str):
+        """The world holding this hand and an object (built on first use)."""
+        from graspsim.scene import load_object
+        from graspsim.sim.world import World
+
+        if object_name not in self._trial_worlds:
+            world = World()
+            world.add_hand(self.hand)
+            world.add_object(load_object(object_name))
+            self._trial_worlds[object_name] = world
+        return self._trial_worlds[object_name]
+
+    def trial(self, grasp_type: str, object_name: str, preshape: dict[str, float],
+              closed: dict[str, float] | None, rng: np.random.Generator):
+        """Run the physics trial with a caller-given pre-shape (and closing posture)."""
+        from graspsim.sim.defaults import plan_grasp
+        from graspsim.sim.trial import TrialConfig, run_trial
+
+        world = self.trial_world(object_name)
+        world.reset()
+        plan = plan_grasp(world, grasp_type)
+        plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
+        cfg = TrialConfig(accel=self.config.accel)
+        if self.observer_factory is not None:
+            world.on_step = self.observer_factory(self.hand.name, world)
+        try:
+            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng)
+        finally:
+            world.on_step = None
+
+    def close(self) -> None:
+        """Close every world of this hand."""
+        self.world.close()
+        for w in self._trial_worlds.values():
+            w.close()
+        self._trial_worlds.clear()
+
+
+def build_mappings(hands: Iterable[str]) -> dict[str, JointMapping]:
+    """Load each named hand and compile its glove mapping."""
+    out = {}
+    for name in hands:
+        hand = load_hand(name)
+        out[hand.name] = compile_mapping(hand)
+    return out
+
+
+class Session:
+    """Drives hands from a glove stream and runs a trial at each recognised grasp."""
+
+    def __init__(self, config: SessionConfig, classifier, sink=None,
+                 on_event: Callable[[GraspEvent], None] | None = None):
+        self.config = config
+        self.classifier = classifier
+        self.sink = sink
+        self.on_event = on_event
+        self.rng = np.random.default_rng(config.seed)
+        self.mappings = build_mappings(config.hands)
+        self.drivers = {name: HandDriver(m.hand, m, config) for name, m in self.mappings.items()}
+        self.events: list[GraspEvent] = []
+        self.frames = 0
+        self.dropped = 0
+        self.unknown = 0
+        self.online = None
+        self._labels: str | None = None
+        self._object_hint: str | None = None
+        self._source = ""
+        if sink is not None:
+            sink.begin_session(self)
+
+    def begin(self, channels: tuple[str, ...], rate_hz: float, calibration=None,
+              units: str = "raw", label: str | None = None, object_name: str | None = None,
+              source: str = "") -> None:
+        """Start a new stream (a file, a glove): its layout, rate, calibration and context."""
+        from graspsim.classify.online import OnlineGraspClassifier
+
+        self.channels = tuple(channels)
+        self.calibration = calibration
+        self.units = units
+        self.rate_hz = float(rate_hz)
+        angle_units = "rad" if (calibration is not None or units in ("rad", "deg")) else "raw"
+        self.online = OnlineGraspClassifier.from_model(self.classifier, rate_hz, self.channels,
+                                                       None, angle_units)
+        self.completer = HumanPoseCompleter(self.channels)
+        self._labels, self._object_hint, self._source = label, object_name, source
+        if self.sink is not None:
+            self.sink.begin_stream(self, source)
+
+    # ------------------------------------------------------------------ per frame
+    def angles(self, values: np.ndarray) -> np.ndarray:
+        """Calibrated joint angles (radians) over the session's channels."""
+        v = np.asarray(values, dtype=float)
+        if self.calibration is not None:
+            return self.calibration.apply(v, self.channels)
+        if self.units == "deg":
+            return np.deg2rad(v)
+        return v
+
+    def push(self, frame: GloveFrame) -> GraspEvent | None:
+        """Process one glove frame; returns a GraspEvent when a grasp was recognised and tried."""
+        if frame.values is None or not np.all(np.isfinite(frame.values)):
+            self.dropped += 1
+            return None
+        self.frames += 1
+        angles = self.angles(frame.values)
+        human22 = self.completer.complete(angles)
+        targets = {name: d.follow(human22) for name, d in self.drivers.items()}
+        prediction = self.online.push(angles, frame.time)
+        if self.sink is not None:
+            self.sink.log_frame(self, frame, human22, targets, self.online.latest)
+        if prediction is None:
+            return None
+        return self._grasp(prediction, human22, frame.time)
+
+    def _grasp(self, prediction: GraspPrediction, human22: np.ndarray, t: float) -> GraspEvent:
+        from graspsim.classify.choice import choose_preshape
+
+        p_best = max(prediction.probabilities.values())
+        chosen = prediction.label if p_best >= self.config.threshold else UNKNOWN
+        if chosen == UNKNOWN:
+            self.unknown += 1
+        object_name = self.config.object or self._object_hint
+        outcomes, preliminary = [], {}
+        for name, driver in self.drivers.items():
+            hand = driver.hand
+            mapped = dict(zip(hand.independent_joints,
+                              driver.mapping.independent(human22).tolist(), strict=True))
+            preliminary[name] = mapped
+            kind, preshape = choose_preshape(prediction, hand, self.config.threshold)
+            grasp_type = kind if kind in GRASP_TYPES else None
+            obj = object_name or (default_object_for(grasp_type) if grasp_type else None)
+            if grasp_type is None and obj is not None:
+                from graspsim.scene import load_object
+
+                grasp_type = load_object(obj).grasp_types[0]
+            if grasp_type is None or obj is None:
+                outcomes.append(HandOutcome(name, chosen, obj, None,
+                                            "grasp type unknown and no object given"))
+                continue
+            closed = mapped if self.config.closing == "mapped" else None
+            try:
+                result = driver.trial(grasp_type, obj, preshape, closed, self.rng)
+            except GraspSimError as exc:
+                outcomes.append(HandOutcome(name, grasp_type, obj, None, str(exc)))
+                continue
+            outcomes.append(HandOutcome(name, grasp_type, obj, result))
+        event = GraspEvent(len(self.events), float(t), self._labels, prediction, chosen,
+                           tuple(outcomes), source=self._source, preliminary=preliminary)
+        self.events.append(event)
+        if self.sink is not None:
+            self.sink.log_event(self, event)
+        if self.on_event is not None:
+            self.on_event(event)
+        return event
+
+    # ------------------------------------------------------------------ streams
+    def run(self, frames: Iterable[GloveFrame], realtime: bool = False) -> list[GraspEvent]:
+        """Consume frames until the source ends; paced to their timestamps when ``realtime``."""
+        if self.online is None:
+            raise GraspSimError("Session.run: call begin() with the stream's layout first")
+        start_wall, start_time = None, None
+        found = []
+        for frame in frames:
+            if realtime:
+                if start_wall is None:
+                    start_wall, start_time = time.perf_counter(), frame.time
+                delay = (frame.time - start_time) - (time.perf_counter() - start_wall)
+                if delay > 0:
+                    time.sleep(delay)
+            event = self.push(frame)
+            if event is not None:
+                found.append(event)
+        return found
+
+    def run_recording(self, rec, calibration=None) -> list[GraspEvent]:
+        """Replay a Recording as fast as possible (labels and object from the recording)."""
+        label = rec.meta.get("grasp_type") or (rec.labels[-1] if rec.labels else None)
+        self.begin(rec.channels, rec.rate_hz or 100.0, calibration, rec.units, label,
+                   rec.meta.get("object"), rec.source)
+        frames = (GloveFrame(float(rec.times[i]), i, rec.values[i], rec.channels, rec.units)
+                  for i in range(len(rec)))
+        return self.run(frames)
+
+    def close(self) -> None:
+        """Close every world (and the sink)."""
+        for d in self.drivers.values():
+            d.close()
+        if self.sink is not None:
+            self.sink.close()
+            self.sink = None
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,92 @@
+"""The glove-to-grasp pipeline end to end: replay, emulated glove on a pty, bad sources."""
+
+import json
+
+import numpy as np
+import pytest
+
+from graspsim.assets import data_dir
+from graspsim.classify.store import load_model
+from graspsim.cli import main
+from graspsim.demo import run_sources
+from graspsim.pipeline import Session, SessionConfig
+from graspsim.pipeline_sources import emulate_source, replay_source
+
+RECORDINGS = data_dir("recordings") / "synthetic"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model("default")
+
+
+def test_replay_recognises_and_tests_the_grasp(model):
+    src = replay_source(RECORDINGS / "s02" / "cylindrical_03.csv")
+    with Session(SessionConfig(hands=("bh3",)), model) as session:
+        session.begin(src.channels, src.rate_hz, src.calibration, src.units, src.label,
+                      src.object, src.name)
+        events = session.run(src.frames)
+        # every frame drove the hand: its world's joints moved toward the mapped targets
+        moved = session.drivers["bh3"].joint_positions()
+    assert len(events) == 1
+    event = events[0]
+    assert event.true_label == "cylindrical"
+    assert event.prediction.label == "cylindrical"
+    (outcome,) = event.outcomes
+    assert outcome.object == src.object
+    assert outcome.result is not None and outcome.result.grasp_type == "cylindrical"
+    assert outcome.result.steps > 100
+    assert np.abs(moved).max() > 0.1
+
+
+def test_emulated_glove_over_a_pty_end_to_end(model, tmp_path):
+    src = emulate_source(seed=3, rate_hz=100.0)
+    assert src.name.startswith("emulate:/dev/")
+    rrd = tmp_path / "run.rrd"
+    report = run_sources([src], SessionConfig(hands=("bh3",)), "default", rrd=rrd,
+                         progress=False)
+    # one synthetic subject performs each of the five types once
+    assert len(report.events) >= 4
+    assert report.frames > 500
+    recognised = [e.prediction.label for e in report.events]
+    assert len(set(recognised)) >= 3
+    assert all(e.outcomes[0].result is not None for e in report.events if e.chosen != "unknown")
+    assert rrd.stat().st_size > 10_000
+
+
+def test_run_json_over_a_replay(capsys):
+    path = RECORDINGS / "s03" / "power_02.csv"
+    code = main(["run", "--source", f"replay:{path}", "--hands", "bh3", "--json"])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["grasps"] == 1
+    (row,) = out["rows"]
+    assert row["true_type"] == "power" and row["hand"] == "bh3"
+    assert row["success"] in (True, False)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["run", "--source", "replay:/nope/missing.csv", "--hands", "bh3"], "no such recording"),
+    (["run", "--source", "serial:/dev/does-not-exist", "--hands", "bh3",
+      "--calibration", str(RECORDINGS / "s01" / "calibration.yaml")], "does-not-exist"),
+    (["run", "--source", "replay:" + str(RECORDINGS / "s01" / "hook_01.csv"),
+      "--hands", "nohand"], "unknown hand 'nohand'"),
+    (["run", "--source", "tape:x"], "expected one of"),
+])
+def test_bad_sources_give_one_line_errors(argv, needle, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err
+    assert len(err.splitlines()) == 1
+
+
+def test_demo_smoke_on_a_reduced_set(tmp_path, capsys):
+    code = main(["demo", "--out", str(tmp_path), "--per-type", "1", "--hands", "bh3",
+                 "--quiet"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "recognised correctly" in out
+    rows = (tmp_path / "results.csv").read_text().splitlines()
+    assert rows[0].startswith("grasp,source,true_type")
+    assert len(rows) == 1 + 5
+    assert (tmp_path / "demo.rrd").stat().st_size > 10_000
