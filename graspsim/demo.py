@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -141,12 +141,13 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def _open_sink(rrd: str | Path | None, hands: Sequence[str]):
-    if not rrd:
+def _open_sink(rrd: str | Path | None, video: str | Path | None = None):
+    """The session's logger: a rerun file (beside the video when only a video is asked for)."""
+    if not rrd and not video:
         return None
     from graspsim.log.session import SessionLogger
 
-    return SessionLogger(Path(rrd))
+    return SessionLogger(Path(rrd) if rrd else Path(video).with_suffix(".rrd"), video=video)
 
 
 def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "default",
@@ -159,7 +160,7 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
     model = load_model(classifier)
     report = Report(config.hands)
     start = time.perf_counter()
-    sink = _open_sink(rrd, config.hands)
+    sink = _open_sink(rrd, video)
     sources = list(sources) if total is None else sources
     bar = Progress(total if total is not None else len(sources), progress)
     session = Session(config, model, sink=sink)

@@ -199,7 +199,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
                    help="closing posture: the grasp type's (default) or the glove's mapped one")
     p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
     p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
-    p.add_argument("--video", metavar="MP4", help="render the trials to an mp4 (tiny renderer)")
+    p.add_argument("--video", metavar="MP4",
+                   help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
+                        "rerun file goes beside it")
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--quiet", action="store_true", help="no progress output")
 
