@@ -42,6 +42,10 @@ class PhysicsSettings:
     palm_max_force: float = 500.0
     max_speed: float = 20.0  # m/s; faster object or palm counts as divergence
     floor_margin: float = 0.05  # object centre this far below the table top counts as divergence
+    #: kg m^2: every hand link's principal inertia is raised to at least this (like a motor's
+    #: armature). Gram-light phalanges with 1e-8 kg m^2 leave the solver unable to pass motor
+    #: torque through contacts to a 100x heavier object (fingers then press with < 1 N).
+    min_link_inertia: float = 1e-4
 
 
 @dataclass(frozen=True)
@@ -168,6 +172,12 @@ class World:
         for link in self._link_index.values():
             self._call(pybullet.changeDynamics, body, link,
                        lateralFriction=self.settings.hand_friction)
+            if link >= 0 and self.settings.min_link_inertia > 0:
+                inertia = self._call(pybullet.getDynamicsInfo, body, link)[2]
+                floor = self.settings.min_link_inertia
+                if min(inertia) < floor:
+                    self._call(pybullet.changeDynamics, body, link,
+                               localInertiaDiagonal=[max(v, floor) for v in inertia])
         self._joint_targets = np.zeros(len(self.joint_names))
         self._joint_forces = self._effort.copy()
         pose = palm_pose or (np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))

@@ -309,16 +309,18 @@ grasps:
       index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: -8,
       ring.inner: 0, ring.outer: 4}
     closed: {thumb.roll: 0, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 8,
-      index.inner: 20, index.outer: 60, middle.abduction: 0.0, middle.inner: 20, middle.outer: 60, ring.abduction: -8,
-      ring.inner: 20, ring.outer: 60}
+      index.inner: 0, index.outer: 30, middle.abduction: 0.0, middle.inner: 0, middle.outer: 30, ring.abduction: -8,
+      ring.inner: 0, ring.outer: 30}
     approach: {orient: palm_up, move: fingers, offset: [0.011, 0.0, 0.15], standoff: 0.08}
   power:
-    preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 5, thumb.outer: 5, index.abduction: 0.0,
-      index.inner: 5, index.outer: 5, middle.abduction: 0.0, middle.inner: 5, middle.outer: 5, ring.abduction: 0.0,
-      ring.inner: 5, ring.outer: 5}
-    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 45, thumb.outer: 40, index.abduction: 0.0,
-      index.inner: 60, index.outer: 55, middle.abduction: 0.0, middle.inner: 60, middle.outer: 55, ring.abduction: 0.0,
-      ring.inner: 60, ring.outer: 55}
+    # as the cylindrical wrap, with the fingers and the thumb driven further in (palm contact)
+    preshape: {thumb.roll: 45, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: 0.0,
+      ring.inner: 0, ring.outer: 4}
+    closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 15, thumb.outer: 30, index.abduction: 0.0,
+      index.inner: 65, index.outer: 70, middle.abduction: 0.0, middle.inner: 65, middle.outer: 70, ring.abduction: 0.0,
+      ring.inner: 65, ring.outer: 70}
+    approach: {side: side, offset: [0.035, -0.02, 0.05]}
   cylindrical:
     # the thumb starts half-rolled (above the object, out of the approach path) and rolls into
     # opposition while the fingers wrap; the object sits against the palm below the finger bases
