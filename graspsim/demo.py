@@ -187,18 +187,24 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
 
 
 def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Path]:
-    """A few recordings per grasp type, taken round-robin from different subjects."""
-    root = Path(folder) if folder else assets.data_dir("recordings") / "synthetic"
+    """A few recordings per grasp type, from different subjects (default: recordings/demo).
+
+    The shipped demo set comes from subjects the shipped classifiers never saw, so the demo's
+    recognition figures are held-out figures.
+    """
+    root = Path(folder) if folder else assets.data_dir("recordings") / "demo"
     subjects = sorted(p for p in root.iterdir() if p.is_dir()) if root.is_dir() else []
     if not subjects:
         raise GraspSimError(f"{root}: no subject folders with recordings")
     picked = []
     for k, grasp_type in enumerate(GRASP_TYPES):
         for i in range(per_type):
-            subject = subjects[(k + i * 3) % len(subjects)]
+            subject = subjects[i % len(subjects)]
             files = sorted(subject.glob(f"{grasp_type}_*.csv"))
             if files:
-                picked.append(files[i % len(files)])
+                picked.append(files[(i // len(subjects) + k) % len(files)])
+    if not picked:
+        raise GraspSimError(f"{root}: no <grasp_type>_NN.csv recordings in its subject folders")
     return picked
 
 

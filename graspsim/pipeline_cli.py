@@ -248,7 +248,8 @@ def _register_demo(subparsers) -> None:
     p.add_argument("--hands", default="human,bh3,sah", help="hands (default: human,bh3,sah)")
     p.add_argument("--classifier", default="default", help="classifier name or folder")
     p.add_argument("--recordings", default=None,
-                   help="folder of recordings (default: the shipped demo set)")
+                   help="folder of subject folders of recordings (default: recordings/demo, "
+                        "subjects the shipped classifiers were not trained on)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_demo)

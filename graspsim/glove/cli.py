@@ -71,6 +71,8 @@ def register(subparsers) -> None:
     s.add_argument("--trials", type=int, default=10)
     s.add_argument("--seed", type=int, default=2004)
     s.add_argument("--rate", type=float, default=50.0)
+    s.add_argument("--prefix", default="s",
+                   help="subject name prefix (default s: s01, s02, ...)")
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_synth)
@@ -106,7 +108,8 @@ def _calibrate(args: argparse.Namespace) -> int:
 def _synth(args: argparse.Namespace) -> int:
     from graspsim.glove.synthetic import write_synthetic_set
 
-    info = write_synthetic_set(args.output, args.subjects, args.trials, args.seed, args.rate)
+    info = write_synthetic_set(args.output, args.subjects, args.trials, args.seed, args.rate,
+                               args.prefix)
     print(json.dumps(info) if args.json else
           f"wrote {info['files']} files for {info['subjects']} subjects to {args.output}")
     return 0

@@ -247,15 +247,15 @@ def synthesize_subject_set(subject: Subject, n_trials: int, rng: np.random.Gener
 
 
 def write_synthetic_set(out_dir: str | Path, n_subjects: int = 8, n_trials: int = 10,
-                        seed: int = 2004, rate_hz: float = 50.0) -> dict:
-    """Write ``<out>/sNN/<type>_<nn>.csv``, ``calibration.csv`` and fitted ``calibration.yaml``."""
+                        seed: int = 2004, rate_hz: float = 50.0, prefix: str = "s") -> dict:
+    """Write ``<out>/<prefix>NN/<type>_<nn>.csv``, ``calibration.csv`` and ``calibration.yaml``."""
     out_dir = Path(out_dir)
     root = np.random.default_rng(seed)
     seeds = root.integers(0, 2**63 - 1, n_subjects)
     files = 0
     for s in range(n_subjects):
         rng = np.random.default_rng(int(seeds[s]))
-        subject = make_subject(f"s{s + 1:02d}", rng)
+        subject = make_subject(f"{prefix}{s + 1:02d}", rng)
         folder = out_dir / subject.name
         cal_rec = synthesize_calibration(subject, rng, rate_hz)
         write_recording(cal_rec, folder / "calibration.csv")
