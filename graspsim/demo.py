@@ -39,34 +39,13 @@ class Report:
 
     def rows(self) -> list[dict]:
         """One flat row per (grasp, hand)."""
-        rows = []
-        for e in self.events:
-            p = e.prediction.probabilities.get(e.prediction.label, 0.0)
-            for o in e.outcomes:
-                r = o.result
-                q = getattr(r, "quality", None)
-                rows.append({
-                    "grasp": e.index, "source": e.source, "true_type": e.true_label or "",
-                    "recognised": e.prediction.label, "probability": round(p, 4),
-                    "chosen": e.chosen, "hand": o.hand, "object": o.object or "",
-                    "success": "" if r is None else bool(r.success),
-                    "reason": o.skipped if r is None else (r.reason or ""),
-                    "lift_displacement_mm": "" if r is None else round(
-                        r.lift_displacement * 1000, 2),
-                    "epsilon": "" if q is None else round(q.epsilon, 5),
-                    "force_closure": "" if q is None else bool(q.force_closure),
-                    "steps": "" if r is None else r.steps,
-                    "trial_seconds": "" if r is None else round(r.seconds, 4),
-                })
-        return rows
+        return [row for e in self.events for row in event_rows(e)]
 
     def write_csv(self, path: Path) -> Path:
         """Write results.csv."""
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "w", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=RESULT_COLUMNS)
-            writer.writeheader()
-            writer.writerows(self.rows())
+        with ResultsWriter(path) as writer:
+            for e in self.events:
+                writer.write(e)
         self.results_path = path
         return path
 
@@ -121,6 +100,56 @@ class Report:
                 "rows": self.rows()}
 
 
+def event_rows(e: GraspEvent) -> list[dict]:
+    """The results.csv rows of one grasp: one per hand."""
+    p = e.prediction.probabilities.get(e.prediction.label, 0.0)
+    rows = []
+    for o in e.outcomes:
+        r = o.result
+        q = getattr(r, "quality", None)
+        rows.append({
+            "grasp": e.index, "source": e.source, "true_type": e.true_label or "",
+            "recognised": e.prediction.label, "probability": round(p, 4),
+            "chosen": e.chosen, "hand": o.hand, "object": o.object or "",
+            "success": "" if r is None else bool(r.success),
+            "reason": o.skipped if r is None else (r.reason or ""),
+            "lift_displacement_mm": "" if r is None else round(r.lift_displacement * 1000, 2),
+            "epsilon": "" if q is None else round(q.epsilon, 5),
+            "force_closure": "" if q is None else bool(q.force_closure),
+            "steps": "" if r is None else r.steps,
+            "trial_seconds": "" if r is None else round(r.seconds, 4),
+        })
+    return rows
+
+
+class ResultsWriter:
+    """results.csv written as grasps happen (flushed per grasp, so a crash keeps the rows)."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "w", newline="")  # noqa: SIM115 - closed in close()
+        self._writer = csv.DictWriter(self._fh, fieldnames=RESULT_COLUMNS)
+        self._writer.writeheader()
+        self._fh.flush()
+
+    def write(self, event: GraspEvent) -> None:
+        """Append one grasp's rows."""
+        self._writer.writerows(event_rows(event))
+        self._fh.flush()
+
+    def close(self) -> None:
+        """Close the file (idempotent)."""
+        if not self._fh.closed:
+            self._fh.close()
+
+    def __enter__(self) -> ResultsWriter:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
 class Progress:
     """One status line on stderr, redrawn in place on a TTY; silent when disabled."""
 
@@ -152,9 +181,13 @@ def _open_sink(rrd: str | Path | None, video: str | Path | None = None):
 
 def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "default",
                 rrd: str | Path | None = None, video: str | Path | None = None,
-                progress: bool = True, seconds: float | None = None,
-                total: int | None = None) -> Report:
-    """Run one session over several sources (each a SessionSource) and report."""
+                progress: bool = True, total: int | None = None,
+                results: str | Path | None = None) -> Report:
+    """Run one session over several sources (each a SessionSource) and report.
+
+    With ``results``, every grasp's rows are appended to that CSV as it happens; the rerun
+    file is finished even when a source fails half-way, so nothing produced is lost.
+    """
     from graspsim.classify.store import load_model
 
     model = load_model(classifier)
@@ -163,7 +196,8 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
     sink = _open_sink(rrd, video)
     sources = list(sources) if total is None else sources
     bar = Progress(total if total is not None else len(sources), progress)
-    session = Session(config, model, sink=sink)
+    writer = ResultsWriter(results) if results else None
+    session = Session(config, model, sink=sink, on_event=writer.write if writer else None)
     try:
         for source in sources:
             try:
@@ -178,8 +212,12 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
         report.events = list(session.events)
         report.frames, report.dropped = session.frames, session.dropped
     finally:
+        report.events = list(session.events)
         session.close()
         bar.finish()
+        if writer is not None:
+            writer.close()
+            report.results_path = writer.path
     report.seconds = time.perf_counter() - start
     if rrd:
         report.rrd_path = Path(rrd)
@@ -219,7 +257,5 @@ def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "b
     rrd_path = out / "demo.rrd" if rrd else None
     config = SessionConfig(hands=hands)
     sources = (replay_source(f) for f in files)
-    report = run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
-                         total=len(files))
-    report.write_csv(out / "results.csv")
-    return report
+    return run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
+                       total=len(files), results=out / "results.csv")

@@ -184,6 +184,7 @@ def _register_run(subparsers) -> None:
     p.add_argument("--seconds", type=float, default=None,
                    help="stop a live source after this long (default: until it ends)")
     p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
+    p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
     p.set_defaults(func=_run)
 
 
@@ -221,11 +222,12 @@ def _run(args: argparse.Namespace) -> int:
 
     config = _session_config(args)
     source = open_source(args.source, column_map=args.column_map,
-                         calibration=args.calibration, baud=args.baud, seed=args.seed)
+                         calibration=args.calibration, baud=args.baud, seed=args.seed,
+                         seconds=args.seconds)
     from graspsim.demo import run_sources
 
     report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
-                         progress=not (args.quiet or args.json), seconds=args.seconds)
+                         progress=not (args.quiet or args.json), results=args.results)
     if args.json:
         print(json.dumps(report.to_dict()))
     else:

@@ -90,3 +90,31 @@ def test_demo_smoke_on_a_reduced_set(tmp_path, capsys):
     assert rows[0].startswith("grasp,source,true_type")
     assert len(rows) == 1 + 5
     assert (tmp_path / "demo.rrd").stat().st_size > 10_000
+
+
+def test_a_source_failing_half_way_keeps_what_was_produced(tmp_path):
+    from graspsim.errors import GloveDisconnectedError
+    from graspsim.pipeline_sources import SessionSource
+
+    first = replay_source(RECORDINGS / "s05" / "hook_02.csv")
+    second = replay_source(RECORDINGS / "s05" / "power_02.csv")
+
+    def frames():
+        yield from first.frames
+        for i, frame in enumerate(second.frames):
+            if i == 60:  # mid-reach of the second grasp: the cable is pulled
+                raise GloveDisconnectedError("emulated: cable pulled")
+            yield frame
+
+    broken = SessionSource("flaky-glove", frames(), first.channels, first.rate_hz,
+                           first.units, first.calibration, False)
+    results, rrd = tmp_path / "results.csv", tmp_path / "run.rrd"
+    with pytest.raises(GloveDisconnectedError):
+        run_sources([broken], SessionConfig(hands=("bh3",)), "default", rrd=rrd,
+                    progress=False, results=results)
+    rows = results.read_text().splitlines()
+    assert len(rows) == 2 and ",hook," in rows[1]
+    from rerun.chunk import RrdReader
+
+    entities = {c.entity_path for c in RrdReader(rrd).stream().to_chunks()}
+    assert "/results/bh3/success" in entities
