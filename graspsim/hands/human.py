@@ -122,8 +122,8 @@ def _thumb(L: float, s: float, bones: list[float], alpha: float, gamma: float):
             "joints": joints}
 
 
-def _postures() -> tuple[dict, dict]:
-    """Named poses and per-grasp-type pre-shapes / closed postures (degrees)."""
+def _postures(s: float = 1.0) -> tuple[dict, dict]:
+    """Named poses and per-grasp-type pre-shapes / closed postures (degrees), approach data."""
     def fingers(mcp, pip, dip, names=("index", "middle", "ring", "little"), spread=0.0):
         d = {}
         for f in names:
@@ -143,10 +143,11 @@ def _postures() -> tuple[dict, dict]:
         "closed": {**thumb(55, 10, 40, 50), **fingers(85, 100, 70), "palm.arch": 15},
     }
     grasps = {
-        "hook": ({**thumb(0, 10, 0, 0), **fingers(0, 30, 20)},
-                 {**thumb(0, 10, 0, 0), **fingers(10, 95, 70)}),
-        "power": ({**thumb(50, 40, 5, 5), **fingers(10, 10, 5, spread=8)},
-                  {**thumb(60, 30, 30, 30), **fingers(60, 70, 40, spread=5), "palm.arch": 15}),
+        # hook from below: palm up, straight fingers slide under the handle, then curl up
+        "hook": ({**thumb(0, 10, 0, 0), **fingers(0, 0, 0)},
+                 {**thumb(0, 10, 0, 0), **fingers(0, 50, 30)}),
+        "power": ({**thumb(55, 35, 5, 5), **fingers(15, 15, 10)},
+                  {**thumb(60, 25, 30, 30), **fingers(70, 80, 50), "palm.arch": 15}),
         "cylindrical": ({**thumb(55, 35, 5, 5), **fingers(15, 15, 10)},
                         {**thumb(60, 25, 25, 30), **fingers(55, 75, 45), "palm.arch": 10}),
         "lateral_pinch": ({**thumb(10, 35, 0, 0), **fingers(60, 80, 40)},
@@ -156,7 +157,24 @@ def _postures() -> tuple[dict, dict]:
                   {**thumb(65, 25, 25, 20), **fingers(40, 45, 20, ("index", "middle")),
                    **fingers(75, 95, 60, ("ring", "little"))}),
     }
-    return poses, {g: {"preshape": grasps[g][0], "closed": grasps[g][1]} for g in GRASP_TYPES}
+    # where the object sits in the palm frame (m, scaled with the hand), tuned with graspsim trial
+    approach = {
+        "hook": {"orient": "palm_up", "move": "fingers", "offset": [0.011, 0.0, 0.06],
+                 "standoff": 0.08},
+        "power": {"side": "side", "offset": [0.035, -0.015, -0.005]},
+        "cylindrical": {"offset": [0.035, -0.01, 0.0]},
+    }
+    out = {}
+    for g in GRASP_TYPES:
+        out[g] = {"preshape": grasps[g][0], "closed": grasps[g][1]}
+        if g in approach:
+            entry = dict(approach[g])
+            for key in ("offset", "standoff"):
+                if key in entry:
+                    entry[key] = ([_r(v * s) for v in entry[key]] if key == "offset"
+                                  else _r(entry[key] * s))
+            out[g]["approach"] = entry
+    return poses, out
 
 
 def human_hand_data(
@@ -209,7 +227,7 @@ def human_hand_data(
     for f in ("ring", "little"):
         base = [mcp[f][0], _r(mcp[f][1] - arch_origin[1]), _r(mcp[f][2] - arch_origin[2])]
         fingers.append(_finger(f, L, s, bones[f], "palm_ulnar", base))
-    poses, grasps = _postures()
+    poses, grasps = _postures(s)
     return {
         "name": name,
         "description": (

@@ -392,20 +392,26 @@ poses:
 grasps:
   hook:
     preshape: {thumb.rotation: 0, thumb_index.abduction: 10, thumb.mcp: 0, thumb.ip: 0, index.mcp: 0,
-      index.pip: 30, index.dip: 20, middle.mcp: 0, middle.pip: 30, middle.dip: 20, ring.mcp: 0, ring.pip: 30,
-      ring.dip: 20, little.mcp: 0, little.pip: 30, little.dip: 20}
-    closed: {thumb.rotation: 0, thumb_index.abduction: 10, thumb.mcp: 0, thumb.ip: 0, index.mcp: 10, index.pip: 95,
-      index.dip: 70, middle.mcp: 10, middle.pip: 95, middle.dip: 70, ring.mcp: 10, ring.pip: 95, ring.dip: 70,
-      little.mcp: 10, little.pip: 95, little.dip: 70}
+      index.pip: 0, index.dip: 0, middle.mcp: 0, middle.pip: 0, middle.dip: 0, ring.mcp: 0, ring.pip: 0,
+      ring.dip: 0, little.mcp: 0, little.pip: 0, little.dip: 0}
+    closed: {thumb.rotation: 0, thumb_index.abduction: 10, thumb.mcp: 0, thumb.ip: 0, index.mcp: 0, index.pip: 50,
+      index.dip: 30, middle.mcp: 0, middle.pip: 50, middle.dip: 30, ring.mcp: 0, ring.pip: 50, ring.dip: 30,
+      little.mcp: 0, little.pip: 50, little.dip: 30}
+    approach:
+      orient: palm_up
+      move: fingers
+      offset: [0.010132, 0.0, 0.055263]
+      standoff: 0.073684
   power:
-    preshape: {thumb.rotation: 50, thumb_index.abduction: 40, thumb.mcp: 5, thumb.ip: 5, index.mcp: 10,
-      index.pip: 10, index.dip: 5, middle.mcp: 10, middle.pip: 10, middle.dip: 5, ring.mcp: 10, ring.pip: 10,
-      ring.dip: 5, little.mcp: 10, little.pip: 10, little.dip: 5, middle_index.abduction: 8, ring_middle.abduction: 8,
-      little_ring.abduction: 8}
-    closed: {thumb.rotation: 60, thumb_index.abduction: 30, thumb.mcp: 30, thumb.ip: 30, index.mcp: 60,
-      index.pip: 70, index.dip: 40, middle.mcp: 60, middle.pip: 70, middle.dip: 40, ring.mcp: 60, ring.pip: 70,
-      ring.dip: 40, little.mcp: 60, little.pip: 70, little.dip: 40, middle_index.abduction: 5, ring_middle.abduction: 5,
-      little_ring.abduction: 5, palm.arch: 15}
+    preshape: {thumb.rotation: 55, thumb_index.abduction: 35, thumb.mcp: 5, thumb.ip: 5, index.mcp: 15,
+      index.pip: 15, index.dip: 10, middle.mcp: 15, middle.pip: 15, middle.dip: 10, ring.mcp: 15, ring.pip: 15,
+      ring.dip: 10, little.mcp: 15, little.pip: 15, little.dip: 10}
+    closed: {thumb.rotation: 60, thumb_index.abduction: 25, thumb.mcp: 30, thumb.ip: 30, index.mcp: 70,
+      index.pip: 80, index.dip: 50, middle.mcp: 70, middle.pip: 80, middle.dip: 50, ring.mcp: 70, ring.pip: 80,
+      ring.dip: 50, little.mcp: 70, little.pip: 80, little.dip: 50, palm.arch: 15}
+    approach:
+      side: side
+      offset: [0.032237, -0.013816, -0.004605]
   cylindrical:
     preshape: {thumb.rotation: 55, thumb_index.abduction: 35, thumb.mcp: 5, thumb.ip: 5, index.mcp: 15,
       index.pip: 15, index.dip: 10, middle.mcp: 15, middle.pip: 15, middle.dip: 10, ring.mcp: 15, ring.pip: 15,
@@ -413,6 +419,8 @@ grasps:
     closed: {thumb.rotation: 60, thumb_index.abduction: 25, thumb.mcp: 25, thumb.ip: 30, index.mcp: 55,
       index.pip: 75, index.dip: 45, middle.mcp: 55, middle.pip: 75, middle.dip: 45, ring.mcp: 55, ring.pip: 75,
       ring.dip: 45, little.mcp: 55, little.pip: 75, little.dip: 45, palm.arch: 10}
+    approach:
+      offset: [0.032237, -0.009211, 0.0]
   lateral_pinch:
     preshape: {thumb.rotation: 10, thumb_index.abduction: 35, thumb.mcp: 0, thumb.ip: 0, index.mcp: 60,
       index.pip: 80, index.dip: 40, middle.mcp: 60, middle.pip: 80, middle.dip: 40, ring.mcp: 60, ring.pip: 80,
