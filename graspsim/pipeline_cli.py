@@ -25,22 +25,27 @@ def register(subparsers) -> None:
 
 
 # ---------------------------------------------------------------------------------- map
+#: ``graspsim map tune …`` is parsed as this hidden command (see graspsim.cli.main), since an
+#: argparse sub-command would swallow the recording path of plain ``graspsim map``.
+MAP_TUNE = "map-tune"
+
+
 def _register_map(subparsers) -> None:
     p = subparsers.add_parser(
-        "map", help="map a glove recording onto a robot hand; judge or tune the mapping",
+        "map", help="map a glove recording onto a robot hand (and 'map tune' to fit it)",
         description=(
             "Direct joint mapping (the hand.yaml 'mapping' section): each robot joint is "
             "gain * (weighted human joint angles) + offset, clipped to its limits. Prints the "
             "robot joint trajectory's range and the mean fingertip distance between the "
-            "size-scaled human hand and the robot hand. 'graspsim map tune' fits gains and "
-            "offsets by least squares on that distance."))
+            "size-scaled human hand and the robot hand. 'graspsim map tune --hand H REC... "
+            "[-o YAML]' fits the mapping's gains and offsets by least squares on that "
+            "distance."))
     _mapping_args(p)
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--trajectory", metavar="CSV", help="write the robot joint trajectory here")
     p.set_defaults(func=_map)
-    sub = p.add_subparsers(dest="map_command", metavar="SUBCOMMAND")
-    t = sub.add_parser(
-        "tune", help="fit the mapping's gains and offsets on fingertip agreement",
+    t = subparsers.add_parser(
+        MAP_TUNE, prog="graspsim map tune",
         description="Least-squares fit of the weights and offsets a mapping already uses, "
                     "so the robot's fingertips follow the (scaled) human fingertips.")
     _mapping_args(t)
@@ -52,7 +57,8 @@ def _register_map(subparsers) -> None:
 
 def _mapping_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--hand", required=True, help="robot hand name or path (see 'hands list')")
-    p.add_argument("recording", nargs="+", help="glove recording(s) (graspsim CSV, .npz, text)")
+    p.add_argument("recording", nargs="+", metavar="RECORDING",
+                   help="glove recording(s) (graspsim CSV, .npz, or text with --column-map)")
     p.add_argument("--column-map", metavar="YAML", help="column map for third-party text files")
     p.add_argument("--calibration", metavar="YAML",
                    help="calibration (default: calibration.yaml beside the recording)")

@@ -51,7 +51,22 @@ def test_emulated_glove_over_a_pty_end_to_end(model, tmp_path):
     recognised = [e.prediction.label for e in report.events]
     assert len(set(recognised)) >= 3
     assert all(e.outcomes[0].result is not None for e in report.events if e.chosen != "unknown")
-    assert rrd.stat().st_size > 10_000
+    from rerun.chunk import RrdReader
+
+    texts, successes = [], []
+    for chunk in RrdReader(rrd).stream().to_chunks():
+        batch = chunk.to_record_batch()
+        if chunk.entity_path == "/log":
+            texts += [t for cell in batch.column("TextLog:text").to_pylist() if cell
+                      for t in cell]
+        elif chunk.entity_path == "/results/bh3/success":
+            successes += [v for cell in batch.column("Scalars:scalars").to_pylist() if cell
+                          for v in cell]
+    assert any(t.startswith("stream: emulate:/dev/") for t in texts)
+    for e in report.events:
+        assert any(f"recognised {e.prediction.label}" in t for t in texts)
+    ran = [e.success("bh3") for e in report.events if e.success("bh3") is not None]
+    assert successes == [1.0 if ok else 0.0 for ok in ran]
 
 
 def test_run_json_over_a_replay(capsys):
@@ -118,3 +133,39 @@ def test_a_source_failing_half_way_keeps_what_was_produced(tmp_path):
 
     entities = {c.entity_path for c in RrdReader(rrd).stream().to_chunks()}
     assert "/results/bh3/success" in entities
+
+
+def test_an_unknown_grasp_type_never_stops_the_session(model):
+    from graspsim.types import GraspPrediction
+
+    src = replay_source(RECORDINGS / "s06" / "cylindrical_04.csv")
+    with Session(SessionConfig(hands=("bh3",), threshold=0.9), model) as session:
+        session.begin(src.channels, src.rate_hz, src.calibration, src.units, src.label,
+                      src.object, src.name)
+        unsure = GraspPrediction("power", {"power": 0.5, "cylindrical": 0.5}, 0.0)
+        event = session._grasp(unsure, np.zeros(22), 0.0)
+        assert event.chosen == "unknown" and session.unknown == 1
+        # the neutral pre-shape was used on the recording's object with its own grasp type
+        (outcome,) = event.outcomes
+        assert outcome.object == src.object and outcome.result is not None
+        events = session.run(src.frames)  # and the stream goes on
+    assert len(events) == 1 and events[0].chosen == "cylindrical"
+
+
+def test_map_command_reports_fingertip_agreement_and_tunes(capsys, tmp_path):
+    path = str(RECORDINGS / "s02" / "chuck_01.csv")
+    assert main(["map", "--hand", "sah", path, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["frames"] > 100 and len(out["joints"]) == 17
+    assert 0.0 < out["mean_fingertip_distance_m"] < 0.2
+    tuned = tmp_path / "tuned.yaml"
+    assert main(["map", "tune", "--hand", "bh3", path, "-o", str(tuned), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["after_m"] < res["before_m"]
+    import yaml
+
+    from graspsim.hands import load_hand
+    from graspsim.hands.mapping import compile_mapping
+
+    section = yaml.safe_load(tuned.read_text())["mapping"]
+    compile_mapping(load_hand("bh3"), section)  # the written section is a valid mapping

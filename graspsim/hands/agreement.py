@@ -86,17 +86,21 @@ def fingertip_agreement(mapping: JointMapping, human: HandSpec, human_angles: np
 
 
 def tune_mapping(mapping: JointMapping, human: HandSpec, human_angles: np.ndarray,
-                 regularisation: float = 1e-3, max_evaluations: int = 40
-                 ) -> tuple[JointMapping, Agreement, Agreement]:
+                 regularisation: float = 1e-3, max_evaluations: int = 40,
+                 max_frames: int = 120) -> tuple[JointMapping, Agreement, Agreement]:
     """Fit gains and offsets of the mapped joints by least squares on fingertip agreement.
 
     Only the weights a mapping already uses (and the offsets of mapped joints) are free;
     a small ridge term keeps them near their starting values. Returns the tuned mapping and
-    the agreement before and after.
+    the agreement before and after (over all frames). The fit uses at most ``max_frames``
+    frames, evenly spaced: neighbouring glove frames carry almost the same posture.
     """
     from scipy.optimize import least_squares
 
-    angles = np.atleast_2d(np.asarray(human_angles, dtype=float))
+    all_angles = np.atleast_2d(np.asarray(human_angles, dtype=float))
+    keep = np.unique(np.linspace(0, len(all_angles) - 1, min(len(all_angles), max_frames))
+                     .round().astype(int))
+    angles = all_angles[keep]
     comparer = FingertipComparer(mapping, human)
     mask = mapping.matrix != 0.0
     mapped_rows = mask.any(axis=1)
@@ -121,6 +125,6 @@ def tune_mapping(mapping: JointMapping, human: HandSpec, human_angles: np.ndarra
     x0 = np.concatenate([w0, b0])
     fit = least_squares(residuals, x0, method="trf", max_nfev=max_evaluations)
     tuned = unpack(fit.x)
-    before = fingertip_agreement(mapping, human, angles)
-    after = fingertip_agreement(tuned, human, angles)
+    before = fingertip_agreement(mapping, human, all_angles)
+    after = fingertip_agreement(tuned, human, all_angles)
     return tuned, before, after
