@@ -200,12 +200,7 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
     session = Session(config, model, sink=sink, on_event=writer.write if writer else None)
     try:
         for source in sources:
-            try:
-                session.begin(source.channels, source.rate_hz, source.calibration, source.units,
-                              source.label, source.object, source.name)
-                events = session.run(source.frames, realtime=source.realtime)
-            finally:
-                source.close()
+            events = session.run_source(source)
             last = events[-1] if events else None
             bar.step(f"{Path(source.name).name}: " + (
                 f"{last.prediction.label}" if last else "no grasp found"))

@@ -282,6 +282,15 @@ class Session:
                 found.append(event)
         return found
 
+    def run_source(self, source) -> list[GraspEvent]:
+        """Begin a SessionSource (graspsim.pipeline_sources), run it to its end, close it."""
+        try:
+            self.begin(source.channels, source.rate_hz, source.calibration, source.units,
+                       source.label, source.object, source.name)
+            return self.run(source.frames, realtime=source.realtime)
+        finally:
+            source.close()
+
     def run_recording(self, rec, calibration=None) -> list[GraspEvent]:
         """Replay a Recording as fast as possible (labels and object from the recording)."""
         label = rec.meta.get("grasp_type") or (rec.labels[-1] if rec.labels else None)

@@ -23,9 +23,7 @@ def model():
 def test_replay_recognises_and_tests_the_grasp(model):
     src = replay_source(RECORDINGS / "s02" / "cylindrical_03.csv")
     with Session(SessionConfig(hands=("bh3",)), model) as session:
-        session.begin(src.channels, src.rate_hz, src.calibration, src.units, src.label,
-                      src.object, src.name)
-        events = session.run(src.frames)
+        events = session.run_source(src)
         # every frame drove the hand: its world's joints moved toward the mapped targets
         moved = session.drivers["bh3"].joint_positions()
     assert len(events) == 1
