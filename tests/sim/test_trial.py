@@ -14,11 +14,17 @@ from graspsim.sim.results import FAILURE_REASONS, TrialResult
 from graspsim.sim.trial import TrialConfig, run_trial
 from graspsim.sim.world import World
 
-#: (hand, grasp type, object) triples that must hold in physics
+#: (hand, grasp type, object) triples that must hold in physics: three grasp types per hand
 HOLDING = [
-    ("bh3", "cylindrical", "can_66"),
+    ("sah", "hook", "handle_bar"),
+    ("sah", "power", "can_66"),
+    ("sah", "cylindrical", "can_66"),
+    ("bh3", "hook", "bag_handle"),
     ("bh3", "power", "ball_80"),
-    ("bh3", "power", "box_70"),
+    ("bh3", "cylindrical", "can_66"),
+    ("human", "hook", "handle_bar"),
+    ("human", "power", "can_66"),
+    ("human", "cylindrical", "can_66"),
 ]
 
 
@@ -38,11 +44,38 @@ def test_matching_grasp_holds(hand, grasp, obj):
         result = run_trial(world, grasp, seed=0)
     assert result.success, (result.reason, result.detail)
     assert result.reason is None
-    assert set(result.directions) == {"+x", "-x", "+y", "-y", "+z", "-z"}
-    assert all(d.held and d.displacement < 0.02 for d in result.directions.values())
+    assert result.lift_displacement < 0.02 and result.lift_rotation < 15.0
     assert sum(result.contacts_per_link.values()) >= 2
     assert result.quality is not None and result.quality.n_contacts >= 2
-    assert result.phases["hold"].steps == 120 and result.steps > 300
+    assert result.phases["hold"].steps == 120 and result.steps > 250
+    if grasp == "hook":  # lift-and-hold only
+        assert result.directions == {} and "disturbance" not in result.phases
+    else:
+        assert set(result.directions) == {"+x", "-x", "+y", "-y", "+z", "-z"}
+        assert all(d.held and d.displacement < 0.02 and d.rotation < 15.0
+                   for d in result.directions.values())
+        assert result.phases["disturbance"].steps == 6 * 48
+
+
+def test_a_weaker_push_moves_the_object_less():
+    with World() as world:
+        world.add_hand(load_hand("bh3"))
+        world.add_object(load_object("can_66"))
+        strong = run_trial(world, "cylindrical", seed=3)
+        weak = run_trial(world, "cylindrical", seed=3, config=TrialConfig(accel=0.5))
+    assert strong.success and weak.success
+    push = [d.displacement for d in strong.directions.values()]
+    assert sum(d.displacement for d in weak.directions.values()) < sum(push)
+
+
+def test_hook_without_fingers_curling_slips():
+    with World() as world:
+        world.add_hand(load_hand("sah"))
+        world.add_object(load_object("handle_bar"))
+        plan = plan_grasp(world, "hook")
+        result = run_trial(world, "hook", plan=dataclasses.replace(plan, closed=plan.preshape),
+                           seed=0)
+    assert not result.success and result.reason == "slipped_in_lift"
 
 
 def test_zero_friction_slips_in_lift():

@@ -85,3 +85,20 @@ def test_worlds_are_independent():
         b.step(24)
         assert a.object_com()[2] < 0.3 - 1e-3
         assert abs(b.object_com()[2] - 0.04) < 2e-3
+
+
+def test_on_step_observer_is_called_after_each_step_call(sah_world):
+    w = sah_world
+    assert World.on_step is None and w.on_step is None
+    seen = []
+    w.on_step = lambda world: seen.append(world.steps)
+    try:
+        start = w.steps
+        w.step(3)
+        w.step(5)
+        w.step(2, object_force=np.zeros(3))
+    finally:
+        w.on_step = None
+    assert seen == [start + 3, start + 8, start + 10]
+    w.step(1)
+    assert len(seen) == 3
