@@ -10,6 +10,7 @@ Nothing here reaches back upstream: stages talk through frames, postures and pre
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
@@ -36,7 +37,20 @@ class SessionConfig:
     closing: str = "type"  # closing posture: the type's closed posture, or "mapped" from the glove
     accel: float = 9.81
     seed: int = 0
-    follow_steps: int = 1  # physics steps per glove frame while a hand follows the glove
+    #: how a hand follows the glove in its world: "kinematic" sets its joints to the mapped
+    #: posture each frame (nothing to collide with, so no physics is needed and it is cheap);
+    #: "physics" sends the posture as motor targets and steps the world follow_steps times
+    follow: str = "kinematic"
+    follow_steps: int = 1
+
+    def __post_init__(self):
+        if self.follow not in ("kinematic", "physics"):
+            raise GraspSimError(f"follow: expected 'kinematic' or 'physics', got {self.follow!r}")
+        if self.closing not in ("type", "mapped"):
+            raise GraspSimError(f"closing: expected 'type' or 'mapped', got {self.closing!r}")
+        if not 0.0 <= self.threshold <= 1.0:
+            raise GraspSimError(f"threshold: expected a probability in [0, 1], got "
+                                f"{self.threshold}")
 
 
 @dataclass(frozen=True)
@@ -71,15 +85,24 @@ class GraspEvent:
         return None
 
 
-def default_object_for(grasp_type: str) -> str:
-    """The library object a grasp type uses when the session names none."""
+@functools.cache
+def _objects_by_type() -> dict[str, tuple[str, ...]]:
     from graspsim.scene import list_objects, load_object
 
-    names = list_objects()
-    preferred = [n for n in names if grasp_type in load_object(n).grasp_types]
-    if not preferred:
-        raise UnknownNameError(f"object for grasp type {grasp_type}", grasp_type, names)
-    return preferred[0]
+    table: dict[str, list[str]] = {}
+    for name in list_objects():
+        for grasp_type in load_object(name).grasp_types:
+            table.setdefault(grasp_type, []).append(name)
+    return {k: tuple(v) for k, v in table.items()}
+
+
+def default_object_for(grasp_type: str) -> str:
+    """The library object a grasp type uses when the session names none."""
+    names = _objects_by_type().get(grasp_type)
+    if not names:
+        raise UnknownNameError(f"object for grasp type {grasp_type}", grasp_type,
+                               sorted({n for v in _objects_by_type().values() for n in v}))
+    return names[0]
 
 
 class HandDriver:
@@ -97,10 +120,12 @@ class HandDriver:
         self.observer_factory: Callable | None = None
 
     def follow(self, human22: np.ndarray) -> np.ndarray:
-        """Send the mapped posture as joint targets and step; returns the targets."""
+        """Put the hand in the mapped posture (see SessionConfig.follow); returns the targets."""
         self.targets = self.mapping.full(human22)
-        self.world.set_joint_targets(self.targets)
-        if self.config.follow_steps:
+        if self.config.follow == "kinematic":
+            self.world.set_joint_positions(self.targets)
+        else:
+            self.world.set_joint_targets(self.targets)
             self.world.step(self.config.follow_steps)
         return self.targets
 

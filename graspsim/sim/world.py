@@ -154,6 +154,7 @@ class World:
         self._link_name = {i: n for n, i in self._link_index.items()}
         self.joint_names = tuple(hand.joint_names)
         self.joint_ids = [names[n] for n in self.joint_names]
+        self._zero_velocities = [[0.0] for _ in self.joint_ids]
         self._joint_pos = {n: k for k, n in enumerate(self.joint_names)}
         self._effort = np.array([j.effort for j in hand.joints], dtype=float)
         self._velocity = np.array([j.velocity for j in hand.joints], dtype=float)
@@ -275,8 +276,8 @@ class World:
     def set_joint_positions(self, posture) -> None:
         """Teleport the joints to a posture (at rest); targets are not changed."""
         q = self.full_posture(posture)
-        for jid, value in zip(self.joint_ids, q, strict=True):
-            self._call(pybullet.resetJointState, self.hand_id, jid, float(value), 0.0)
+        self._call(pybullet.resetJointStatesMultiDof, self.hand_id, self.joint_ids,
+                   [[float(v)] for v in q], targetVelocities=self._zero_velocities)
 
     def set_joint_targets(self, posture, forces: np.ndarray | None = None,
                           effort_scale: float = 1.0) -> None:
