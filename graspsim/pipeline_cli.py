@@ -127,6 +127,8 @@ def _map(args: argparse.Namespace) -> int:
         "mean_fingertip_distance_m": round(agreement.mean_distance, 5),
         "per_finger_m": {k: round(v, 5) for k, v in agreement.per_finger.items()},
         "human_scale": round(agreement.scale, 4),
+        "times": np.round(times, 5).tolist(),
+        "trajectory": np.round(robot, 5).tolist(),  # frames x joints, radians
     }
     if args.json:
         print(json.dumps(out))
@@ -191,6 +193,9 @@ def _register_run(subparsers) -> None:
                    help="stop a live source after this long (default: until it ends)")
     p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
     p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
+    p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
+                   help="how hands follow the glove between grasps: joints set to the mapped "
+                        "posture (default) or driven by their motors with physics steps")
     p.set_defaults(func=_run)
 
 
@@ -220,7 +225,8 @@ def _session_config(args):
     if not hands:
         raise GraspSimError("--hands: name at least one hand")
     return SessionConfig(hands=hands, object=args.object, threshold=args.threshold,
-                         closing=args.closing, seed=args.seed)
+                         closing=args.closing, seed=args.seed,
+                         follow=getattr(args, "follow", "kinematic"))
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -155,6 +155,7 @@ def test_map_command_reports_fingertip_agreement_and_tunes(capsys, tmp_path):
     assert main(["map", "--hand", "sah", path, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["frames"] > 100 and len(out["joints"]) == 17
+    assert len(out["trajectory"]) == out["frames"] and len(out["trajectory"][0]) == 17
     assert 0.0 < out["mean_fingertip_distance_m"] < 0.2
     tuned = tmp_path / "tuned.yaml"
     assert main(["map", "tune", "--hand", "bh3", path, "-o", str(tuned), "--json"]) == 0
