@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import functools
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -289,8 +289,13 @@ class Session:
         return event
 
     # ------------------------------------------------------------------ streams
-    def run(self, frames: Iterable[GloveFrame], realtime: bool = False) -> list[GraspEvent]:
-        """Consume frames until the source ends; paced to their timestamps when ``realtime``."""
+    def run(self, frames: Iterable[GloveFrame], realtime: bool = False,
+            labels: Sequence[str] | None = None) -> list[GraspEvent]:
+        """Consume frames until the source ends; paced to their timestamps when ``realtime``.
+
+        ``labels`` (one per frame, by sequence number) says what each frame truly shows,
+        for streams that hold several grasps (a synthetic session).
+        """
         if self.online is None:
             raise GraspSimError("Session.run: call begin() with the stream's layout first")
         start_wall, start_time = None, None
@@ -302,6 +307,8 @@ class Session:
                 delay = (frame.time - start_time) - (time.perf_counter() - start_wall)
                 if delay > 0:
                     time.sleep(delay)
+            if labels is not None and 0 <= frame.seq < len(labels):
+                self._labels = labels[frame.seq]
             event = self.push(frame)
             if event is not None:
                 found.append(event)
@@ -312,7 +319,7 @@ class Session:
         try:
             self.begin(source.channels, source.rate_hz, source.calibration, source.units,
                        source.label, source.object, source.name)
-            return self.run(source.frames, realtime=source.realtime)
+            return self.run(source.frames, realtime=source.realtime, labels=source.labels)
         finally:
             source.close()
 

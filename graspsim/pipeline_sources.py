@@ -33,6 +33,7 @@ class SessionSource:
     label: str | None = None
     object: str | None = None
     closers: list = field(default_factory=list)
+    labels: tuple[str, ...] | None = None  # per-frame truth of a multi-grasp stream
 
     def close(self) -> None:
         """Release the glove, emulator or file behind this source."""
@@ -126,8 +127,9 @@ def synthetic_source(seed: int = 0, rate_hz: float = 50.0, trials: int = 1) -> S
     channels = recs[0].channels
     frames = (GloveFrame(float(t), i, v, channels, "raw")
               for i, (t, v) in enumerate(zip(times, values, strict=True)))
+    labels = tuple(label for r in recs for label in r.labels)
     return SessionSource("synthetic", frames, channels, rate_hz, "raw",
-                         subject.sensor.true_calibration(), False)
+                         subject.sensor.true_calibration(), False, labels=labels)
 
 
 def open_source(spec: str, column_map=None, calibration=None, baud: int = 115200,
