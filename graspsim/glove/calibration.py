@@ -17,6 +17,7 @@ import yaml
 
 from graspsim.errors import RecordingError, SpecError
 from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS, GloveFrame, Recording
+from graspsim.yamlfile import read_yaml_mapping
 
 FORMAT_TAG = "graspsim-calibration 1"
 #: The cross-coupling term fitted by default: (target, source).
@@ -231,11 +232,8 @@ class Calibration:
     def load(cls, path: str | os.PathLike) -> Calibration:
         """Read a calibration YAML written by ``save``; errors name the field."""
         path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise SpecError(path, None, f"cannot read calibration: {exc}") from exc
-        if not isinstance(data, dict) or not isinstance(data.get("channels"), dict):
+        data = read_yaml_mapping(path, "calibration")
+        if not isinstance(data.get("channels"), dict):
             raise SpecError(path, "channels", "expected a mapping channel -> {gain, offset}")
         channels, gain, offset = [], [], []
         for name, entry in data["channels"].items():

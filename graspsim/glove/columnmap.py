@@ -9,11 +9,11 @@ from datetime import datetime
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from graspsim.errors import RecordingError, SpecError
 from graspsim.glove.layouts import UNITS, Layout, get_layout
 from graspsim.types import Recording
+from graspsim.yamlfile import read_yaml_mapping
 
 _EPOCH = datetime(1970, 1, 1)
 KNOWN_KEYS = {"delimiter", "header", "comment", "skip_lines", "time", "layout", "channel_names",
@@ -53,12 +53,7 @@ def _as_list(value) -> list:
 def load_column_map(path: str | os.PathLike) -> ColumnMap:
     """Load and validate a column-map YAML file."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise SpecError(path, None, f"cannot read column map: {exc}") from exc
-    if not isinstance(data, dict):
-        raise SpecError(path, None, "expected a mapping")
+    data = read_yaml_mapping(path, "column map")
     unknown = set(data) - KNOWN_KEYS
     if unknown:
         raise SpecError(path, sorted(unknown)[0], f"unknown key (known: {sorted(KNOWN_KEYS)})")

@@ -5,10 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from graspsim.errors import SpecError, UnknownNameError
 from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS
+from graspsim.yamlfile import read_yaml_mapping
 
 #: Units a layout or recording may declare.
 UNITS = ("raw", "deg", "rad")
@@ -58,12 +57,7 @@ def get_layout(name_or_path: str | Path) -> Layout:
 def load_layout(path: str | Path) -> Layout:
     """Load a user layout: YAML with ``name``, ``channels`` (list of names) and ``units``."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise SpecError(path, None, f"cannot read layout: {exc}") from exc
-    if not isinstance(data, dict):
-        raise SpecError(path, None, "expected a mapping with name, channels, units")
+    data = read_yaml_mapping(path, "layout (name, channels, units)")
     channels = data.get("channels")
     if not isinstance(channels, list) or not channels or not all(
         isinstance(c, str) for c in channels

@@ -7,7 +7,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from graspsim.assets import list_names, resolve
 from graspsim.errors import SpecError
@@ -23,6 +22,7 @@ from graspsim.hands.spec import (
 )
 from graspsim.hands.transforms import segment_pose
 from graspsim.types import GRASP_TYPES
+from graspsim.yamlfile import read_yaml_mapping
 
 MARKER = "hand.yaml"
 REQUIRED_POSES = ("zero", "open", "closed")
@@ -86,20 +86,7 @@ class _Reader:
 
 
 def _read_yaml(path: Path) -> dict:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise SpecError(path, None, f"cannot read: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "yaml"
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise SpecError(path, where, f"YAML syntax error: {problem}") from None
-    if not isinstance(data, dict):
-        raise SpecError(path, None, "expected a YAML mapping at the top level")
-    return data
+    return read_yaml_mapping(path, "hand spec")
 
 
 def _geometry(r: _Reader, data, where: str, folder: Path) -> Geometry:

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-import yaml
 from scipy.spatial.transform import Rotation
 
 from graspsim.assets import list_names, resolve
@@ -28,6 +27,7 @@ from graspsim.scene.geometry import (
     rpy_to_quat,
 )
 from graspsim.types import GRASP_TYPES
+from graspsim.yamlfile import read_yaml_mapping
 
 MARKER = "object.yaml"
 URDF_NAME = "object.urdf"
@@ -295,20 +295,7 @@ def _check_extra_keys_urdf(source: Path, shape: dict) -> None:
 
 
 def _read_yaml(source: Path) -> dict:
-    try:
-        text = source.read_text()
-    except OSError as exc:
-        raise SpecError(source, None, f"cannot read: {exc.strerror}") from exc
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise SpecError(source, None, f"YAML error at {where}{problem}") from exc
-    if not isinstance(data, dict):
-        raise SpecError(source, None, "expected a mapping of fields at the top level")
-    return data
+    return read_yaml_mapping(source, "object spec")
 
 
 def _number(source: Path, where: str, value: object) -> float:

@@ -86,7 +86,8 @@ def test_yaml_error_names_the_line(tmp_path, capsys):
     path = write(tmp_path, GOOD.replace("mass: 0.1", "mass: [0.1"))
     code, _, err = run_cli(capsys, "objects", "show", str(path))
     assert code == 2 and err.count("\n") == 1
-    assert "YAML error at line" in err and str(path) in err
+    assert ": line " in err
+    assert "YAML syntax error" in err and str(path) in err
 
 
 def test_unknown_object_name(capsys):
