@@ -150,8 +150,9 @@ def _postures(s: float = 1.0) -> tuple[dict, dict]:
                   {**thumb(60, 25, 30, 30), **fingers(70, 80, 50), "palm.arch": 15}),
         "cylindrical": ({**thumb(55, 35, 5, 5), **fingers(15, 15, 10)},
                         {**thumb(60, 25, 25, 30), **fingers(55, 75, 45), "palm.arch": 10}),
-        "lateral_pinch": ({**thumb(10, 35, 0, 0), **fingers(60, 80, 40)},
-                          {**thumb(20, 5, 20, 25), **fingers(65, 85, 45)}),
+        # key pinch: curled fingers, the thumb adducts onto the plate against the index's side
+        "lateral_pinch": ({**thumb(30, 15, 40, 30), **fingers(60, 80, 40)},
+                          {**thumb(30, 0, 40, 30), **fingers(60, 80, 40)}),
         "chuck": ({**thumb(60, 35, 10, 10), **fingers(25, 30, 15, ("index", "middle")),
                    **fingers(70, 90, 60, ("ring", "little"))},
                   {**thumb(65, 25, 25, 20), **fingers(40, 45, 20, ("index", "middle")),
@@ -163,6 +164,7 @@ def _postures(s: float = 1.0) -> tuple[dict, dict]:
                  "standoff": 0.08},
         "power": {"side": "side", "offset": [0.035, -0.015, -0.005]},
         "cylindrical": {"offset": [0.035, -0.01, 0.0]},
+        "lateral_pinch": {"orient": "spread_thin", "offset": [0.033, 0.037, 0.02]},
     }
     out = {}
     for g in GRASP_TYPES:

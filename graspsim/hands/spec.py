@@ -54,7 +54,7 @@ class FingerSpec:
 #: approach rule, graspsim.sim.defaults.ApproachRule): name -> allowed strings, or the type.
 APPROACH_FIELDS: dict[str, tuple[str, ...] | type] = {
     "side": ("top", "side", "auto"),
-    "orient": ("spread_long", "fingers_down", "squeeze_thin", "palm_up"),
+    "orient": ("spread_long", "spread_thin", "fingers_down", "squeeze_thin", "palm_up"),
     "reach": ("palm", "tips"),
     "target": ("com", "top"),
     "move": ("approach", "down", "fingers"),

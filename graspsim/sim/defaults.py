@@ -24,6 +24,8 @@ class ApproachRule:
     side: ``top`` (move along -z), ``side`` (horizontal, across the object's long axis) or
       ``auto`` (side for objects taller than wide, else top).
     orient: ``spread_long`` (the line of finger bases along the object's long axis),
+      ``spread_thin`` (that line along the object's thinnest horizontal axis: a key pinch of
+      a standing plate between the thumb and the side of the index),
       ``fingers_down`` (open fingers point down), ``squeeze_thin`` (thumb-to-fingers line
       along the object's thinnest horizontal axis), ``palm_up`` (palm facing up, fingers
       pointing across the object's long axis: a hook from below, e.g. under a bar).
@@ -167,17 +169,22 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     links = world.link_positions()
     loops = np.array([np.mean([links[hand.joint(j).child] for j in f.joints] + [closed_tips[k]],
                               axis=0) for k, f in enumerate(hand.fingers)])
+    fingers = moving_fingers(hand, preshape, closed)
+    thumb = _thumb_index(hand)
+    if fingers == [thumb]:  # only the thumb closes (a key pinch): where the straight fingers point
+        world.set_joint_positions(hand.poses["zero"])
+        straight = np.array(list(world.fingertip_positions().values()))
+        centroid = np.delete(straight, thumb, axis=0).mean(axis=0)
     world.set_joint_positions(preshape)
     tips = np.array(list(world.fingertip_positions().values()))
-    fingers = moving_fingers(hand, preshape, closed)
-    centroid = tips[fingers].mean(axis=0)
+    if fingers != [thumb]:  # where the moving pre-shaped fingers reach out
+        centroid = tips[fingers].mean(axis=0)
     a = _unit(np.asarray(hand.approach_axis, dtype=float))
     f = centroid - a * (centroid @ a)  # the direction the pre-shaped fingers reach out in
     if np.linalg.norm(f) < 1e-6:
         f = tips.mean(axis=0) - a * (tips.mean(axis=0) @ a)
     f = _unit(f)
     w = np.cross(a, f)  # the line the finger bases spread along
-    thumb = _thumb_index(hand)
     others = [k for k in fingers if k != thumb] or [k for k in range(len(tips)) if k != thumb]
     squeeze = tips[others].mean(axis=0) - tips[thumb] if others else w
 
@@ -207,6 +214,8 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
         rot = _align(a, w, d, target_axis)
         if (rot @ (tips[thumb] - tips.mean(axis=0)))[2] < -1e-6:  # keep the thumb up
             rot = _align(a, -w, d, target_axis)
+    elif rule.orient == "spread_thin":
+        rot = _align(a, w, d, thin_h)
     elif rule.orient == "fingers_down":
         rot = _align(a, f, d, np.array([0.0, 0.0, -1.0]))
     elif rule.orient == "squeeze_thin":

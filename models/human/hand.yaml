@@ -422,12 +422,15 @@ grasps:
     approach:
       offset: [0.035, -0.01, 0.0]
   lateral_pinch:
-    preshape: {thumb.rotation: 10, thumb_index.abduction: 35, thumb.mcp: 0, thumb.ip: 0, index.mcp: 60,
+    preshape: {thumb.rotation: 30, thumb_index.abduction: 15, thumb.mcp: 40, thumb.ip: 30, index.mcp: 60,
       index.pip: 80, index.dip: 40, middle.mcp: 60, middle.pip: 80, middle.dip: 40, ring.mcp: 60, ring.pip: 80,
       ring.dip: 40, little.mcp: 60, little.pip: 80, little.dip: 40}
-    closed: {thumb.rotation: 20, thumb_index.abduction: 5, thumb.mcp: 20, thumb.ip: 25, index.mcp: 65,
-      index.pip: 85, index.dip: 45, middle.mcp: 65, middle.pip: 85, middle.dip: 45, ring.mcp: 65, ring.pip: 85,
-      ring.dip: 45, little.mcp: 65, little.pip: 85, little.dip: 45}
+    closed: {thumb.rotation: 30, thumb_index.abduction: 0, thumb.mcp: 40, thumb.ip: 30, index.mcp: 60,
+      index.pip: 80, index.dip: 40, middle.mcp: 60, middle.pip: 80, middle.dip: 40, ring.mcp: 60, ring.pip: 80,
+      ring.dip: 40, little.mcp: 60, little.pip: 80, little.dip: 40}
+    approach:
+      orient: spread_thin
+      offset: [0.033, 0.037, 0.02]
   chuck:
     preshape: {thumb.rotation: 60, thumb_index.abduction: 35, thumb.mcp: 10, thumb.ip: 10, index.mcp: 25,
       index.pip: 30, index.dip: 15, middle.mcp: 25, middle.pip: 30, middle.dip: 15, ring.mcp: 70, ring.pip: 90,

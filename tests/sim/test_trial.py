@@ -25,6 +25,7 @@ HOLDING = [
     ("human", "hook", "handle_bar"),
     ("human", "power", "can_66"),
     ("human", "cylindrical", "can_66"),
+    ("human", "lateral_pinch", "card"),
 ]
 
 
