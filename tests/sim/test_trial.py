@@ -15,12 +15,13 @@ from graspsim.sim.trial import TrialConfig, run_trial
 from graspsim.sim.world import World
 
 #: (hand, grasp type, object) triples that must hold in physics: three grasp types per hand
+#: (each held for seeds 0-9 when tuned, except bh3/hook/bag_handle 9 of 10)
 HOLDING = [
     ("sah", "hook", "handle_bar"),
     ("sah", "power", "can_66"),
     ("sah", "cylindrical", "can_66"),
     ("bh3", "hook", "bag_handle"),
-    ("bh3", "power", "ball_80"),
+    ("bh3", "power", "bottle_60"),
     ("bh3", "cylindrical", "can_66"),
     ("human", "hook", "handle_bar"),
     ("human", "power", "can_66"),
