@@ -332,12 +332,15 @@ grasps:
       ring.inner: 50, ring.outer: 60}
     approach: {offset: [0.036, -0.015, 0.055]}
   lateral_pinch:
-    preshape: {thumb.roll: 20, thumb.abduction: 0.0, thumb.inner: 0, thumb.outer: 4, index.abduction: 0.0,
+    # key pinch of a standing plate: curled fingers, the index's radial side against one face;
+    # the thumb, a straight post, rolls 30 -> 75 deg onto the other face
+    preshape: {thumb.roll: 30, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 45, index.outer: 60, middle.abduction: 0.0, middle.inner: 45, middle.outer: 60, ring.abduction: 0.0,
       ring.inner: 45, ring.outer: 60}
-    closed: {thumb.roll: 20, thumb.abduction: 0.0, thumb.inner: 30, thumb.outer: 20, index.abduction: 0.0,
-      index.inner: 50, index.outer: 65, middle.abduction: 0.0, middle.inner: 50, middle.outer: 65, ring.abduction: 0.0,
-      ring.inner: 50, ring.outer: 65}
+    closed: {thumb.roll: 75, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
+      index.inner: 45, index.outer: 60, middle.abduction: 0.0, middle.inner: 45, middle.outer: 60, ring.abduction: 0.0,
+      ring.inner: 45, ring.outer: 60}
+    approach: {orient: spread_thin, offset: [0.04, 0.0535, 0.1]}
   chuck:
     preshape: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 15, thumb.outer: 15, index.abduction: 0.0,
       index.inner: 20, index.outer: 20, middle.abduction: 0.0, middle.inner: 20, middle.outer: 20, ring.inner: 70,

@@ -20,6 +20,7 @@ HOLDING = [
     ("sah", "hook", "handle_bar"),
     ("sah", "power", "can_66"),
     ("sah", "cylindrical", "can_66"),
+    ("sah", "lateral_pinch", "card"),
     ("bh3", "hook", "bag_handle"),
     ("bh3", "power", "bottle_60"),
     ("bh3", "cylindrical", "can_66"),
