@@ -71,6 +71,14 @@ def segment_by_phases(phases, rate_hz: float, spec: FeatureSpec, source: str = "
     return GraspSegment(rest_start, rest_end, h0, key, frames(spec.window_s, rate_hz), h1)
 
 
+def _running_median(window) -> np.ndarray:
+    """Per-channel median of the frames in ``window`` (three frames: four ufunc calls)."""
+    if len(window) == 3:
+        a, b, c = window
+        return np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
+    return np.median(window, axis=0)
+
+
 class StreamSegmenter:
     """Causal rest/motion/hold detector over one frame at a time.
 
@@ -113,7 +121,7 @@ class StreamSegmenter:
         """Feed one frame (feature channels); return the segment when its key frame is reached."""
         self.t += 1
         self._raw.append(x)
-        smooth = np.median(self._raw, axis=0) if len(self._raw) >= 3 else x
+        smooth = _running_median(self._raw) if len(self._raw) >= 3 else x
         self._smooth.append(smooth)
         if len(self._smooth) > self.n_lag:
             self.speed = self._rms(smooth - self._smooth[0]) * self.rate_hz / self.n_lag

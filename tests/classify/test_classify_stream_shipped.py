@@ -47,3 +47,16 @@ def test_a_brief_rest_between_motions_does_not_crash(model):
             x = x + step + rng.normal(0, 1e-4, x.shape)
             seg.push(x)
     assert seg.state in ("hold", "motion", "rest")
+
+
+def test_running_median_of_three_matches_numpy():
+    import numpy as np
+
+    from graspsim.classify.segmentation import _running_median
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        window = [rng.normal(size=15) for _ in range(3)]
+        np.testing.assert_allclose(_running_median(window), np.median(window, axis=0))
+    five = [rng.normal(size=4) for _ in range(5)]
+    np.testing.assert_allclose(_running_median(five), np.median(five, axis=0))
