@@ -194,9 +194,11 @@ grasps:
       index.distal: 5, middle.lateral: -8, middle.proximal: 10, middle.distal: 5}
     closed: {thumb.lateral: 0, thumb.proximal: 55, thumb.distal: 40, index.lateral: 8, index.proximal: 70,
       index.distal: 50, middle.lateral: -8, middle.proximal: 70, middle.distal: 50}
-    # the object sits 0.7 of the way out along the closed-finger loop: a ball is cupped by the
-    # three fingertips below its equator (0.5 leaves it to slip out in 3 of 10 seeds)
-    approach: {along_fingers: 0.7}
+    # the object's centre 40 mm out of the palm and 55 mm along the fingers, the hand pitched
+    # 17 deg (0.3 rad) about the spread line so the thumb reaches the near face: a box is pinned between
+    # thumb and fingers below its top edges, a ball cupped below its equator, a can or bottle
+    # wrapped from the side (box_70, ball_80, bottle_60, can_66: seeds 0-9 all hold)
+    approach: {offset: [0.04, 0.0, 0.055], tilt: -17.19}
   cylindrical:
     preshape: {thumb.lateral: 0.0, thumb.proximal: 5, thumb.distal: 5, index.lateral: 0.0, index.proximal: 10,
       index.distal: 10, middle.lateral: 0.0, middle.proximal: 10, middle.distal: 10}

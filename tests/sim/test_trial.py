@@ -24,6 +24,7 @@ HOLDING = [
     ("bh3", "hook", "bag_handle"),
     ("bh3", "power", "bottle_60"),
     ("bh3", "power", "ball_80"),
+    ("bh3", "power", "box_70"),
     ("bh3", "cylindrical", "can_66"),
     ("human", "hook", "handle_bar"),
     ("human", "power", "can_66"),
