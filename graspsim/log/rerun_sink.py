@@ -172,11 +172,16 @@ class RerunSink:
         """Send a whole trajectory at once: ``poses`` maps link -> (N, 4, 4) world-from-link."""
         scene = self._scene(scene)
         indexes = self._time_columns(steps, sim_times)
-        for link, matrices in poses.items():
-            rows = _pose_rows(np.asarray(matrices, dtype=float).reshape(-1, 4, 4))
+        links = list(poses)
+        if not links:
+            return
+        stacked = np.stack([np.asarray(poses[k], dtype=float).reshape(-1, 4, 4) for k in links])
+        n_links, n = stacked.shape[:2]
+        rows = _pose_rows(stacked.reshape(n_links * n, 4, 4)).reshape(n_links, n, 7)  # one call
+        for k, link in enumerate(links):
             self._rec.send_columns(f"world/{scene}/links/{entity_part(link)}", indexes=indexes,
-                                   columns=rr.Transform3D.columns(translation=rows[:, :3],
-                                                                  quaternion=rows[:, 3:]))
+                                   columns=rr.Transform3D.columns(translation=rows[k, :, :3],
+                                                                  quaternion=rows[k, :, 3:]))
 
     def joint_angle_columns(self, group: str, names: Sequence[str], steps, sim_times,
                             values) -> None:

@@ -10,9 +10,11 @@ then moves on by the longest trial. Timelines: ``step`` (rows logged) and ``sim_
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.transforms import transform
@@ -29,7 +31,7 @@ class _TrialSamples:
         self.steps: list[int] = []
         self.q: list[np.ndarray] = []
         self.palm: list[np.ndarray] = []
-        self.object: list[tuple] = []
+        self.object: list[np.ndarray] = []
         self.contacts: list[tuple[int, list]] = []
 
 
@@ -37,7 +39,8 @@ class SessionLogger:
     """The sink a :class:`~graspsim.pipeline.Session` writes to: one .rrd per run."""
 
     def __init__(self, path: str | Path, video: str | Path | None = None, every: int = 6,
-                 probabilities_every: int = 2, video_every: int = 8):
+                 probabilities_every: int = 2, video_every: int = 8,
+                 pose_rate_hz: float = 60.0):
         self.path = Path(path)
         self.sink = RerunSink(self.path)
         self.every, self.probabilities_every = int(every), int(probabilities_every)
@@ -55,8 +58,15 @@ class SessionLogger:
         self._follow_steps: list[int] = []
         self._follow_times: list[float] = []
         self._rate = 100.0
+        #: hand link poses while following are logged at about this rate (joint angles at
+        #: every frame): enough for the 3D view, a quarter of the cost at 240 Hz
+        self.pose_rate_hz = float(pose_rate_hz)
+        self._pose_every = 1
         self._phase = None
         self._pending: list[tuple[str, object, _TrialSamples]] = []
+        self._scene_object: dict[str, str] = {}
+        #: wall time spent logging trials (sampling observers excluded), for benchmarks
+        self.trial_log_seconds = 0.0
 
     # ------------------------------------------------------------------ session hooks
     def begin_session(self, session) -> None:
@@ -75,6 +85,7 @@ class SessionLogger:
     def begin_stream(self, session, source: str) -> None:
         """A new glove stream (file or device) starts."""
         self._rate = session.rate_hz
+        self._pose_every = max(1, int(round(self._rate / self.pose_rate_hz)))
         self.sink.set_time(self.step, self.clock)
         self.sink.text(f"stream: {source or 'glove'} at {session.rate_hz:g} Hz")
         self._phase = None
@@ -85,11 +96,14 @@ class SessionLogger:
         self.clock += 1.0 / self._rate
         sink = self.sink
         sink.set_time(self.step, self.clock)
+        pose_frame = self.step % self._pose_every == 0
         for name, q in targets.items():
-            self._follow[name].append(q)
+            if pose_frame:
+                self._follow[name].append(q)
             sink.joint_angles(name, session.drivers[name].hand.joint_names, q)
-        self._follow_steps.append(self.step)
-        self._follow_times.append(self.clock)
+        if pose_frame:
+            self._follow_steps.append(self.step)
+            self._follow_times.append(self.clock)
         if self.step % self.probabilities_every == 0:
             current = session.online.current()
             if current is not None:
@@ -98,7 +112,7 @@ class SessionLogger:
         if phase != self._phase:
             sink.text(f"glove phase: {phase}", level="DEBUG")
             self._phase = phase
-        if len(self._follow_steps) >= FLUSH_FRAMES:
+        if len(self._follow_steps) * self._pose_every >= FLUSH_FRAMES:
             self._flush_follow()
 
     def trial_observer(self, hand: str, world):
@@ -115,7 +129,7 @@ class SessionLogger:
             samples.steps.append(w.steps)
             samples.q.append(w.joint_array())
             samples.palm.append(w.palm_matrix())
-            samples.object.append(w.object_pose())
+            samples.object.append(w.object_matrix())  # quaternions in bulk when logged
             if len(samples.steps) % 8 == 0:
                 contacts = w.contacts()
                 if contacts:
@@ -132,6 +146,7 @@ class SessionLogger:
     def log_event(self, session, event) -> None:
         """Log a recognised grasp and every hand's trial, all starting at the grasp's time."""
         self._flush_follow()
+        t0 = time.perf_counter()
         sink = self.sink
         sink.set_time(self.step, self.clock)
         p = event.prediction.probabilities.get(event.prediction.label, 0.0)
@@ -155,6 +170,7 @@ class SessionLogger:
         self.clock = start_clock + longest * dt
         sink.set_time(self.step, self.clock)
         sink.flush()
+        self.trial_log_seconds += time.perf_counter() - t0
 
     def _log_trial(self, outcome, world, samples: _TrialSamples, start_step: int,
                    start_clock: float) -> int:
@@ -165,7 +181,9 @@ class SessionLogger:
         dt = world.settings.timestep
         rel = np.asarray(samples.steps) - first
         sink.set_time(start_step, start_clock)
-        sink.set_object(hand, world.object)
+        if self._scene_object.get(hand) != world.object.name:  # the mesh once per change
+            sink.set_object(hand, world.object)
+            self._scene_object[hand] = world.object.name
         q = np.asarray(samples.q)
         poses = self._kin[hand].link_poses(q)
         palm_link = np.asarray(samples.palm) @ self._palm_from_link[hand]
@@ -174,9 +192,11 @@ class SessionLogger:
         sink.link_pose_columns(hand, steps, times,
                                {link: palm_link @ m for link, m in poses.items()})
         sink.joint_angle_columns(hand, world.hand.joint_names, steps, times, q)
-        for k, (xyz, quat) in enumerate(samples.object):
+        frames = np.asarray(samples.object)
+        quats = Rotation.from_matrix(frames[:, :3, :3]).as_quat()
+        for k in range(len(frames)):
             sink.set_time(int(steps[k]), float(times[k]))
-            sink.object_pose(hand, xyz, quat)
+            sink.object_pose(hand, frames[k, :3, 3], quats[k])
         for s, contacts in samples.contacts:
             sink.set_time(int(start_step + s - first), float(start_clock + (s - first) * dt))
             sink.contacts(hand, [c.position for c in contacts], [c.normal for c in contacts],
