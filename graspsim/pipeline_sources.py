@@ -87,8 +87,13 @@ def _timed(frames: Iterator[GloveFrame], seconds: float | None) -> Iterator[Glov
 
 
 def emulate_source(seed: int = 0, rate_hz: float = 100.0, baud: int = 115200,
-                   seconds: float | None = None, trials: int = 1) -> SessionSource:
-    """An emulated glove on a pseudo-terminal playing a synthetic subject, read over serial."""
+                   seconds: float | None = None, trials: int = 1,
+                   speed: float = 1.0) -> SessionSource:
+    """An emulated glove on a pseudo-terminal playing a synthetic subject, read over serial.
+
+    ``speed`` > 1 streams the ``rate_hz`` data faster than real time (for tests); the session
+    still reads it as ``rate_hz`` data.
+    """
     from graspsim.glove.emulator import GloveEmulator
     from graspsim.glove.serial_glove import SerialGlove
     from graspsim.glove.synthetic import make_subject, synthesize_subject_set
@@ -97,9 +102,9 @@ def emulate_source(seed: int = 0, rate_hz: float = 100.0, baud: int = 115200,
     subject = make_subject("emulated", rng)
     recs = synthesize_subject_set(subject, trials, rng, rate_hz=rate_hz)
     values = np.vstack([r.values for r in recs])
-    emulator = GloveEmulator(values=values, sensors=22, rate_hz=rate_hz, rng=rng).start()
-    glove = SerialGlove(emulator.port, baud=baud, rate_hz=rate_hz).open()
-    limit = seconds if seconds is not None else len(values) / rate_hz
+    emulator = GloveEmulator(values=values, sensors=22, rate_hz=rate_hz * speed, rng=rng).start()
+    glove = SerialGlove(emulator.port, baud=baud, rate_hz=rate_hz * speed).open()
+    limit = seconds if seconds is not None else len(values) / (rate_hz * speed)
     frames = _timed(_until_stall(glove), limit)
     return SessionSource(f"emulate:{emulator.port}", frames, tuple(glove.channels), rate_hz,
                          "raw", subject.sensor.true_calibration(), False,

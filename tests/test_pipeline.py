@@ -38,7 +38,7 @@ def test_replay_recognises_and_tests_the_grasp(model):
 
 
 def test_emulated_glove_over_a_pty_end_to_end(model, tmp_path):
-    src = emulate_source(seed=3, rate_hz=100.0)
+    src = emulate_source(seed=3, rate_hz=100.0, speed=4.0)  # 100 Hz data, streamed 4x fast
     assert src.name.startswith("emulate:/dev/")
     rrd = tmp_path / "run.rrd"
     report = run_sources([src], SessionConfig(hands=("bh3",)), "default", rrd=rrd,
