@@ -320,7 +320,10 @@ grasps:
     closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 15, thumb.outer: 30, index.abduction: 0.0,
       index.inner: 65, index.outer: 70, middle.abduction: 0.0, middle.inner: 65, middle.outer: 70, ring.abduction: 0.0,
       ring.inner: 65, ring.outer: 70}
-    approach: {side: side, offset: [0.035, -0.02, 0.05]}
+    # side approach for tall objects (a can), from the top for a box or a ball (side: auto); the
+    # object's centre 40 mm out of the palm, 65 mm along it, the hand pitched 17 deg so the
+    # thumb, rolling into opposition, reaches the near face (box_70, ball_80, can_66: seeds 0-9)
+    approach: {offset: [0.04, 0.005, 0.065], tilt: 17.19}
   cylindrical:
     # the thumb starts half-rolled (above the object, out of the approach path) and rolls into
     # opposition while the fingers wrap; the object sits against the palm below the finger bases

@@ -19,6 +19,8 @@ from graspsim.sim.world import World
 HOLDING = [
     ("sah", "hook", "handle_bar"),
     ("sah", "power", "can_66"),
+    ("sah", "power", "box_70"),
+    ("sah", "power", "ball_80"),
     ("sah", "cylindrical", "can_66"),
     ("sah", "lateral_pinch", "card"),
     ("bh3", "hook", "bag_handle"),
