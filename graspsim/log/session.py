@@ -14,25 +14,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.transforms import transform
 from graspsim.log.rerun_sink import RerunSink
+from graspsim.log.trial import TrialRecorder
 
 #: Glove frames buffered before the following trajectory is sent.
 FLUSH_FRAMES = 2000
-
-
-class _TrialSamples:
-    """What the observer saw of one trial: steps, joint angles, palm and object poses."""
-
-    def __init__(self):
-        self.steps: list[int] = []
-        self.q: list[np.ndarray] = []
-        self.palm: list[np.ndarray] = []
-        self.object: list[np.ndarray] = []
-        self.contacts: list[tuple[int, list]] = []
 
 
 class SessionLogger:
@@ -63,7 +52,7 @@ class SessionLogger:
         self.pose_rate_hz = float(pose_rate_hz)
         self._pose_every = 1
         self._phase = None
-        self._pending: list[tuple[str, object, _TrialSamples]] = []
+        self._pending: list[tuple[str, TrialRecorder]] = []
         self._scene_object: dict[str, str] = {}
         #: wall time spent logging trials (sampling observers excluded), for benchmarks
         self.trial_log_seconds = 0.0
@@ -117,31 +106,10 @@ class SessionLogger:
 
     def trial_observer(self, hand: str, world):
         """An ``on_step`` observer that samples the trial every ``every`` steps."""
-        samples = _TrialSamples()
-        self._pending.append((hand, world, samples))
-        next_at = [world.steps]
-        video = self.video
-
-        def observe(w) -> None:
-            if w.steps < next_at[0]:
-                return
-            next_at[0] = w.steps + self.every
-            samples.steps.append(w.steps)
-            samples.q.append(w.joint_array())
-            samples.palm.append(w.palm_matrix())
-            samples.object.append(w.object_matrix())  # quaternions in bulk when logged
-            if len(samples.steps) % 8 == 0:
-                contacts = w.contacts()
-                if contacts:
-                    samples.contacts.append((w.steps, contacts))
-            if video is not None and (w.steps // self.every) % max(
-                    1, self.video_every // self.every) == 0:
-                from graspsim.sim.render import camera_image
-
-                video.write(camera_image(w.client, w.object_com(), 0.45, width=320,
-                                         height=240))
-
-        return observe
+        recorder = TrialRecorder(hand, world, self.every, video=self.video,
+                                 video_every=self.video_every, kinematics=self._kin[hand])
+        self._pending.append((hand, recorder))
+        return recorder.observer()
 
     def log_event(self, session, event) -> None:
         """Log a recognised grasp and every hand's trial, all starting at the grasp's time."""
@@ -154,63 +122,26 @@ class SessionLogger:
                   f"{event.prediction.label} (p={p:.2f}), pre-shape {event.chosen}")
         start_step, start_clock = self.step, self.clock
         longest = 0
-        pending = {hand: (world, samples) for hand, world, samples in self._pending}
+        pending = dict(self._pending)
         self._pending.clear()
         for outcome in event.outcomes:
             if outcome.hand not in pending or outcome.result is None:
                 sink.text(f"{outcome.hand}: no trial ({outcome.skipped})", level="WARN")
                 continue
-            world, samples = pending[outcome.hand]
-            longest = max(longest, self._log_trial(outcome, world, samples, start_step,
-                                                   start_clock))
+            recorder = pending[outcome.hand]
+            name = recorder.world.object.name
+            new_object = self._scene_object.get(outcome.hand) != name  # mesh once per change
+            self._scene_object[outcome.hand] = name
+            longest = max(longest, recorder.log(sink, outcome.result, start_step, start_clock,
+                                                log_object=new_object))
         dt = 1.0 / 240.0
         if pending:
-            dt = next(iter(pending.values()))[0].settings.timestep
+            dt = next(iter(pending.values())).world.settings.timestep
         self.step = start_step + longest + 1
         self.clock = start_clock + longest * dt
         sink.set_time(self.step, self.clock)
         sink.flush()
         self.trial_log_seconds += time.perf_counter() - t0
-
-    def _log_trial(self, outcome, world, samples: _TrialSamples, start_step: int,
-                   start_clock: float) -> int:
-        sink, hand = self.sink, outcome.hand
-        if not samples.steps:
-            return 0
-        first = samples.steps[0]
-        dt = world.settings.timestep
-        rel = np.asarray(samples.steps) - first
-        sink.set_time(start_step, start_clock)
-        if self._scene_object.get(hand) != world.object.name:  # the mesh once per change
-            sink.set_object(hand, world.object)
-            self._scene_object[hand] = world.object.name
-        q = np.asarray(samples.q)
-        poses = self._kin[hand].link_poses(q)
-        palm_link = np.asarray(samples.palm) @ self._palm_from_link[hand]
-        steps = start_step + rel
-        times = start_clock + rel * dt
-        sink.link_pose_columns(hand, steps, times,
-                               {link: palm_link @ m for link, m in poses.items()})
-        sink.joint_angle_columns(hand, world.hand.joint_names, steps, times, q)
-        frames = np.asarray(samples.object)
-        quats = Rotation.from_matrix(frames[:, :3, :3]).as_quat()
-        for k in range(len(frames)):
-            sink.set_time(int(steps[k]), float(times[k]))
-            sink.object_pose(hand, frames[k, :3, 3], quats[k])
-        for s, contacts in samples.contacts:
-            sink.set_time(int(start_step + s - first), float(start_clock + (s - first) * dt))
-            sink.contacts(hand, [c.position for c in contacts], [c.normal for c in contacts],
-                          [c.normal_force for c in contacts])
-        result = outcome.result
-        at = 0
-        for phase, stats in result.phases.items():
-            sink.set_time(int(start_step + at), float(start_clock + at * dt))
-            sink.text(f"{hand}: trial phase {phase} ({stats.steps} steps)", level="DEBUG")
-            at += stats.steps
-        end = int(rel[-1])
-        sink.set_time(int(start_step + end), float(start_clock + end * dt))
-        sink.result(hand, result)
-        return end
 
     def _flush_follow(self) -> None:
         if not self._follow_steps:

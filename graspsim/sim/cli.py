@@ -23,6 +23,8 @@ def register(subparsers) -> None:
     p.add_argument("--accel", type=float, default=9.81,
                    help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp)")
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
+    p.add_argument("--rrd", metavar="PATH",
+                   help="write the trial to a rerun recording (open with graspsim view PATH)")
     p.set_defaults(func=_trial)
 
 
@@ -37,7 +39,14 @@ def _trial(args: argparse.Namespace) -> int:
 
     hand, obj = load_hand(args.hand), load_object(args.object)
     with TrialRunner(config=TrialConfig(accel=args.accel)) as runner:
-        result = runner.run(hand, obj, args.grasp, seed=args.seed)
+        if args.rrd:
+            from graspsim.log.trial import record_trial
+
+            world = runner.world(hand, obj)
+            result = record_trial(args.rrd, world,
+                                  lambda: runner.run(hand, obj, args.grasp, seed=args.seed))
+        else:
+            result = runner.run(hand, obj, args.grasp, seed=args.seed)
     if args.json:
         print(json.dumps(result.to_dict()))
         return 0
