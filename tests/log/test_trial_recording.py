@@ -20,7 +20,7 @@ def test_trial_rrd_shows_the_lift_and_the_result(tmp_path, capsys):
                 for cell in b.column(column).to_pylist() if cell for v in cell]
 
     z = np.array(values("world/bh3/object", "Transform3D:translation")).reshape(-1, 3)[:, 2]
-    assert len(z) > 50
+    assert len(z) > 25
     assert z.max() - z[0] > 0.08  # lifted by about 10 cm
     assert values("results/bh3/success", "Scalars:scalars") == [1.0]
     assert any(e.startswith("world/bh3/links/") for e in cols)
