@@ -162,7 +162,9 @@ def _postures(s: float = 1.0) -> tuple[dict, dict]:
     approach = {
         "hook": {"orient": "palm_up", "move": "fingers", "offset": [0.011, 0.0, 0.06],
                  "standoff": 0.08},
-        "power": {"side": "side", "offset": [0.035, -0.015, -0.005]},
+        # side approach for the can, from the top for the box and the ball (side: auto), the
+        # hand pitched 17 deg; narrow optimum (tilt 16 deg or offset +-2..5 mm loses seeds)
+        "power": {"side": "auto", "offset": [0.03, 0.01, 0.02], "tilt": 17.1887},
         "cylindrical": {"offset": [0.035, -0.01, 0.0]},
         "lateral_pinch": {"orient": "spread_thin", "offset": [0.033, 0.037, 0.02]},
     }

@@ -410,8 +410,9 @@ grasps:
       index.pip: 80, index.dip: 50, middle.mcp: 70, middle.pip: 80, middle.dip: 50, ring.mcp: 70, ring.pip: 80,
       ring.dip: 50, little.mcp: 70, little.pip: 80, little.dip: 50, palm.arch: 15}
     approach:
-      side: side
-      offset: [0.035, -0.015, -0.005]
+      side: auto
+      offset: [0.03, 0.01, 0.02]
+      tilt: 17.1887
   cylindrical:
     preshape: {thumb.rotation: 55, thumb_index.abduction: 35, thumb.mcp: 5, thumb.ip: 5, index.mcp: 15,
       index.pip: 15, index.dip: 10, middle.mcp: 15, middle.pip: 15, middle.dip: 10, ring.mcp: 15, ring.pip: 15,

@@ -30,6 +30,8 @@ HOLDING = [
     ("bh3", "cylindrical", "can_66"),
     ("human", "hook", "handle_bar"),
     ("human", "power", "can_66"),
+    ("human", "power", "box_70"),
+    ("human", "power", "ball_80"),
     ("human", "cylindrical", "can_66"),
     ("human", "lateral_pinch", "card"),
 ]
