@@ -148,8 +148,9 @@ def _postures(s: float = 1.0) -> tuple[dict, dict]:
                  {**thumb(0, 10, 0, 0), **fingers(0, 50, 30)}),
         "power": ({**thumb(55, 35, 5, 5), **fingers(15, 15, 10)},
                   {**thumb(60, 25, 30, 30), **fingers(70, 80, 50), "palm.arch": 15}),
-        "cylindrical": ({**thumb(55, 35, 5, 5), **fingers(15, 15, 10)},
-                        {**thumb(60, 25, 25, 30), **fingers(55, 75, 45), "palm.arch": 10}),
+        # the thumb starts spread wide (abduction 45) so it clears a tall bottle on the way in
+        "cylindrical": ({**thumb(55, 45, 5, 5), **fingers(15, 15, 10)},
+                        {**thumb(75, 25, 25, 30), **fingers(55, 75, 45), "palm.arch": 10}),
         # key pinch: curled fingers, the thumb adducts onto the plate against the index's side
         "lateral_pinch": ({**thumb(30, 15, 40, 30), **fingers(60, 80, 40)},
                           {**thumb(30, 0, 40, 30), **fingers(60, 80, 40)}),

@@ -414,10 +414,10 @@ grasps:
       offset: [0.03, 0.01, 0.02]
       tilt: 17.1887
   cylindrical:
-    preshape: {thumb.rotation: 55, thumb_index.abduction: 35, thumb.mcp: 5, thumb.ip: 5, index.mcp: 15,
+    preshape: {thumb.rotation: 55, thumb_index.abduction: 45, thumb.mcp: 5, thumb.ip: 5, index.mcp: 15,
       index.pip: 15, index.dip: 10, middle.mcp: 15, middle.pip: 15, middle.dip: 10, ring.mcp: 15, ring.pip: 15,
       ring.dip: 10, little.mcp: 15, little.pip: 15, little.dip: 10}
-    closed: {thumb.rotation: 60, thumb_index.abduction: 25, thumb.mcp: 25, thumb.ip: 30, index.mcp: 55,
+    closed: {thumb.rotation: 75, thumb_index.abduction: 25, thumb.mcp: 25, thumb.ip: 30, index.mcp: 55,
       index.pip: 75, index.dip: 45, middle.mcp: 55, middle.pip: 75, middle.dip: 45, ring.mcp: 55, ring.pip: 75,
       ring.dip: 45, little.mcp: 55, little.pip: 75, little.dip: 45, palm.arch: 10}
     approach:

@@ -33,6 +33,7 @@ HOLDING = [
     ("human", "power", "box_70"),
     ("human", "power", "ball_80"),
     ("human", "cylindrical", "can_66"),
+    ("human", "cylindrical", "bottle_60"),
     ("human", "lateral_pinch", "card"),
 ]
 
