@@ -325,15 +325,16 @@ grasps:
     # thumb, rolling into opposition, reaches the near face (box_70, ball_80, can_66: seeds 0-9)
     approach: {offset: [0.04, 0.005, 0.065], tilt: 17.19}
   cylindrical:
-    # the thumb starts half-rolled (above the object, out of the approach path) and rolls into
-    # opposition while the fingers wrap; the object sits against the palm below the finger bases
-    preshape: {thumb.roll: 45, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
+    # the hand comes in flipped (thumb below the fingers) with the thumb barely rolled (15 deg,
+    # out of the approach path of a tall bottle) and rolls into opposition while the fingers
+    # wrap; the object sits against the palm below the finger bases (bottle_60, can_66: 10/10)
+    preshape: {thumb.roll: 15, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: 0.0,
       ring.inner: 0, ring.outer: 4}
     closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 20, thumb.outer: 20, index.abduction: 0.0,
       index.inner: 50, index.outer: 60, middle.abduction: 0.0, middle.inner: 50, middle.outer: 60, ring.abduction: 0.0,
       ring.inner: 50, ring.outer: 60}
-    approach: {offset: [0.036, -0.015, 0.055]}
+    approach: {offset: [0.036, -0.015, 0.055], flip: true}
   lateral_pinch:
     # key pinch of a standing plate: curled fingers, the index's radial side against one face;
     # the thumb, a straight post, rolls 30 -> 75 deg onto the other face

@@ -22,6 +22,7 @@ HOLDING = [
     ("sah", "power", "box_70"),
     ("sah", "power", "ball_80"),
     ("sah", "cylindrical", "can_66"),
+    ("sah", "cylindrical", "bottle_60"),
     ("sah", "lateral_pinch", "card"),
     ("bh3", "hook", "bag_handle"),
     ("bh3", "power", "bottle_60"),
