@@ -314,7 +314,7 @@ grasps:
     approach: {orient: palm_up, move: fingers, offset: [0.011, 0.0, 0.15], standoff: 0.08}
   power:
     # as the cylindrical wrap, with the fingers and the thumb driven further in (palm contact)
-    preshape: {thumb.roll: 45, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
+    preshape: {thumb.roll: 15, thumb.abduction: 0.0, thumb.inner: 35, thumb.outer: 4, index.abduction: 0.0,
       index.inner: 0, index.outer: 4, middle.abduction: 0.0, middle.inner: 0, middle.outer: 4, ring.abduction: 0.0,
       ring.inner: 0, ring.outer: 4}
     closed: {thumb.roll: 90, thumb.abduction: 0.0, thumb.inner: 15, thumb.outer: 30, index.abduction: 0.0,
@@ -322,8 +322,9 @@ grasps:
       ring.inner: 65, ring.outer: 70}
     # side approach for tall objects (a can), from the top for a box or a ball (side: auto); the
     # object's centre 40 mm out of the palm, 65 mm along it, the hand pitched 17 deg so the
-    # thumb, rolling into opposition, reaches the near face (box_70, ball_80, can_66: seeds 0-9)
-    approach: {offset: [0.04, 0.005, 0.065], tilt: 17.19}
+    # thumb, rolling into opposition, reaches the near face; flipped (thumb below the fingers),
+    # thumb pre-rolled only 15 deg: clears a tall bottle too (all four objects: seeds 0-9)
+    approach: {offset: [0.04, 0.005, 0.065], tilt: 17.19, flip: true}
   cylindrical:
     # the hand comes in flipped (thumb below the fingers) with the thumb barely rolled (15 deg,
     # out of the approach path of a tall bottle) and rolls into opposition while the fingers

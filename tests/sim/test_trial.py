@@ -21,6 +21,7 @@ HOLDING = [
     ("sah", "power", "can_66"),
     ("sah", "power", "box_70"),
     ("sah", "power", "ball_80"),
+    ("sah", "power", "bottle_60"),
     ("sah", "cylindrical", "can_66"),
     ("sah", "cylindrical", "bottle_60"),
     ("sah", "lateral_pinch", "card"),
