@@ -34,6 +34,7 @@ HOLDING = [
     ("human", "power", "can_66"),
     ("human", "power", "box_70"),
     ("human", "power", "ball_80"),
+    ("human", "power", "bottle_60"),  # seeds 0-9: 7/10
     ("human", "cylindrical", "can_66"),
     ("human", "cylindrical", "bottle_60"),
     ("human", "lateral_pinch", "card"),
