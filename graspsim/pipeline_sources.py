@@ -7,6 +7,7 @@ apply, whether to pace in real time, and what each replayed file is known to hol
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -104,11 +105,16 @@ def emulate_source(seed: int = 0, rate_hz: float = 100.0, baud: int = 115200,
     values = np.vstack([r.values for r in recs])
     emulator = GloveEmulator(values=values, sensors=22, rate_hz=rate_hz * speed, rng=rng).start()
     glove = SerialGlove(emulator.port, baud=baud, rate_hz=rate_hz * speed).open()
-    limit = seconds if seconds is not None else len(values) / (rate_hz * speed)
-    frames = _timed(_until_stall(glove), limit)
+    if seconds is None:  # the emulator loops its data: stop after one pass
+        frames = itertools.islice(_until_stall(glove), len(values))
+    else:
+        frames = _timed(_until_stall(glove), seconds)
+    # per-frame truth, exact while no record is lost on the line (the emulator drops none
+    # unless told to)
+    labels = tuple(label for r in recs for label in r.labels)
     return SessionSource(f"emulate:{emulator.port}", frames, tuple(glove.channels), rate_hz,
                          "raw", subject.sensor.true_calibration(), False,
-                         closers=[glove.close, emulator.stop])
+                         closers=[glove.close, emulator.stop], labels=labels)
 
 
 def _until_stall(glove) -> Iterator[GloveFrame]:
