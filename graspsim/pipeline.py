@@ -323,15 +323,6 @@ class Session:
         finally:
             source.close()
 
-    def run_recording(self, rec, calibration=None) -> list[GraspEvent]:
-        """Replay a Recording as fast as possible (labels and object from the recording)."""
-        label = rec.meta.get("grasp_type") or (rec.labels[-1] if rec.labels else None)
-        self.begin(rec.channels, rec.rate_hz or 100.0, calibration, rec.units, label,
-                   rec.meta.get("object"), rec.source)
-        frames = (GloveFrame(float(rec.times[i]), i, rec.values[i], rec.channels, rec.units)
-                  for i in range(len(rec)))
-        return self.run(frames)
-
     def close(self) -> None:
         """Close every world (and the sink)."""
         for d in self.drivers.values():
