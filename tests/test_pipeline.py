@@ -168,3 +168,32 @@ def test_map_command_reports_fingertip_agreement_and_tunes(capsys, tmp_path):
 
     section = yaml.safe_load(tuned.read_text())["mapping"]
     compile_mapping(load_hand("bh3"), section)  # the written section is a valid mapping
+
+
+def test_physics_following_and_video(tmp_path):
+    import cv2
+
+    video = tmp_path / "run.mp4"
+    src = replay_source(RECORDINGS / "s01" / "power_03.csv")
+    config = SessionConfig(hands=("bh3",), follow="physics")
+    report = run_sources([src], config, "default", video=video, progress=False)
+    assert len(report.events) == 1
+    assert (tmp_path / "run.rrd").stat().st_size > 10_000  # the rerun file goes beside it
+    capture = cv2.VideoCapture(str(video))
+    frames = 0
+    while capture.read()[0]:
+        frames += 1
+    assert frames > 10
+
+
+def test_physics_following_moves_the_hand_by_its_motors(model):
+    src = replay_source(RECORDINGS / "s01" / "power_03.csv")
+    with Session(SessionConfig(hands=("bh3",), follow="physics"), model) as session:
+        driver = session.drivers["bh3"]
+        steps_before = driver.world.steps
+        session.run_source(src)
+        assert driver.world.steps - steps_before >= session.frames  # stepped every frame
+        lag = np.abs(driver.joint_positions() - driver.targets).max()
+        driver.world.step(120)  # motors are velocity-limited: give them half a second
+        settled = np.abs(driver.joint_positions() - driver.targets).max()
+    assert settled < 0.05 and settled < lag
