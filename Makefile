@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: test demo bench lint clean
+.PHONY: test demo bench mutate golden lint clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -22,7 +22,15 @@ demo: $(STAMP)
 	$(VENV)/bin/graspsim demo
 
 bench: $(STAMP)
-	@for f in bench/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
+	@for f in bench/*.py; do [ $$f = bench/mutations.py ] && continue; echo "== $$f"; $(PY) $$f || exit 1; done
+
+# break the code that decides results one bug at a time; every mutation must be caught (slow)
+mutate: $(STAMP)
+	$(PY) bench/mutations.py
+
+# rewrite tests/data/demo_golden.csv after a deliberate change of the demo's verdicts
+golden: $(STAMP)
+	$(PY) tests/golden_demo.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check graspsim tests bench

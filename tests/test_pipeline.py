@@ -48,6 +48,9 @@ def test_emulated_glove_over_a_pty_end_to_end(model, tmp_path):
     assert report.frames > 500
     recognised = [e.prediction.label for e in report.events]
     assert len(set(recognised)) >= 3
+    # the emulator streams its per-frame truth: every grasp carries its true type
+    assert all(e.true_label for e in report.events)
+    assert report.recognition_accuracy() >= 0.8
     assert all(e.outcomes[0].result is not None for e in report.events if e.chosen != "unknown")
     from rerun.chunk import RrdReader
 
@@ -91,18 +94,6 @@ def test_bad_sources_give_one_line_errors(argv, needle, capsys):
     err = capsys.readouterr().err.strip()
     assert needle in err
     assert len(err.splitlines()) == 1
-
-
-def test_demo_smoke_on_a_reduced_set(tmp_path, capsys):
-    code = main(["demo", "--out", str(tmp_path), "--per-type", "1", "--hands", "bh3",
-                 "--quiet"])
-    assert code == 0
-    out = capsys.readouterr().out
-    assert "recognised correctly" in out
-    rows = (tmp_path / "results.csv").read_text().splitlines()
-    assert rows[0].startswith("grasp,source,true_type")
-    assert len(rows) == 1 + 5
-    assert (tmp_path / "demo.rrd").stat().st_size > 10_000
 
 
 def test_a_source_failing_half_way_keeps_what_was_produced(tmp_path):

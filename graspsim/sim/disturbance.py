@@ -11,6 +11,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from graspsim.sim.results import DIRECTIONS, DirectionResult
+from graspsim.sim.verdict import within_limits
 from graspsim.sim.world import Snapshot, World
 
 _AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
@@ -29,21 +30,34 @@ def motion_between(before: np.ndarray, after: np.ndarray) -> tuple[float, float]
     return shift, float(np.degrees(turn))
 
 
+def push_vector(name: str) -> np.ndarray:
+    """Unit world-frame direction of the named push (``"+x"`` ... ``"-z"``)."""
+    return np.asarray(_AXES[name], float)
+
+
+def push(world: World, held: Snapshot, name: str, accel: float,
+         steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Restore ``held``, push the object with m*a along ``name`` without gravity for ``steps``.
+
+    Returns the palm-from-object transforms before and after the push; gravity stays off.
+    """
+    world.restore(held)
+    world.set_gravity(False)
+    before = relative_pose(world)
+    world.step(steps, object_force=world.object_mass() * accel * push_vector(name))
+    return before, relative_pose(world)
+
+
 def disturbance_test(world: World, held: Snapshot, accel: float, steps: int,
                      max_displacement: float, max_rotation: float,
                      directions: tuple[str, ...] = DIRECTIONS) -> dict[str, DirectionResult]:
     """Push the held object along each direction; returns the motion per direction."""
-    mass = world.object_mass()
     results = {}
     try:
         for name in directions:
-            world.restore(held)
-            world.set_gravity(False)
-            before = relative_pose(world)
-            world.step(steps, object_force=mass * accel * np.asarray(_AXES[name], float))
-            shift, turn = motion_between(before, relative_pose(world))
-            results[name] = DirectionResult(
-                shift, turn, shift < max_displacement and turn < max_rotation)
+            shift, turn = motion_between(*push(world, held, name, accel, steps))
+            held_here = within_limits(shift, turn, max_displacement, max_rotation)
+            results[name] = DirectionResult(shift, turn, held_here)
     finally:
         world.set_gravity(True)
     return results

@@ -17,7 +17,8 @@ from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
 from graspsim.sim.defaults import GraspPlan, plan_grasp
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
-from graspsim.sim.results import DIRECTIONS, PhaseStats, Quality, TrialResult
+from graspsim.sim.results import PhaseStats, Quality, TrialResult
+from graspsim.sim.verdict import disturbance_verdict, lift_verdict
 from graspsim.sim.world import PhysicsSettings, World
 from graspsim.types import GRASP_TYPES
 
@@ -155,9 +156,10 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         state["lift"] = motion_between(grasped, relative_pose(world))
         phases["hold"] = _phase(world, s0, t0)
         lift_d, lift_r = state["lift"]
-        if (lift_d >= cfg.max_displacement or lift_r >= cfg.max_rotation_deg
-                or not world.has_contact()):
-            return finish(False, "slipped_in_lift")
+        reason = lift_verdict(lift_d, lift_r, world.has_contact(), cfg.max_displacement,
+                              cfg.max_rotation_deg)
+        if reason is not None:
+            return finish(False, reason)
         if grasp_type == "hook":
             return finish(True, None)
 
@@ -170,10 +172,8 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         finally:
             world.forget(held)
         phases["disturbance"] = _phase(world, s0, t0)
-        for name in DIRECTIONS:
-            if not state["directions"][name].held:
-                return finish(False, f"lost_under_{name}")
-        return finish(True, None)
+        reason = disturbance_verdict(state["directions"])
+        return finish(reason is None, reason)
     except DivergenceError as exc:
         world.set_gravity(True)
         return finish(False, "diverged", str(exc))

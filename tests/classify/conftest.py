@@ -84,3 +84,12 @@ def gaussian_blobs(rng, n_per_class=20, d=15, n_classes=5, sep=1.5):
     X = np.concatenate([rng.normal(m, 1.0, size=(n_per_class, d)) for m in means])
     y = np.repeat(np.array([f"c{k}" for k in range(n_classes)]), n_per_class)
     return X, y
+
+
+@pytest.fixture(scope="session")
+def shipped_data():
+    """Every shipped synthetic recording as a Dataset (default features), read once."""
+    from graspsim.assets import data_dir
+    from graspsim.classify.dataset import load_dataset
+
+    return load_dataset([data_dir("recordings") / "synthetic"])

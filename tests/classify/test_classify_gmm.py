@@ -67,3 +67,44 @@ def test_bad_parameters_are_refused():
                 {"reg_covar": -1.0}):
         with pytest.raises(ValueError):
             GMMGraspClassifier(**bad).fit(X, y)
+
+
+def _imbalanced(rng, n_major=300, n_minor=30, shift=1.0, d=3):
+    """Two overlapping classes, ten times more of one: priors decide the overlap region."""
+    X = np.concatenate([rng.normal(0.0, 1.0, size=(n_major, d)),
+                        rng.normal(shift, 1.0, size=(n_minor, d))])
+    y = np.array(["major"] * n_major + ["minor"] * n_minor)
+    return X, y
+
+
+def test_empirical_priors_follow_class_counts_in_every_scoring_path():
+    X, y = _imbalanced(np.random.default_rng(4))
+    clf = GMMGraspClassifier(n_components=1, covariance_type="full", random_state=0).fit(X, y)
+    np.testing.assert_allclose(np.exp(clf.class_log_prior_), [300 / 330, 30 / 330])
+    ll = clf.class_log_likelihood(X[:25])
+    joint = ll + np.log([300 / 330, 30 / 330])
+    expected = np.exp(joint - joint.max(axis=1, keepdims=True))
+    expected /= expected.sum(axis=1, keepdims=True)
+    np.testing.assert_allclose(clf.predict_proba(X[:25]), expected, rtol=1e-6)
+    np.testing.assert_allclose([clf.score_one(x) for x in X[:25]], expected, rtol=1e-6)
+    # half way between the class means, likelihoods are about equal: the prior wins
+    mid = np.full((1, 3), 0.5)
+    assert clf.predict(mid)[0] == "major" and clf.predict_proba(mid)[0, 0] > 0.8
+    assert clf.score_one(mid[0])[0] > 0.8
+
+
+def test_priors_pay_off_on_imbalanced_data_and_uniform_ignores_them():
+    rng = np.random.default_rng(5)
+    X, y = _imbalanced(rng)
+    Xt, yt = _imbalanced(rng)
+    emp = GMMGraspClassifier(n_components=1, random_state=0).fit(X, y)
+    uni = GMMGraspClassifier(n_components=1, priors="uniform", random_state=0).fit(X, y)
+    np.testing.assert_allclose(np.exp(uni.class_log_prior_), [0.5, 0.5])
+    acc_emp = np.mean(emp.predict(Xt) == yt)
+    acc_uni = np.mean(uni.predict(Xt) == yt)
+    assert acc_emp > acc_uni + 0.1  # uniform priors call many majority samples "minor"
+    assert np.mean(uni.predict(Xt) == "minor") > 2 * np.mean(emp.predict(Xt) == "minor")
+    # identical likelihoods, different priors: the posteriors differ only by the prior ratio
+    log_ratio = (np.log(emp.predict_proba(Xt[:5])[:, 0] / emp.predict_proba(Xt[:5])[:, 1])
+                 - np.log(uni.predict_proba(Xt[:5])[:, 0] / uni.predict_proba(Xt[:5])[:, 1]))
+    np.testing.assert_allclose(log_ratio, np.log(10.0), rtol=1e-6)

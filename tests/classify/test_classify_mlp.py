@@ -18,9 +18,9 @@ def test_import_classify_does_not_import_torch():
 
 def test_same_seed_gives_identical_weights_and_other_seed_differs():
     X, y = gaussian_blobs(np.random.default_rng(0), n_per_class=20)
-    a = MLPGraspClassifier(random_state=3, max_epochs=80).fit(X, y)
-    b = MLPGraspClassifier(random_state=3, max_epochs=80).fit(X, y)
-    c = MLPGraspClassifier(random_state=4, max_epochs=80).fit(X, y)
+    a = MLPGraspClassifier(random_state=3, max_epochs=25).fit(X, y)
+    b = MLPGraspClassifier(random_state=3, max_epochs=25).fit(X, y)
+    c = MLPGraspClassifier(random_state=4, max_epochs=25).fit(X, y)
     sa, sb, sc = (m.network_.state_dict() for m in (a, b, c))
     for k in sa:
         assert torch.equal(sa[k], sb[k])

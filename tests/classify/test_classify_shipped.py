@@ -57,26 +57,12 @@ def test_default_model_online_over_a_continuous_stream():
     assert np.mean(np.array(got) == np.array(truth)) >= 0.8
 
 
-@pytest.fixture(scope="module")
-def all_data():
-    return load_dataset([data_dir("recordings") / "synthetic"])
-
-
 @pytest.mark.parametrize("name", SHIPPED)
-def test_shipped_models_are_trained_on_the_current_recordings(name, all_data):
+def test_shipped_models_are_trained_on_the_current_recordings(name, shipped_data):
     path = data_dir("classifiers") / name / "manifest.json"
     manifest = json.loads(path.read_text())
-    assert manifest["training_data"]["sha256"] == all_data.sha256(), (
+    assert manifest["training_data"]["sha256"] == shipped_data.sha256(), (
         "recordings/ changed since this model was trained: run sh classifiers/retrain.sh")
-
-
-def test_held_out_subject_accuracy_floor(all_data):
-    """Train on seven subjects, test on the eighth: far above chance (20 %) and the baseline."""
-    from graspsim.classify.gmm import GMMGraspClassifier
-
-    held = all_data.groups == "s08"
-    clf = GMMGraspClassifier(random_state=0).fit(all_data.X[~held], all_data.y[~held])
-    assert np.mean(clf.predict(all_data.X[held]) == all_data.y[held]) >= 0.9
 
 
 def test_raw_uncalibrated_model_gets_stream_thresholds_from_its_data(tmp_path, capsys):

@@ -14,30 +14,16 @@ from graspsim.sim.results import FAILURE_REASONS, TrialResult
 from graspsim.sim.trial import TrialConfig, run_trial
 from graspsim.sim.world import World
 
-#: (hand, grasp type, object) triples that must hold in physics: three grasp types per hand
-#: (each held for seeds 0-9 when tuned, except bh3/hook/bag_handle 9 of 10)
+#: (hand, grasp type, object) triples that must hold in physics at seed 0 (each held for seeds
+#: 0-9 when tuned), with every part of the result contract checked. The other cases the hands
+#: were tuned for run in the golden demo (tests/test_demo.py); HOLD_RATES below run ten seeds.
 HOLDING = [
-    ("sah", "hook", "handle_bar"),
     ("sah", "power", "can_66"),
-    ("sah", "power", "box_70"),
-    ("sah", "power", "ball_80"),
     ("sah", "power", "bottle_60"),
-    ("sah", "cylindrical", "can_66"),
-    ("sah", "cylindrical", "bottle_60"),
     ("sah", "lateral_pinch", "card"),
-    ("bh3", "hook", "bag_handle"),
     ("bh3", "power", "bottle_60"),
-    ("bh3", "power", "ball_80"),
-    ("bh3", "power", "box_70"),
-    ("bh3", "cylindrical", "can_66"),
     ("human", "hook", "handle_bar"),
     ("human", "power", "can_66"),
-    ("human", "power", "box_70"),
-    ("human", "power", "ball_80"),
-    ("human", "power", "bottle_60"),  # seeds 0-9: 7/10
-    ("human", "cylindrical", "can_66"),
-    ("human", "cylindrical", "bottle_60"),
-    ("human", "lateral_pinch", "card"),
 ]
 
 
@@ -70,6 +56,67 @@ def test_matching_grasp_holds(hand, grasp, obj):
         assert result.phases["disturbance"].steps == 6 * 48
 
 
+#: (hand, grasp type, object, seeds of 0-9 that held when measured, floor): a case whose rate
+#: falls below its floor has regressed; one flaky seed more than measured is tolerated
+HOLD_RATES = [
+    ("bh3", "cylindrical", "can_66", 10, 9),
+    ("sah", "cylindrical", "can_66", 10, 9),
+    ("bh3", "hook", "bag_handle", 9, 8),  # seed 6 slips (25 mm)
+    ("human", "power", "bottle_60", 7, 6),  # seeds 2, 3, 8 tip the tall bottle over
+]
+
+
+def _outcomes(hand, obj, grasp, seeds=range(10), friction=None, open_fingers=False,
+              **config):
+    """Results of one case over several seeds in one world."""
+    with World() as world:
+        world.add_hand(load_hand(hand))
+        world.add_object(load_object(obj), friction=friction)
+        plan = None
+        if open_fingers:
+            plan = plan_grasp(world, grasp)
+            plan = dataclasses.replace(plan, closed=plan.preshape)
+        return [run_trial(world, grasp, plan=plan, seed=s, config=TrialConfig(**config))
+                for s in seeds]
+
+
+@pytest.mark.parametrize("hand, grasp, obj, measured, floor", HOLD_RATES)
+def test_hold_rate_over_ten_seeds(hand, grasp, obj, measured, floor):
+    results = _outcomes(hand, obj, grasp)
+    held = [r for r in results if r.success]
+    assert len(held) >= floor, [r.reason for r in results]
+    for r in held:
+        assert r.lift_displacement < 0.02 and r.lift_rotation < 15.0
+        assert grasp == "hook" or all(d.held for d in r.directions.values())
+    for r in results:
+        assert r.success == (r.reason is None)
+
+
+def test_zero_friction_always_slips_in_lift():
+    results = _outcomes("bh3", "can_66", "cylindrical", friction=(0.0, 0.0, 0.0))
+    assert [r.reason for r in results] == ["slipped_in_lift"] * 10
+    assert all("disturbance" not in r.phases and r.lift_displacement > 0.2 for r in results)
+
+
+def test_open_fingers_never_touch():
+    results = _outcomes("bh3", "can_66", "cylindrical", open_fingers=True)
+    assert [r.reason for r in results] == ["no_contact"] * 10
+    assert all(r.contacts_per_link == {} and "lift" not in r.phases for r in results)
+
+
+def test_an_object_sliding_a_few_centimetres_in_contact_has_slipped():
+    """Weak SAH fingers (30 % torque) let the bar slide ~5 cm down the hook, still touching
+    and barely turning: the displacement limit alone decides (seeds 0-9: 9 slide, 1 holds)."""
+    slid = _outcomes("sah", "handle_bar", "hook", effort_scale=0.3)
+    loose = _outcomes("sah", "handle_bar", "hook", effort_scale=0.3, max_displacement=0.2)
+    sliding = [i for i, r in enumerate(slid)
+               if 0.02 < r.lift_displacement < 0.2 and r.lift_rotation < 15.0]
+    assert len(sliding) >= 8, [(r.reason, r.lift_displacement) for r in slid]
+    for i in sliding:
+        assert slid[i].reason == "slipped_in_lift"
+        assert loose[i].success  # with a 20 cm limit the same motion counts as held
+
+
 def test_a_weaker_push_moves_the_object_less():
     with World() as world:
         world.add_hand(load_hand("bh3"))
@@ -89,23 +136,6 @@ def test_hook_without_fingers_curling_slips():
         result = run_trial(world, "hook", plan=dataclasses.replace(plan, closed=plan.preshape),
                            seed=0)
     assert not result.success and result.reason == "slipped_in_lift"
-
-
-def test_zero_friction_slips_in_lift():
-    with World() as world:
-        world.add_hand(load_hand("bh3"))
-        world.add_object(load_object("can_66"), friction=(0.0, 0.0, 0.0))
-        result = run_trial(world, "cylindrical", seed=0)
-    assert not result.success and result.reason == "slipped_in_lift"
-    assert "disturbance" not in result.phases
-
-
-def test_open_fingers_make_no_contact(bh3_can):
-    plan = plan_grasp(bh3_can, "cylindrical")
-    plan = dataclasses.replace(plan, closed=plan.preshape)
-    result = run_trial(bh3_can, "cylindrical", plan=plan, seed=0)
-    assert not result.success and result.reason == "no_contact"
-    assert result.contacts_per_link == {} and "lift" not in result.phases
 
 
 def test_weak_motors_fail(bh3_can):

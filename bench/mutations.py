@@ -1,0 +1,258 @@
+"""Mutation check: break the code that decides results, one bug at a time, and see the tests fail.
+
+Each mutation is a small edit written the way a real bug looks (a flipped sign, a lost term,
+a boundary off by one, a check left out). The script copies the project into a temporary
+folder once, applies one mutation there, runs the tests that guard that module (pytest
+imports the copy, not the installed checkout), and restores the file. A mutation is *caught*
+when those tests fail or time out; it *survives* when they all pass.
+
+    .venv/bin/python bench/mutations.py            # every mutation (make mutate)
+    .venv/bin/python bench/mutations.py --list     # the list only
+    .venv/bin/python bench/mutations.py -k verdict # mutations whose id contains "verdict"
+
+Prints a table and a final JSON line ``{"mutations": N, "caught": K, "survived": [...]}``.
+Exit code 1 when a mutation survives or no longer applies (its code changed: update it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+COPIED = ("graspsim", "tests", "models", "objects", "classifiers", "recordings",
+          "pyproject.toml")
+#: seconds per test run of one mutation; a mutation that makes the code hang is caught by it
+RUN_TIMEOUT = 600
+
+
+@dataclass(frozen=True)
+class Mutation:
+    """One deliberate bug: replace ``old`` (found exactly once) by ``new`` in ``path``."""
+
+    id: str
+    path: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+    what: str
+
+
+M = Mutation
+TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
+               "tests/sim/test_trial.py")
+MUTATIONS: tuple[Mutation, ...] = (
+    # -- trial verdicts -----------------------------------------------------------------------
+    M("verdict-boundary", "graspsim/sim/verdict.py",
+      "return displacement < max_displacement and", "return displacement <= max_displacement and",
+      TRIAL_TESTS, "a displacement exactly at the limit counts as held"),
+    M("verdict-ignores-contact", "graspsim/sim/verdict.py",
+      "    if in_contact and within_limits(", "    if within_limits(",
+      TRIAL_TESTS, "a lifted object that lost every contact still counts as held"),
+    M("verdict-all-directions-held", "graspsim/sim/verdict.py",
+      "if result is None or not result.held:", "if result is None:",
+      TRIAL_TESTS, "every disturbance direction reported as held"),
+    M("trial-limit-20cm", "graspsim/sim/trial.py",
+      "max_displacement: float = 0.02", "max_displacement: float = 0.2",
+      TRIAL_TESTS, "the displacement limit raised from 2 cm to 20 cm"),
+    M("trial-rotation-in-radians", "graspsim/sim/disturbance.py",
+      "return shift, float(np.degrees(turn))", "return shift, float(turn)",
+      TRIAL_TESTS, "rotation measured in radians, compared with a limit in degrees"),
+    M("trial-no-hold-phase", "graspsim/sim/trial.py",
+      "control.hold_palm(world, int(round(cfg.hold_time / dt)))", "control.hold_palm(world, 0)",
+      TRIAL_TESTS, "the hold after the lift skipped"),
+    M("trial-close-ignores-effort", "graspsim/sim/trial.py",
+      "_, touched = control.close_until_stall(world, plan.closed, cfg.effort_scale,",
+      "_, touched = control.close_until_stall(world, plan.closed, 1.0,",
+      TRIAL_TESTS, "closing at full motor torque whatever effort_scale says"),
+    # -- disturbance -------------------------------------------------------------------------
+    M("disturbance-minus-z-flipped", "graspsim/sim/disturbance.py",
+      '"+z": (0, 0, 1), "-z": (0, 0, -1)}', '"+z": (0, 0, 1), "-z": (0, 0, 1)}',
+      ("tests/sim/test_disturbance.py",), "the -z push goes up"),
+    M("disturbance-force-without-mass", "graspsim/sim/disturbance.py",
+      "object_force=world.object_mass() * accel * push_vector(name)",
+      "object_force=accel * push_vector(name)",
+      ("tests/sim/test_disturbance.py",), "a force of a newtons instead of m*a"),
+    # -- grasp quality -----------------------------------------------------------------------
+    M("quality-cone-without-mu", "graspsim/sim/quality.py",
+      "+ mu * (np.cos(angles)", "+ (np.cos(angles)",
+      ("tests/sim/test_quality.py",), "friction cone edges ignore the friction coefficient"),
+    M("quality-closure-any-facet", "graspsim/sim/quality.py",
+      "if np.all(offsets < 0):", "if np.any(offsets < 0):",
+      ("tests/sim/test_quality.py",), "force closure when the origin is inside any facet"),
+    # -- controller --------------------------------------------------------------------------
+    M("control-squeeze-outward", "graspsim/sim/control.py",
+      "return hand.expand(q_now[ind] + way * amount)",
+      "return hand.expand(q_now[ind] - way * amount)",
+      TRIAL_TESTS, "the squeeze opens the fingers"),
+    M("control-stall-any-joint", "graspsim/sim/control.py",
+      "np.max(np.abs(world.joint_velocities())) < stall_velocity",
+      "np.min(np.abs(world.joint_velocities())) < stall_velocity",
+      TRIAL_TESTS, "closing stops as soon as one joint is slow"),
+    # -- glove protocol ----------------------------------------------------------------------
+    M("parser-dropped-rounds-down", "graspsim/glove/protocol.py",
+      "self.dropped += max(1, -(-skipped // size))  # ceil",
+      "self.dropped += max(1, skipped // size)",
+      ("tests/glove/test_glove_protocol.py", "tests/glove/test_glove_serial.py"),
+      "lost records counted rounding down"),
+    M("parser-resync-skips-zero-check", "graspsim/glove/protocol.py",
+      "if b[p + size - 1] == 0 and b.find(b\"\\x00\", p + 1, p + size - 1) < 0:\n"
+      "                skipped",
+      "if b[p + size - 1] == 0:\n                skipped",
+      ("tests/glove/test_glove_protocol.py", "tests/glove/test_glove_serial.py"),
+      "resync accepts a record with a terminator inside it"),
+    M("parser-resync-never-advances", "graspsim/glove/protocol.py",
+      "                return p, True\n            p += 1",
+      "                return p, True\n            p += 0",
+      ("tests/glove/test_glove_protocol.py",), "resync loops forever on a bad candidate"),
+    # -- calibration -------------------------------------------------------------------------
+    M("calibration-coupling-bias-sign", "graspsim/glove/calibration.py",
+      "b[i] -= k * self.offset[j]", "b[i] += k * self.offset[j]",
+      ("tests/glove/test_glove_calibration.py",), "thumb cross-coupling offset added"),
+    M("calibration-gain-abs", "graspsim/glove/calibration.py",
+      "m = np.diag(self.gain.astype(float))", "m = np.diag(np.abs(self.gain.astype(float)))",
+      ("tests/glove/test_glove_calibration.py",), "negative gains (inverted sensors) lost"),
+    # -- mapping -----------------------------------------------------------------------------
+    M("mapping-no-clip", "graspsim/hands/mapping.py",
+      "return np.clip(values, lo, hi)", "return values",
+      ("tests/hands/test_joint_mapping.py",), "mapped targets leave the joint limits"),
+    M("mapping-gain-ignored", "graspsim/hands/mapping.py",
+      "matrix[rows[joint], col[human]] += gain * _number(",
+      "matrix[rows[joint], col[human]] += _number(",
+      ("tests/hands/test_joint_mapping.py",), "a mapping entry's gain ignored"),
+    # -- forward kinematics -------------------------------------------------------------------
+    M("fk-rotation-order", "graspsim/hands/kinematics.py",
+      "poses[child] = base @ rot", "poses[child] = rot @ base",
+      ("tests/hands/test_hand_models.py",), "joint rotation applied in the parent frame"),
+    # -- segmentation ------------------------------------------------------------------------
+    M("segmentation-hold-needs-no-motion", "graspsim/classify/segmentation.py",
+      "if self._rms(smooth - self.rest_ref) > self.min_displacement:",
+      "if self._rms(smooth - self.rest_ref) >= 0.0:",
+      ("tests/classify/test_classify_segmentation.py",),
+      "any quiet spell counts as a hold, even at rest"),
+    # -- classifiers -------------------------------------------------------------------------
+    M("gmm-priors-ignored", "graspsim/classify/gmm.py",
+      "return self.class_log_likelihood(X) + self.class_log_prior_",
+      "return self.class_log_likelihood(X)",
+      ("tests/classify/test_classify_gmm.py",), "class priors left out of the posterior"),
+    M("gmm-scorer-priors-ignored", "graspsim/classify/gmm.py",
+      "const = (np.log(gm.weights_[k]) + self.class_log_prior_[c] + log_det",
+      "const = (np.log(gm.weights_[k]) + log_det",
+      ("tests/classify/test_classify_gmm.py",), "the streaming scorer drops the priors"),
+    M("mlp-score-one-no-relu", "graspsim/classify/mlp.py",
+      "h = np.maximum(h @ w + b, 0.0)", "h = h @ w + b",
+      ("tests/classify/test_classify_mlp.py",), "the numpy streaming path forgets the ReLU"),
+    M("mlp-unstandardised", "graspsim/classify/mlp.py",
+      "Z = (X - self.scaler_mean_) / self.scaler_scale_\n        with torch.no_grad():",
+      "Z = X - self.scaler_mean_\n        with torch.no_grad():",
+      ("tests/classify/test_classify_mlp.py", "tests/classify/test_classify_loso.py"),
+      "predictions skip the feature scaling"),
+    # -- model store -------------------------------------------------------------------------
+    M("store-no-hash-check", "graspsim/classify/store.py",
+      'if _sha256(fpath) != entry["sha256"]:', 'if not entry["sha256"]:',
+      ("tests/classify/test_classify_store.py",), "a changed parameter file is loaded"),
+    M("store-nan-accepted", "graspsim/classify/store.py",
+      "if not np.all(np.isfinite(a)):", "if not np.any(np.isfinite(a)):",
+      ("tests/classify/test_classify_store.py",), "arrays with NaN accepted"),
+    # -- pipeline and results ----------------------------------------------------------------
+    M("pipeline-weak-motors", "graspsim/pipeline.py",
+      "cfg = TrialConfig(accel=self.config.accel)",
+      "cfg = TrialConfig(accel=self.config.accel, effort_scale=0.02)",
+      ("tests/test_demo.py",), "every pipeline trial at 2 % motor effort"),
+    M("pipeline-threshold-inverted", "graspsim/pipeline.py",
+      "chosen = prediction.label if p_best >= self.config.threshold else UNKNOWN",
+      "chosen = prediction.label if p_best < self.config.threshold else UNKNOWN",
+      ("tests/test_demo.py",), "confident grasps become unknown"),
+    M("results-reason-dropped", "graspsim/demo.py",
+      '"reason": o.skipped if r is None else (r.reason or ""),',
+      '"reason": o.skipped if r is None else "",',
+      ("tests/test_demo.py",), "results.csv loses the failure reason"),
+    M("results-not-flushed", "graspsim/demo.py",
+      "        self._writer.writerows(event_rows(event))\n        self._fh.flush()",
+      "        self._writer.writerows(event_rows(event))",
+      ("tests/test_pipeline.py",), "results rows stay in a buffer until the end"),
+)
+
+
+def copy_project(dest: Path) -> None:
+    """Copy what the tests need into ``dest``."""
+    for name in COPIED:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns(
+                "__pycache__", ".pytest_cache", ".hypothesis"))
+        else:
+            shutil.copy2(src, dest / name)
+
+
+def run_one(m: Mutation, work: Path, python: str) -> tuple[str, float, str]:
+    """Apply ``m`` in ``work``, run its tests, restore; returns (verdict, seconds, detail)."""
+    target = work / m.path
+    original = target.read_text()
+    count = original.count(m.old)
+    if count != 1:
+        return "stale", 0.0, f"expected the old text once in {m.path}, found it {count} times"
+    target.write_text(original.replace(m.old, m.new))
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(
+            [python, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "--timeout", "120",
+             *m.tests], cwd=work, capture_output=True, text=True, timeout=RUN_TIMEOUT)
+        seconds = time.perf_counter() - start
+        last = (proc.stdout.strip().splitlines() or [""])[-1]
+        failed = [ln.split(" - ")[0].removeprefix("FAILED ") for ln in proc.stdout.splitlines()
+                  if ln.startswith(("FAILED", "ERROR"))]
+        if proc.returncode == 0:
+            return "survived", seconds, last
+        if proc.returncode in (1, 2) and (failed or "Timeout" in proc.stdout):
+            return "caught", seconds, (failed[0] if failed else "timeout")
+        return "caught", seconds, f"pytest exit {proc.returncode}: {last}"
+    except subprocess.TimeoutExpired:
+        return "caught", time.perf_counter() - start, f"hung past {RUN_TIMEOUT} s"
+    finally:
+        target.write_text(original)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the mutation check and print its table and JSON line."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("-k", default="", help="only mutations whose id contains this")
+    parser.add_argument("--list", action="store_true", help="print the mutations and stop")
+    args = parser.parse_args(argv)
+    chosen = [m for m in MUTATIONS if args.k in m.id]
+    if args.list:
+        for m in chosen:
+            print(f"{m.id:36} {m.path:34} {m.what}")
+        return 0
+    python = sys.executable
+    rows, survived, stale = [], [], []
+    with tempfile.TemporaryDirectory(prefix="graspsim-mutate-") as tmp:
+        work = Path(tmp)
+        copy_project(work)
+        for m in chosen:
+            verdict, seconds, detail = run_one(m, work, python)
+            rows.append((m, verdict, seconds, detail))
+            print(f"{verdict:9} {seconds:6.1f}s  {m.id:36} {detail}", flush=True)
+            if verdict == "survived":
+                survived.append(m.id)
+            elif verdict == "stale":
+                stale.append(m.id)
+    caught = sum(v == "caught" for _, v, _, _ in rows)
+    print()
+    print(f"{'mutation':36} {'module':34} {'verdict':9} caught by")
+    for m, verdict, _, detail in rows:
+        print(f"{m.id:36} {m.path:34} {verdict:9} {detail if verdict == 'caught' else ''}")
+    print(json.dumps({"mutations": len(rows), "caught": caught, "survived": survived,
+                      "stale": stale}))
+    return 0 if caught == len(rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
