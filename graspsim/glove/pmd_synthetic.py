@@ -1,0 +1,202 @@
+"""Synthetic PMD sessions: a virtual person moves the joints of each Table I group, the rest
+of the hand still, through a CyberGlove (raw 8-bit readings), thinned as a live session is.
+
+Motion model (per subject, all draws from one explicit generator): the moving fingers follow
+random waypoints reached along minimum-jerk paths (0.4–1.2 s apart). A finger's flexion
+joints share a "curl" level (MCP and PIP ± 15 % of the range each, DIP ≈ 2/3 PIP as a
+human's); when several fingers move, their curls share a common part with weight ``ρ``
+(finger enslaving, drawn per subject in 0.3–0.7); abduction wanders independently within a
+range that narrows as the finger curls; the thumb's roll and abduction share an "opposition"
+level. The little finger, which the SAH lacks, follows half the ring finger's curl. Still
+joints hold the subject's rest posture with tremor and drift. Joints travel across a
+subject-specific comfortable part (80–100 %) of the human range of ``glove.postures``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.glove.pmd_protocol import (
+    JOINT_GROUPS,
+    SESSION_PARAMS,
+    JointGroup,
+    ProtocolParams,
+    group_sizes,
+    thin_mask,
+)
+from graspsim.glove.postures import limits_for
+from graspsim.glove.recording_io import write_recording
+from graspsim.glove.synthetic import Subject, _min_jerk, _tremor, make_subject
+from graspsim.types import CYBERGLOVE22_CHANNELS, Recording
+
+CHANNELS = CYBERGLOVE22_CHANNELS
+_IDX = {c: i for i, c in enumerate(CHANNELS)}
+_LO = np.array([limits_for(c)[0] for c in CHANNELS])
+_HI = np.array([limits_for(c)[1] for c in CHANNELS])
+_ABDUCTION = {"index": "middle_index.abduction", "ring": "ring_middle.abduction"}
+GENERATOR = "graspsim.glove.pmd_synthetic"
+
+
+class PmdSubject:
+    """A synthetic person for PMD sessions: glove subject + motion habits."""
+
+    def __init__(self, subject: Subject, rng: np.random.Generator):
+        self.subject = subject
+        self.enslaving = float(rng.uniform(0.3, 0.7))
+        span = _HI - _LO
+        self.lo = _LO + span * rng.uniform(0.0, 0.1, len(CHANNELS))
+        self.hi = _HI - span * rng.uniform(0.0, 0.1, len(CHANNELS))
+        self.rest = np.clip(subject.rest_deg, self.lo, self.hi)
+
+    @property
+    def name(self) -> str:
+        """The subject's name."""
+        return self.subject.name
+
+    def _waypoint(self, grp: JointGroup, rng: np.random.Generator) -> np.ndarray:
+        q = self.rest.copy()
+        moving = set(grp.glove_channels)
+        span = self.hi - self.lo
+        common = rng.uniform()
+        curls = {}
+        for f in grp.fingers:
+            curls[f] = float(np.clip(self.enslaving * common
+                                     + (1 - self.enslaving) * rng.uniform(), 0, 1))
+
+        def put(channel: str, level: float) -> None:
+            if channel in moving:
+                i = _IDX[channel]
+                q[i] = self.lo[i] + span[i] * float(np.clip(level, 0.0, 1.0))
+
+        for f, c in curls.items():
+            if f == "thumb":
+                opp = rng.uniform()
+                put("thumb.rotation", opp + rng.normal(0, 0.2))
+                put("thumb_index.abduction", opp + rng.normal(0, 0.25))
+                put("thumb.mcp", c + rng.normal(0, 0.15))
+                put("thumb.ip", c + rng.normal(0, 0.15))
+                continue
+            put(f"{f}.mcp", c + rng.normal(0, 0.15))
+            put(f"{f}.pip", c + rng.normal(0, 0.15))
+            if f"{f}.dip" in moving:
+                i, p = _IDX[f"{f}.dip"], _IDX[f"{f}.pip"]
+                q[i] = 2.0 / 3.0 * q[p] + rng.normal(0.0, 3.0)
+            if f in _ABDUCTION:
+                put(_ABDUCTION[f], rng.uniform() * (1.0 - 0.5 * c))
+            if f == "ring":  # the little finger is dragged along by half the ring's curl
+                for j in ("mcp", "pip", "dip"):
+                    li, ri = _IDX[f"little.{j}"], _IDX[f"ring.{j}"]
+                    q[li] = self.rest[li] + 0.5 * (q[ri] - self.rest[ri])
+        return np.clip(q, _LO, _HI)
+
+    def trajectory(self, grp: JointGroup, n_waypoints: int, rng: np.random.Generator,
+                   rate_hz: float) -> np.ndarray:
+        """True angles (frames, 22) in degrees for ``n_waypoints`` movements of ``grp``."""
+        current = self.rest.copy()
+        parts = [current[None]]
+        for _ in range(n_waypoints):
+            target = self._waypoint(grp, rng)
+            n = max(2, int(round(rng.uniform(0.4, 1.2) * rate_hz)))
+            parts.append(_min_jerk(current, target, n))
+            current = target
+        angles = np.vstack(parts)
+        return np.clip(angles + _tremor(rng, len(angles), rate_hz), _LO, _HI)
+
+
+def make_pmd_subject(name: str, rng: np.random.Generator) -> PmdSubject:
+    """Draw a subject (glove sensor model, rest posture, motion habits)."""
+    return PmdSubject(make_subject(name, rng), rng)
+
+
+def group_meta(grp: JointGroup, target: int, params: ProtocolParams) -> dict:
+    """Recording metadata that ties a group recording to the protocol."""
+    return {"pmd_group": grp.id, "pmd_group_label": grp.label,
+            "pmd_joints": " ".join(grp.joints), "pmd_target": int(target),
+            "pmd_alpha": params.alpha, "pmd_N": params.n, "pmd_scale": params.scale,
+            "pmd_thin_deg": params.thin_deg}
+
+
+def synthesize_group(subject: PmdSubject, grp: JointGroup, target: int,
+                     params: ProtocolParams, rng: np.random.Generator,
+                     rate_hz: float = 100.0) -> Recording:
+    """Raw frames of one group that count after thinning, exactly ``target`` of them."""
+    cal = subject.subject.sensor.true_calibration()
+    kept_raw: list[np.ndarray] = []
+    kept_t: list[np.ndarray] = []
+    last = None
+    t0 = 0.0
+    total = 0
+    while total < target:
+        angles = subject.trajectory(grp, 8, rng, rate_hz)
+        raw = subject.subject.sensor.to_raw(angles, rng)
+        deg = np.rad2deg(cal.apply(raw, CHANNELS))
+        keep = thin_mask(deg, params.thin_deg, last)
+        if keep.any():
+            last = deg[np.flatnonzero(keep)[-1]]
+        kept_raw.append(raw[keep])
+        kept_t.append(t0 + np.flatnonzero(keep) / rate_hz)
+        t0 += len(raw) / rate_hz
+        total += int(keep.sum())
+    values = np.vstack(kept_raw)[:target]
+    times = np.concatenate(kept_t)[:target]
+    meta = {"subject": subject.name, **group_meta(grp, target, params), "generator": GENERATOR}
+    return Recording(times, values, CHANNELS, "raw", "cyberglove22", rate_hz, None, None, meta,
+                     f"<synthetic {subject.name} group {grp.id}>")
+
+
+def synthesize_session(subject: PmdSubject, params: ProtocolParams, rng: np.random.Generator,
+                       rate_hz: float = 100.0,
+                       groups: tuple[JointGroup, ...] = JOINT_GROUPS) -> list[Recording]:
+    """All groups of one subject, sized by Eq. (1) with ``params``."""
+    sizes = group_sizes(params)
+    return [synthesize_group(subject, g, sizes[g.id], params, rng, rate_hz) for g in groups]
+
+
+def group_filename(gid: int) -> str:
+    """File name of a group recording inside a session folder."""
+    return f"group_{gid:02d}.csv"
+
+
+def write_pmd_session(out_dir: str | Path, n_subjects: int = 3, seed: int = 13,
+                      params: ProtocolParams = SESSION_PARAMS,
+                      rate_hz: float = 100.0, prefix: str = "p") -> dict:
+    """Write ``<out>/<prefix>NN/group_NN.csv`` + ``calibration.yaml`` per synthetic subject."""
+    out_dir = Path(out_dir)
+    root = np.random.default_rng(seed)
+    seeds = root.integers(0, 2**63 - 1, n_subjects)
+    frames = files = 0
+    for s in range(n_subjects):
+        rng = np.random.default_rng(int(seeds[s]))
+        subject = make_pmd_subject(f"{prefix}{s + 1:02d}", rng)
+        folder = out_dir / subject.name
+        folder.mkdir(parents=True, exist_ok=True)
+        subject.subject.sensor.true_calibration().save(folder / "calibration.yaml")
+        for rec in synthesize_session(subject, params, rng, rate_hz):
+            write_recording(rec, folder / group_filename(rec.meta["pmd_group"]))
+            frames += len(rec)
+            files += 1
+    return {"subjects": n_subjects, "files": files, "samples": frames, "seed": seed,
+            "rate_hz": rate_hz, "protocol": params.to_dict()}
+
+
+def group_stream(subject: PmdSubject, grp: JointGroup, target: int, params: ProtocolParams,
+                 rng: np.random.Generator, rate_hz: float = 100.0,
+                 margin: float = 0.2) -> np.ndarray:
+    """Unthinned raw frames of one group holding ``target`` counted frames plus ``margin``.
+
+    What an emulated glove plays while a guided session records the group.
+    """
+    cal = subject.subject.sensor.true_calibration()
+    parts: list[np.ndarray] = []
+    counted, last = 0, None
+    while counted < target * (1.0 + margin):
+        raw = subject.subject.sensor.to_raw(subject.trajectory(grp, 8, rng, rate_hz), rng)
+        deg = np.rad2deg(cal.apply(raw, CHANNELS))
+        keep = thin_mask(deg, params.thin_deg, last)
+        if keep.any():
+            last = deg[np.flatnonzero(keep)[-1]]
+        counted += int(keep.sum())
+        parts.append(raw)
+    return np.vstack(parts)
