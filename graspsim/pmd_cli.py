@@ -48,7 +48,7 @@ def _synth(args: argparse.Namespace) -> int:
     if out.exists() and any(out.iterdir()) and not args.force:
         raise GraspSimError(f"{out}: exists and is not empty; use --force to overwrite")
     info = write_pmd_session(out, args.subjects, args.seed, _params(args), args.rate,
-                             args.prefix)
+                             args.prefix, args.enslaving)
     print(json.dumps(info) if args.json else
           f"wrote {info['files']} group recordings ({info['samples']} samples) for "
           f"{info['subjects']} subjects to {out}")
@@ -119,6 +119,9 @@ def register(subparsers) -> None:
     s.add_argument("--seed", type=int, default=13)
     s.add_argument("--rate", type=float, default=100.0, help="glove rate (Hz)")
     s.add_argument("--prefix", default="p", help="subject name prefix (p01, p02, ...)")
+    s.add_argument("--enslaving", type=float, default=None,
+                   help="fix the share of curl fingers moved together have in common (0..1; "
+                        "default: drawn per subject in 0.3-0.7)")
     _protocol_args(s)
     s.add_argument("--force", action="store_true", help="write into a non-empty folder")
     s.add_argument("--json", action="store_true")

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspsim.errors import GraspSimError
 from graspsim.glove.pmd_protocol import (
     JOINT_GROUPS,
     SESSION_PARAMS,
@@ -42,9 +43,11 @@ GENERATOR = "graspsim.glove.pmd_synthetic"
 class PmdSubject:
     """A synthetic person for PMD sessions: glove subject + motion habits."""
 
-    def __init__(self, subject: Subject, rng: np.random.Generator):
+    def __init__(self, subject: Subject, rng: np.random.Generator,
+                 enslaving: float | None = None):
         self.subject = subject
-        self.enslaving = float(rng.uniform(0.3, 0.7))
+        drawn = float(rng.uniform(0.3, 0.7))
+        self.enslaving = drawn if enslaving is None else float(enslaving)
         span = _HI - _LO
         self.lo = _LO + span * rng.uniform(0.0, 0.1, len(CHANNELS))
         self.hi = _HI - span * rng.uniform(0.0, 0.1, len(CHANNELS))
@@ -105,9 +108,10 @@ class PmdSubject:
         return np.clip(angles + _tremor(rng, len(angles), rate_hz), _LO, _HI)
 
 
-def make_pmd_subject(name: str, rng: np.random.Generator) -> PmdSubject:
-    """Draw a subject (glove sensor model, rest posture, motion habits)."""
-    return PmdSubject(make_subject(name, rng), rng)
+def make_pmd_subject(name: str, rng: np.random.Generator,
+                     enslaving: float | None = None) -> PmdSubject:
+    """Draw a subject (glove sensor model, rest posture, motion habits; ``enslaving`` fixed)."""
+    return PmdSubject(make_subject(name, rng), rng, enslaving)
 
 
 def group_meta(grp: JointGroup, target: int, params: ProtocolParams) -> dict:
@@ -161,15 +165,21 @@ def group_filename(gid: int) -> str:
 
 def write_pmd_session(out_dir: str | Path, n_subjects: int = 3, seed: int = 13,
                       params: ProtocolParams = SESSION_PARAMS,
-                      rate_hz: float = 100.0, prefix: str = "p") -> dict:
-    """Write ``<out>/<prefix>NN/group_NN.csv`` + ``calibration.yaml`` per synthetic subject."""
+                      rate_hz: float = 100.0, prefix: str = "p",
+                      enslaving: float | None = None) -> dict:
+    """Write ``<out>/<prefix>NN/group_NN.csv`` + ``calibration.yaml`` per synthetic subject.
+
+    ``enslaving`` fixes every subject's finger coupling (drawn in 0.3–0.7 otherwise).
+    """
+    if enslaving is not None and not 0.0 <= enslaving <= 1.0:
+        raise GraspSimError(f"pmd synth: enslaving must be in 0..1, got {enslaving}")
     out_dir = Path(out_dir)
     root = np.random.default_rng(seed)
     seeds = root.integers(0, 2**63 - 1, n_subjects)
     frames = files = 0
     for s in range(n_subjects):
         rng = np.random.default_rng(int(seeds[s]))
-        subject = make_pmd_subject(f"{prefix}{s + 1:02d}", rng)
+        subject = make_pmd_subject(f"{prefix}{s + 1:02d}", rng, enslaving)
         folder = out_dir / subject.name
         folder.mkdir(parents=True, exist_ok=True)
         subject.subject.sensor.true_calibration().save(folder / "calibration.yaml")
