@@ -91,12 +91,13 @@ class PmdBasis:
         half = self.box_k[m - 1] * self.score_std[:m]
         return self.score_mean[:m] - half, self.score_mean[:m] + half
 
-    def projector(self, m: int, clip_to_box: bool = False) -> Projector:
-        """A fast one-posture projector h → m-PMD → h (optionally clipped to the box)."""
+    def projector(self, m: int, clip_to_box: bool = False,
+                  clip_to_limits: bool = False) -> Projector:
+        """A fast one-posture projector h → m-PMD → h (optionally clipped to box and limits)."""
         lo, hi = self.box(m) if clip_to_box else (None, None)
-        return Projector(self.origin.copy(), np.ascontiguousarray(self.components[:m]), lo, hi,
-                         self.lower if len(self.lower) else None,
-                         self.upper if len(self.upper) else None)
+        limits = clip_to_limits and len(self.lower) == self.dim
+        return Projector(self.origin.copy(), self.components[:self._m(m)], lo, hi,
+                         self.lower if limits else None, self.upper if limits else None)
 
     # -- storage ----------------------------------------------------------------------------
     def save(self, folder: str | Path, force: bool = False) -> Path:
@@ -134,28 +135,38 @@ class PmdBasis:
         return folder
 
 
-@dataclass(frozen=True)
 class Projector:
-    """h → clip(E_m (h − h̄)) → h̄ + E_mᵀ q, precomputed for one posture at a time."""
+    """h → clip(E_m (h − h̄)) → h̄ + E_mᵀ q, precomputed for one posture at a time.
 
-    origin: np.ndarray
-    rows: np.ndarray  # (m, J)
-    lo: np.ndarray | None = None
-    hi: np.ndarray | None = None
-    joint_lo: np.ndarray | None = None
-    joint_hi: np.ndarray | None = None
+    Joint limits are applied only when given (a hand's ``expand`` clips them downstream).
+    """
+
+    __slots__ = ("origin", "rows", "lo", "hi", "joint_lo", "joint_hi", "_bias")
+
+    def __init__(self, origin: np.ndarray, rows: np.ndarray, lo: np.ndarray | None = None,
+                 hi: np.ndarray | None = None, joint_lo: np.ndarray | None = None,
+                 joint_hi: np.ndarray | None = None):
+        self.origin, self.rows = np.asarray(origin, float), np.ascontiguousarray(rows, float)
+        self.lo, self.hi, self.joint_lo, self.joint_hi = lo, hi, joint_lo, joint_hi
+        self._bias = self.rows @ self.origin
 
     def coordinates(self, h: np.ndarray) -> np.ndarray:
         """m-PMD coordinates of one configuration (clipped to the box when it has one)."""
-        q = self.rows @ (h - self.origin)
-        return q if self.lo is None else np.minimum(np.maximum(q, self.lo), self.hi)
+        q = self.rows @ h
+        q -= self._bias
+        if self.lo is not None:
+            np.maximum(q, self.lo, out=q)
+            np.minimum(q, self.hi, out=q)
+        return q
 
     def __call__(self, h: np.ndarray) -> np.ndarray:
-        """The configuration's image in the m-PMD space, back in joint space (in limits)."""
-        h2 = self.origin + self.coordinates(h) @ self.rows
-        if self.joint_lo is None:
-            return h2
-        return np.minimum(np.maximum(h2, self.joint_lo), self.joint_hi)
+        """The configuration's image in the m-PMD space, back in joint space."""
+        h2 = self.coordinates(h) @ self.rows
+        h2 += self.origin
+        if self.joint_lo is not None:
+            np.maximum(h2, self.joint_lo, out=h2)
+            np.minimum(h2, self.joint_hi, out=h2)
+        return h2
 
 
 def _field(manifest: dict, key: str, kind, path: Path):

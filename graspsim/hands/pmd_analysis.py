@@ -121,7 +121,7 @@ def closed_posture_errors(basis: PmdBasis, mapping: JointMapping, m: int = 3,
                           box: bool = False) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Each grasp type's closed posture and its m-PMD projection (independent joints, rad)."""
     hand = mapping.hand
-    proj = basis.projector(m, clip_to_box=box)
+    proj = basis.projector(m, clip_to_box=box, clip_to_limits=True)
     out = {}
     for gtype, posture in hand.grasps.items():
         full = hand.expand(posture.closed)

@@ -107,7 +107,8 @@ def test_projection_round_trip(basis):
     assert np.allclose(basis.reconstruct(basis.project(h, 13)), h, atol=1e-9)
     q = np.random.default_rng(3).normal(size=(10, 3)) * 0.1
     assert np.allclose(basis.project(basis.reconstruct(q), 3), q, atol=1e-12)
-    proj = basis.projector(3)
+    proj = basis.projector(3, clip_to_limits=True)
+    assert np.allclose(basis.projector(3)(h[0]), basis.reconstruct(basis.project(h[0], 3)))
     lo, hi = basis.lower, basis.upper
     expect = np.clip(basis.reconstruct(basis.project(h[0], 3)), lo, hi)
     assert np.allclose(proj(h[0]), expect)
