@@ -20,7 +20,7 @@ import numpy as np
 from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.estimate import HumanPoseCompleter
 from graspsim.hands import HandSpec, load_hand
-from graspsim.hands.mapping import JointMapping, compile_mapping
+from graspsim.hands.mapping import JointMapping
 from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
 
 #: Hands a session drives when none are named.
@@ -42,8 +42,13 @@ class SessionConfig:
     #: "physics" sends the posture as motor targets and steps the world follow_steps times
     follow: str = "kinematic"
     follow_steps: int = 1
+    #: glove → robot: "direct", or "pmd:M" (direct, then the hand's M-PMD space and its box)
+    mapping: str = "direct"
 
     def __post_init__(self):
+        from graspsim.hands.pmd_mapping import parse_mapping_kind
+
+        parse_mapping_kind(self.mapping)
         if self.follow not in ("kinematic", "physics"):
             raise GraspSimError(f"follow: expected 'kinematic' or 'physics', got {self.follow!r}")
         if self.closing not in ("type", "mapped"):
@@ -171,12 +176,14 @@ class HandDriver:
         self._trial_worlds.clear()
 
 
-def build_mappings(hands: Iterable[str]) -> dict[str, JointMapping]:
-    """Load each named hand and compile its glove mapping."""
+def build_mappings(hands: Iterable[str], kind: str = "direct") -> dict[str, JointMapping]:
+    """Load each named hand and compile its glove mapping (``direct`` or ``pmd:M``)."""
+    from graspsim.hands.pmd_mapping import mapping_for
+
     out = {}
     for name in hands:
         hand = load_hand(name)
-        out[hand.name] = compile_mapping(hand)
+        out[hand.name] = mapping_for(hand, kind)
     return out
 
 
@@ -190,7 +197,7 @@ class Session:
         self.sink = sink
         self.on_event = on_event
         self.rng = np.random.default_rng(config.seed)
-        self.mappings = build_mappings(config.hands)
+        self.mappings = build_mappings(config.hands, config.mapping)
         self.drivers = {name: HandDriver(m.hand, m, config) for name, m in self.mappings.items()}
         self.events: list[GraspEvent] = []
         self.frames = 0

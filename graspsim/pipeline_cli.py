@@ -210,6 +210,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--closing", choices=("type", "mapped"), default="type",
                    help="closing posture: the grasp type's (default) or the glove's mapped one")
     p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
+    p.add_argument("--mapping", default="direct",
+                   help="direct (default) or pmd:M: robot joints projected into the hand's "
+                        "M-PMD space (models/<hand>/pmd) and clipped to its 90 %% box")
     p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
     p.add_argument("--video", metavar="MP4",
                    help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
@@ -226,7 +229,8 @@ def _session_config(args):
         raise GraspSimError("--hands: name at least one hand")
     return SessionConfig(hands=hands, object=args.object, threshold=args.threshold,
                          closing=args.closing, seed=args.seed,
-                         follow=getattr(args, "follow", "kinematic"))
+                         follow=getattr(args, "follow", "kinematic"),
+                         mapping=getattr(args, "mapping", "direct"))
 
 
 def _run(args: argparse.Namespace) -> int:

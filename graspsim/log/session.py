@@ -90,6 +90,10 @@ class SessionLogger:
             if pose_frame:
                 self._follow[name].append(q)
             sink.joint_angles(name, session.drivers[name].hand.joint_names, q)
+            coords = getattr(session.drivers[name].mapping, "last_coordinates", None)
+            if coords is not None:  # --mapping pmd:M: the hand's PMD coordinates
+                sink.joint_angles(f"{name}_pmd", session.drivers[name].mapping.coordinate_names,
+                                  coords)
         if pose_frame:
             self._follow_steps.append(self.step)
             self._follow_times.append(self.clock)
