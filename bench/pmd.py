@@ -55,6 +55,13 @@ def main() -> None:
     boxed = basis.projector(3, clip_to_box=True)
     p50_q, p99_q = _percentiles(coords, postures)
     p50_b, p99_b = _percentiles(boxed, postures)
+    # the session's per-frame mapping step, glove angles -> SAH joint targets
+    from graspsim.hands.pmd_mapping import PmdMapping
+
+    human = np.ascontiguousarray(samples.human[:2000])
+    pmd3 = PmdMapping(mapping, basis, 3)
+    p50_d, p99_d = _percentiles(mapping.full, human)
+    p50_p, p99_p = _percentiles(pmd3.full, human)
     print(f"fit on the shipped session ({basis.samples_read} samples, {len(samples.sources)} "
           f"files): {t_fit:.2f} s (reading + calibrating {t_read:.2f} s)")
     print(f"report ({info['heldout_files']} held-out recordings, {len(info['figures'])} "
@@ -62,11 +69,15 @@ def main() -> None:
     print(f"one posture -> 3-PMD coordinates: p50 {p50_q:.2f} us, p99 {p99_q:.2f} us")
     print(f"one posture -> 3-PMD, 90 % box -> joints: p50 {p50_b:.2f} us, "
           f"p99 {p99_b:.2f} us (goal p99 <= 5 us)")
+    print(f"glove angles -> SAH joint targets per frame: direct p50 {p50_d:.2f} us, p99 "
+          f"{p99_d:.2f} us; --mapping pmd:3 p50 {p50_p:.2f} us, p99 {p99_p:.2f} us")
     print(f"3 PMDs hold {100 * info['explained_3']:.2f} % of the variance (seed 000: 70.54 %)")
     print(json.dumps({"fit_s": round(t_fit, 3), "report_s": round(t_report, 2),
                       "project_p50_us": round(p50_q, 3), "project_p99_us": round(p99_q, 3),
                       "project_box_p50_us": round(p50_b, 3),
                       "project_box_p99_us": round(p99_b, 3),
+                      "map_direct_p50_us": round(p50_d, 3), "map_direct_p99_us": round(p99_d, 3),
+                      "map_pmd3_p50_us": round(p50_p, 3), "map_pmd3_p99_us": round(p99_p, 3),
                       "goal_p99_us": 5.0, "met": p99_b <= 5.0,
                       "explained_3": info["explained_3"], "angles": info["angles"]}))
 

@@ -130,3 +130,37 @@ def test_cli_synth_refuses_to_overwrite(tmp_path, capsys):
     assert "--force" in capsys.readouterr().err
     assert main(["pmd", "record", "--source", "emulate", "-o", str(out), "--groups", "4,x"]) == 2
     assert "--groups" in capsys.readouterr().err
+
+
+def test_guided_session_on_a_serial_port_with_calibration(tmp_path):
+    from graspsim.glove.emulator import GloveEmulator
+    from graspsim.glove.pmd_record import serial_session
+    from graspsim.glove.pmd_synthetic import group_stream
+
+    params = ProtocolParams(scale=2e-5)
+    rng = np.random.default_rng(8)
+    subject = make_pmd_subject("live", rng)
+    cal_path = subject.subject.sensor.true_calibration().save(tmp_path / "user.yaml")
+    values = np.vstack([group_stream(subject, group(g), 40, params, rng) for g in (3, 16)])
+    with GloveEmulator(values, sensors=22, rate_hz=2000) as emu:
+        info = serial_session(emu.port, tmp_path / "live", params, (group(3), group(16)),
+                              calibration=str(cal_path), rate_hz=None, interactive=False,
+                              out=None)
+    sizes = group_sizes(params)
+    assert [r["samples"] for r in info["groups"]] == [sizes[3], sizes[16]]
+    assert (tmp_path / "live" / "calibration.yaml").read_bytes() == cal_path.read_bytes()
+    rec = read_recording(tmp_path / "live" / "group_16.csv")
+    assert rec.meta["pmd_group"] == 16 and rec.meta["port"] == emu.port and len(rec) == sizes[16]
+
+
+def test_cli_record_over_emulated_glove(tmp_path, capsys):
+    import json
+
+    from graspsim.cli import main
+
+    out = tmp_path / "e"
+    assert main(["pmd", "record", "--source", "emulate", "-o", str(out), "--groups", "5",
+                 "--scale", "2e-5", "--speed", "20", "--quiet", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["groups"][0]["group"] == 5 and (out / "group_05.csv").is_file()
+    assert (out / "calibration.yaml").is_file()

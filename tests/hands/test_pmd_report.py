@@ -111,3 +111,21 @@ def test_cli_report_of_missing_basis_is_one_line_error(tmp_path, capsys):
     assert main(["pmd", "report", str(tmp_path / "none"), "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "manifest.json" in err
+
+
+def test_cli_fit_prints_json_only_and_refuses_to_overwrite(tmp_path, capsys):
+    import json
+
+    from graspsim.cli import main
+
+    write_pmd_session(tmp_path / "s", 1, 4, ProtocolParams(scale=3e-5))
+    argv = ["pmd", "fit", str(tmp_path / "s"), "--hand", "bh3", "-o", str(tmp_path / "b"),
+            "--json"]
+    assert main(argv) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["hand"] == "bh3" and 0 < info["explained_3"] <= 1
+    assert set(info["out_of_limits"]) == set(load_hand("bh3").independent_joints)
+    assert main(argv) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["pmd", "fit", str(tmp_path / "nope"), "-o", str(tmp_path / "c")]) == 2
+    assert "no such session" in capsys.readouterr().err

@@ -1,0 +1,147 @@
+"""PMD space in use (seed 000 §IV): grasps and teleoperation through the SAH's 3-PMD space.
+
+1. Closed postures: every grasp type's closed posture (13 joints) vs its projection into the
+   3- and 4-PMD space clipped to the 90 % box, full physics trials on the type's two shipped
+   objects, seeds 0..S-1 (table of successes per type).
+2. Teleoperation fingertip agreement: mean fingertip distance between the scaled human hand
+   and the SAH over the hold frames of shipped grasp recordings, direct mapping vs pmd:3.
+3. Teleoperation grasp success: the shipped demo recordings through the session with
+   ``--closing mapped`` (the robot closes to the glove's mapped posture), direct vs pmd:3.
+
+Slow (physics): minutes. ``--seeds`` and ``--files`` trade time for coverage.
+Ends with one JSON line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from graspsim.assets import data_dir
+from graspsim.glove.postures import OBJECTS_BY_TYPE
+from graspsim.hands import load_hand
+from graspsim.hands.agreement import FingertipComparer
+from graspsim.hands.mapping import compile_mapping
+from graspsim.hands.pmd import load_basis
+from graspsim.hands.pmd_analysis import closed_posture_errors
+from graspsim.hands.pmd_fit import load_samples
+from graspsim.hands.pmd_mapping import mapping_for
+from graspsim.hands.pmd_report import default_heldout
+from graspsim.types import GRASP_TYPES
+
+
+def closed_posture_trials(seeds: int) -> dict:
+    from graspsim.scene import load_object
+    from graspsim.sim.defaults import plan_grasp  # sim/planner.py after issue 10
+    from graspsim.sim.trial import run_trial
+    from graspsim.sim.world import World
+
+    hand = load_hand("sah")
+    mapping = compile_mapping(hand)
+    basis = load_basis(data_dir("models") / "sah" / "pmd")
+    variants = {"13 joints": None, "3-PMD": 3, "4-PMD": 4}
+    postures = {k: closed_posture_errors(basis, mapping, m, box=True) for k, m in
+                variants.items() if m}
+    table: dict[str, dict[str, int]] = {}
+    for gtype in GRASP_TYPES:
+        table[gtype] = {k: 0 for k in variants}
+        for obj in OBJECTS_BY_TYPE[gtype]:
+            world = World()
+            world.add_hand(hand)
+            world.add_object(load_object(obj))
+            try:
+                for variant, m in variants.items():
+                    closed = None
+                    if m:
+                        h = postures[variant][gtype][1]
+                        closed = dict(zip(basis.joint_names, h.tolist(), strict=True))
+                    for seed in range(seeds):
+                        world.reset()
+                        plan = plan_grasp(world, gtype, closed=closed)
+                        res = run_trial(world, gtype, plan=plan,
+                                        rng=np.random.default_rng(seed))
+                        table[gtype][variant] += int(bool(res.success))
+            finally:
+                world.close()
+    return {"trials_per_cell": 2 * seeds, "success": table}
+
+
+def fingertip_agreement(files: int) -> dict:
+    hand, human = load_hand("sah"), load_hand("human")
+    direct, pmd3 = compile_mapping(hand), mapping_for(hand, "pmd:3")
+    from graspsim.glove.recording_io import read_recording
+
+    paths = default_heldout()
+    paths = paths[:: max(1, len(paths) // files)][:files]
+    samples = load_samples(paths, direct.source_names)
+    hold = np.concatenate([[p == "hold" for p in read_recording(f).phases] for f in paths])
+    angles = samples.human[hold]
+    comparer = FingertipComparer(direct, human)
+    d_direct = comparer.distances(angles)
+    d_pmd = comparer.distances(angles, pmd3)
+    return {"frames": int(len(angles)), "files": len(paths),
+            "direct_mm": round(1000 * float(d_direct.mean()), 2),
+            "pmd3_mm": round(1000 * float(d_pmd.mean()), 2),
+            "per_finger_direct_mm": {r: round(1000 * float(d_direct[:, i].mean()), 1)
+                                     for i, (r, _) in enumerate(comparer.pairs)},
+            "per_finger_pmd3_mm": {r: round(1000 * float(d_pmd[:, i].mean()), 1)
+                                   for i, (r, _) in enumerate(comparer.pairs)}}
+
+
+def teleoperation_success() -> dict:
+    from graspsim.demo import run_sources
+    from graspsim.pipeline import SessionConfig
+    from graspsim.pipeline_sources import replay_source
+
+    files = sorted((data_dir("recordings") / "demo").glob("*/*_[0-9][0-9].csv"))
+    out = {}
+    for kind in ("direct", "pmd:3"):
+        sources = [replay_source(f) for f in files]
+        cfg = SessionConfig(hands=("sah",), closing="mapped", mapping=kind)
+        report = run_sources(sources, cfg, "default", progress=False)
+        per_type: dict[str, list[int]] = {}
+        for e in report.events:
+            ok = e.success("sah")
+            if ok is not None and e.true_label:
+                per_type.setdefault(e.true_label, []).append(int(ok))
+        out[kind] = {t: f"{sum(v)}/{len(v)}" for t, v in sorted(per_type.items())}
+        out[kind]["all"] = f"{sum(sum(v) for v in per_type.values())}/" \
+                           f"{sum(len(v) for v in per_type.values())}"
+    return {"recordings": len(files), "success": out}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--files", type=int, default=80)
+    ap.add_argument("--skip-teleop", action="store_true")
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    trials = closed_posture_trials(args.seeds)
+    n = trials["trials_per_cell"]
+    print(f"SAH closed postures vs their PMD projections (90 % box), successes of {n} trials "
+          "(2 objects x seeds):")
+    cols = list(next(iter(trials["success"].values())))
+    print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
+    for gtype, row in trials["success"].items():
+        print(f"  {gtype:<14}" + "".join(f"{row[c]:>8}/{n:<2}" for c in cols))
+    agree = fingertip_agreement(args.files)
+    print(f"fingertip distance, hold frames of {agree['files']} shipped recordings "
+          f"({agree['frames']} frames): direct {agree['direct_mm']} mm, pmd:3 "
+          f"{agree['pmd3_mm']} mm")
+    result = {"closed_postures": trials, "fingertips": agree}
+    if not args.skip_teleop:
+        tele = teleoperation_success()
+        for kind, row in tele["success"].items():
+            print(f"teleoperation, {tele['recordings']} demo recordings, --closing mapped, "
+                  f"--mapping {kind}: {row}")
+        result["teleoperation"] = tele
+    result["seconds"] = round(time.perf_counter() - t0, 1)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
