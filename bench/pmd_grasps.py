@@ -3,9 +3,11 @@
 1. Closed postures: every grasp type's closed posture (13 joints) vs its projection into the
    3- and 4-PMD space clipped to the 90 % box, full physics trials on the type's two shipped
    objects, seeds 0..S-1 (table of successes per type).
-2. Teleoperation fingertip agreement: mean fingertip distance between the scaled human hand
+2. Synergy-actuated hands (``graspsim hands build sah --synergies 3|2``): SAH with 13
+   motors vs 3 vs 2 synergy motors, each hand's own plan, same objects and seeds.
+3. Teleoperation fingertip agreement: mean fingertip distance between the scaled human hand
    and the SAH over the hold frames of shipped grasp recordings, direct mapping vs pmd:3.
-3. Teleoperation grasp success: the shipped demo recordings through the session with
+4. Teleoperation grasp success: the shipped demo recordings through the session with
    ``--closing mapped`` (the robot closes to the glove's mapped posture), direct vs pmd:3.
 
 Slow (physics): minutes. ``--seeds`` and ``--files`` trade time for coverage.
@@ -69,6 +71,31 @@ def closed_posture_trials(seeds: int) -> dict:
     return {"trials_per_cell": 2 * seeds, "success": table}
 
 
+def synergy_hands(seeds: int, hands=("sah", "sah_pmd3", "sah_pmd2")) -> dict:
+    """Full trials with each hand's own plan: 13 motors vs 3 vs 2 synergy motors."""
+    from graspsim.scene import load_object
+    from graspsim.sim.trial import run_trial
+    from graspsim.sim.world import World
+
+    table: dict[str, dict[str, int]] = {g: {} for g in GRASP_TYPES}
+    for name in hands:
+        hand = load_hand(name)
+        for gtype in GRASP_TYPES:
+            table[gtype][name] = 0
+            for obj in OBJECTS_BY_TYPE[gtype]:
+                world = World()
+                world.add_hand(hand)
+                world.add_object(load_object(obj))
+                try:
+                    for seed in range(seeds):
+                        world.reset()
+                        res = run_trial(world, gtype, rng=np.random.default_rng(seed))
+                        table[gtype][name] += int(bool(res.success))
+                finally:
+                    world.close()
+    return {"trials_per_cell": 2 * seeds, "success": table}
+
+
 def fingertip_agreement(files: int) -> dict:
     hand, human = load_hand("sah"), load_hand("human")
     direct, pmd3 = compile_mapping(hand), mapping_for(hand, "pmd:3")
@@ -128,11 +155,17 @@ def main() -> None:
     print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
     for gtype, row in trials["success"].items():
         print(f"  {gtype:<14}" + "".join(f"{row[c]:>8}/{n:<2}" for c in cols))
+    syn = synergy_hands(args.seeds)
+    print(f"synergy-actuated SAH variants, each with its own plan: successes of {n} trials")
+    cols = list(next(iter(syn["success"].values())))
+    print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
+    for gtype, row in syn["success"].items():
+        print(f"  {gtype:<14}" + "".join(f"{row[c]:>8}/{n:<2}" for c in cols))
     agree = fingertip_agreement(args.files)
     print(f"fingertip distance, hold frames of {agree['files']} shipped recordings "
           f"({agree['frames']} frames): direct {agree['direct_mm']} mm, pmd:3 "
           f"{agree['pmd3_mm']} mm")
-    result = {"closed_postures": trials, "fingertips": agree}
+    result = {"closed_postures": trials, "synergy_hands": syn, "fingertips": agree}
     if not args.skip_teleop:
         tele = teleoperation_success()
         for kind, row in tele["success"].items():

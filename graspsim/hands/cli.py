@@ -48,6 +48,8 @@ def _build(args: argparse.Namespace) -> int:
         return 0
     if human_params:
         raise SpecError(args.hand, "--hand-length", "human parameters apply to `human` only")
+    if args.synergies is not None:
+        return _build_synergy_hand(args)
     hand = load_hand(args.hand, write_urdf=args.output is None)
     if not hand.generated:
         print(f"{hand.name}: references the external URDF {hand.urdf_path}; nothing to build")
@@ -61,6 +63,22 @@ def _build(args: argparse.Namespace) -> int:
         target = out / "hand.urdf"
     target.write_text(text)
     print(f"wrote {target}")
+    return 0
+
+
+def _build_synergy_hand(args: argparse.Namespace) -> int:
+    from graspsim.hands import load_hand
+    from graspsim.hands.pmd import load_basis
+    from graspsim.hands.pmd_mapping import basis_folder
+    from graspsim.hands.synergy import write_synergy_hand
+
+    if not args.output:
+        raise SpecError(args.hand, "--synergies", "give the new hand's folder with -o")
+    hand = load_hand(args.hand)
+    basis = load_basis(args.basis or basis_folder(hand))
+    variant = write_synergy_hand(hand, basis, args.synergies, args.output, args.force)
+    print(f"wrote {variant.source} and {variant.urdf_path}: {hand.name} driven by "
+          f"{len(variant.synergies.names)} synergy motors")
     return 0
 
 
@@ -111,6 +129,10 @@ def register(subparsers) -> None:
     b.add_argument("--alpha", type=float, help="human hand: thumb abduction offset (deg)")
     b.add_argument("--gamma", type=float, help="human hand: thumb roll offset (deg)")
     b.add_argument("--bone-lengths", help="human hand: JSON file finger -> lengths (m)")
+    b.add_argument("--synergies", type=int, metavar="M",
+                   help="a variant driven by M motors along the hand's PMDs (needs -o)")
+    b.add_argument("--basis", help="PMD basis folder (default: models/<hand>/pmd)")
+    b.add_argument("--force", action="store_true", help="overwrite the variant's hand.yaml")
     b.set_defaults(func=_build)
 
     c = sub.add_parser("check", help="load in PyBullet: DOF, limits, masses, self-collisions")

@@ -20,6 +20,7 @@ from graspsim.hands.spec import (
     JointSpec,
     LinkSpec,
 )
+from graspsim.hands.synergy import parse_synergies
 from graspsim.hands.transforms import segment_pose
 from graspsim.types import GRASP_TYPES
 from graspsim.yamlfile import read_yaml_mapping
@@ -316,6 +317,7 @@ def _finalise(r: _Reader, data: dict, name: str, source: Path, palm: str, all_jo
         palm_frame=(pf_xyz, pf_rpy), approach_axis=approach, poses=poses, grasps=grasps,
         mapping=mapping, links=links, human_length=human_length, human_params=human,
         description=str(data.get("description", "")).strip(), generated=generated,
+        synergies=parse_synergies(source, data.get("synergies"), independent),
     )
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from graspsim.errors import UnknownNameError
 from graspsim.hands.geometry import Geometry
+from graspsim.hands.synergy import Synergies
 
 Vec3 = tuple[float, float, float]
 
@@ -115,6 +116,8 @@ class HandSpec:
     human_params: dict | None = None
     description: str = ""
     generated: bool = True  # the URDF is written from this spec (False: external URDF)
+    #: motors along PMDs driving every independent joint (graspsim.hands.synergy), or None
+    synergies: Synergies | None = None
 
     def __post_init__(self) -> None:
         self.joints: tuple[JointSpec, ...] = tuple(j for j in self.all_joints if j.type != "fixed")
@@ -146,7 +149,8 @@ class HandSpec:
         """Full joint vector over joint_names from independent values (couplings applied, clipped).
 
         A mapping may omit joints (they take 0 clipped into limits); an array has shape
-        (..., len(independent_joints)).
+        (..., len(independent_joints)). A synergy hand first projects the values onto what its
+        motors reach (``synergies.project``).
         """
         if isinstance(independent, Mapping):
             values = np.zeros(len(self.independent_joints))
@@ -162,6 +166,8 @@ class HandSpec:
                     f"expected (..., {len(self.independent_joints)}) independent values, "
                     f"got shape {values.shape}"
                 )
+        if self.synergies is not None:
+            values = self.synergies.project(values)
         full = np.zeros((*values.shape[:-1], len(self.joint_names)))
         full[..., self._ind_index] = values
         for follower, leader, ratio, offset in self._followers:
@@ -178,7 +184,7 @@ class HandSpec:
         """Name, independent DOF, total joints and finger names (for ``hands list``)."""
         return {
             "name": self.name,
-            "dof": len(self.independent_joints),
+            "dof": len(self.synergies.names if self.synergies else self.independent_joints),
             "joints": len(self.joint_names),
             "fingers": [f.name for f in self.fingers],
         }
