@@ -80,6 +80,7 @@ def synergy_hands(seeds: int, hands=("sah", "sah_pmd3", "sah_pmd2")) -> dict:
     table: dict[str, dict[str, int]] = {g: {} for g in GRASP_TYPES}
     for name in hands:
         hand = load_hand(name)
+        name = hand.name
         for gtype in GRASP_TYPES:
             table[gtype][name] = 0
             for obj in OBJECTS_BY_TYPE[gtype]:
@@ -145,17 +146,22 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--files", type=int, default=80)
     ap.add_argument("--skip-teleop", action="store_true")
+    ap.add_argument("--skip-closed", action="store_true")
+    ap.add_argument("--synergy-hands", default="sah,sah_pmd3,sah_pmd2",
+                    help="hands (names or folders) for the synergy experiment")
     args = ap.parse_args()
     t0 = time.perf_counter()
-    trials = closed_posture_trials(args.seeds)
-    n = trials["trials_per_cell"]
-    print(f"SAH closed postures vs their PMD projections (90 % box), successes of {n} trials "
-          "(2 objects x seeds):")
-    cols = list(next(iter(trials["success"].values())))
-    print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
-    for gtype, row in trials["success"].items():
-        print(f"  {gtype:<14}" + "".join(f"{row[c]:>8}/{n:<2}" for c in cols))
-    syn = synergy_hands(args.seeds)
+    n = 2 * args.seeds
+    trials = None
+    if not args.skip_closed:
+        trials = closed_posture_trials(args.seeds)
+        print(f"SAH closed postures vs their PMD projections (90 % box), successes of {n} "
+              "trials (2 objects x seeds):")
+        cols = list(next(iter(trials["success"].values())))
+        print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
+        for gtype, row in trials["success"].items():
+            print(f"  {gtype:<14}" + "".join(f"{row[c]:>8}/{n:<2}" for c in cols))
+    syn = synergy_hands(args.seeds, tuple(args.synergy_hands.split(",")))
     print(f"synergy-actuated SAH variants, each with its own plan: successes of {n} trials")
     cols = list(next(iter(syn["success"].values())))
     print(f"  {'grasp type':<14}" + "".join(f"{c:>11}" for c in cols))
