@@ -125,3 +125,28 @@ def test_mlp_round_trip_and_weights_only(tmp_path, synth_data):
     (d / "manifest.json").write_text(json.dumps(m))
     with pytest.raises(ModelStoreError, match="state_dict"):
         load_model(d)
+
+
+def _rewrite_params(d, change):
+    """Rewrite params.npz through ``change(arrays)`` and re-sign it in the manifest."""
+    import hashlib
+
+    arrays = dict(np.load(d / "params.npz"))
+    change(arrays)
+    np.savez(d / "params.npz", **arrays)
+    m = json.loads((d / "manifest.json").read_text())
+    m["files"]["params.npz"]["sha256"] = hashlib.sha256((d / "params.npz").read_bytes()).hexdigest()
+    (d / "manifest.json").write_text(json.dumps(m))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_one_non_finite_parameter_is_refused_even_when_signed(gmm_dir, tmp_path, bad):
+    d = _tamper(gmm_dir[0], tmp_path, lambda m, d: None)
+
+    def poison(arrays):
+        arrays["scaler_mean"] = arrays["scaler_mean"].copy()
+        arrays["scaler_mean"][3] = bad
+
+    _rewrite_params(d, poison)
+    with pytest.raises(ModelStoreError, match="scaler_mean.*NaN or infinity"):
+        load_model(d)

@@ -25,6 +25,22 @@ def test_fit_recovers_known_gains_within_2_percent():
     assert np.max(np.abs(cal.apply(raw) - true.apply(raw))) < np.deg2rad(2.0)
 
 
+def test_apply_follows_the_model_written_by_hand():
+    """angle = gain (raw - offset) [+ k (raw_source - offset_source)], an inverted sensor too."""
+    channels = ("thumb.rotation", "thumb_index.abduction", "index.mcp")
+    gain = np.array([0.01, -0.02, 0.015])  # the abduction sensor is mounted inverted
+    offset = np.array([100.0, 120.0, 30.0])
+    k = 0.004
+    cal = Calibration(channels, gain, offset, (("thumb.rotation", "thumb_index.abduction", k),),
+                      {})
+    raw = np.array([[140.0, 90.0, 200.0], [100.0, 120.0, 30.0], [10.0, 250.0, 5.0]])
+    expect = gain * (raw - offset)
+    expect[:, 0] += k * (raw[:, 1] - offset[1])
+    np.testing.assert_allclose(cal.apply(raw, channels), expect)
+    np.testing.assert_allclose(cal.apply(raw[1], channels), 0.0, atol=1e-12)  # at the offsets
+    np.testing.assert_allclose(cal.to_raw(expect, channels), raw)
+
+
 def test_realistic_pose_error_still_close():
     rng = np.random.default_rng(12)
     subject = make_subject("cal", rng)

@@ -27,6 +27,10 @@ def test_mapping_respects_limits_and_couplings(name):
     angles = rng.uniform(-4, 4, size=(300, 22))
     full = mapping.full(angles)
     assert np.all(full >= hand.lower - 1e-12) and np.all(full <= hand.upper + 1e-12)
+    ind = [hand.joint_names.index(n) for n in hand.independent_joints]
+    q = mapping.independent(angles)  # the independent targets are clipped on their own too
+    assert np.all(q >= hand.lower[ind] - 1e-12) and np.all(q <= hand.upper[ind] + 1e-12)
+    assert np.any(q == hand.lower[ind]) and np.any(q == hand.upper[ind])
     for follower, c in hand.couplings.items():
         i, j = hand.joint_names.index(follower), hand.joint_names.index(c.follows)
         expect = np.clip(c.ratio * full[:, j] + c.offset, hand.lower[i], hand.upper[i])
@@ -43,6 +47,23 @@ def test_sah_follows_seed000_mapping():
     assert q["index.inner"] == pytest.approx(0.5)
     assert q["index.abduction"] == pytest.approx(-0.1)  # SAH axis points the other way
     assert q["middle.abduction"] == 0.0  # fixed, as in seed 000
+
+
+def test_gain_weights_and_offset_combine_as_documented():
+    """independent = clip(gain * sum(w_i * human_i) + offset), checked against the formula."""
+    hand = load_hand("bh3")
+    joints = dict(hand.mapping["joints"])
+    joints["index.proximal"] = {"from": {"index.mcp": 0.5, "index.pip": 0.25}, "gain": 2.0,
+                             "offset": 5.0}
+    mapping = compile_mapping(hand, {**hand.mapping, "units": "deg", "joints": joints})
+    angles = np.zeros(22)
+    mcp, pip = 0.3, 0.2
+    angles[CYBERGLOVE22_CHANNELS.index("index.mcp")] = mcp
+    angles[CYBERGLOVE22_CHANNELS.index("index.pip")] = pip
+    q = dict(zip(hand.independent_joints, mapping.independent(angles), strict=True))
+    j = hand.joint("index.proximal")
+    expect = np.clip(2.0 * (0.5 * mcp + 0.25 * pip) + np.deg2rad(5.0), j.lower, j.upper)
+    assert q["index.proximal"] == pytest.approx(expect)
 
 
 def test_human_mapping_is_one_to_one():

@@ -143,6 +143,22 @@ def test_weak_motors_fail(bh3_can):
     assert not result.success and result.reason in FAILURE_REASONS
 
 
+def test_effort_scale_limits_every_motor_command_of_the_trial(bh3_can):
+    """From the pre-shape to the last push, no motor is allowed more than scale x its limit."""
+    full = run_trial(bh3_can, "cylindrical", seed=0)  # sends the hand's own limits
+    limit = bh3_can.joint_forces.copy()
+    seen = []
+    bh3_can.on_step = lambda world: seen.append(world.joint_forces.max() / limit.max())
+    try:
+        weak = run_trial(bh3_can, "cylindrical", seed=0, config=TrialConfig(effort_scale=0.2))
+    finally:
+        bh3_can.on_step = None
+    assert full.success and len(seen) >= 20  # once per batch of steps
+    assert max(seen) == pytest.approx(0.2)
+    assert sum(weak.normal_force_per_link.values()) < 0.5 * sum(
+        full.normal_force_per_link.values())
+
+
 def test_same_seed_same_result_across_reuse_and_worlds(bh3_can):
     first = run_trial(bh3_can, "cylindrical", seed=7)
     run_trial(bh3_can, "power", seed=1)  # something else in between
