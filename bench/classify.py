@@ -22,9 +22,11 @@ import numpy as np  # noqa: E402
 from graspsim.assets import data_dir  # noqa: E402
 from graspsim.classify.dataset import load_dataset, read_recording  # noqa: E402
 from graspsim.classify.evaluate import evaluate, nearest_class_mean, splits_for  # noqa: E402
-from graspsim.classify.features import find_calibration, load_calibration, rate_of  # noqa: E402
 from graspsim.classify.gmm import GMMGraspClassifier  # noqa: E402
 from graspsim.classify.online import OnlineGraspClassifier  # noqa: E402
+from graspsim.glove.calibration import Calibration  # noqa: E402
+from graspsim.glove.loading import find_calibration  # noqa: E402
+from graspsim.glove.rate import sample_rate  # noqa: E402
 
 warnings.filterwarnings("ignore", category=UserWarning)
 
@@ -37,8 +39,8 @@ def percentiles(ns: list[int]) -> tuple[float, float]:
 def latency(clf, spec, files, every_frame: bool) -> tuple[float, float, int]:
     """Per-frame microseconds of OnlineGraspClassifier.push (+ current() on every frame)."""
     recs = [read_recording(f) for f in files]
-    cal = load_calibration(find_calibration(files[0]))
-    online = OnlineGraspClassifier(clf, spec, rate_of(recs[0]), recs[0].channels, cal)
+    cal = Calibration.load(find_calibration(files[0]))
+    online = OnlineGraspClassifier(clf, spec, sample_rate(recs[0]), recs[0].channels, cal)
     frames = np.concatenate([r.values for r in recs])
     times = []
     for _ in range(3):

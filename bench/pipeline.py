@@ -61,12 +61,13 @@ def session_run(rate_hz: float, rrd: Path | None) -> dict:
     model = load_model("default")
     sink = None
     if rrd is not None:
-        from graspsim.log.session import SessionLogger
+        from graspsim.log.rerun_sink import RerunSink
 
-        sink = SessionLogger(rrd)
+        sink = RerunSink(rrd)
     frames = [GloveFrame(i / rate_hz, i, v, channels, "raw") for i, v in enumerate(values)]
     t0 = time.perf_counter()
-    with Session(SessionConfig(hands=HANDS), model, sink=sink) as session:
+    config = SessionConfig(hands=HANDS, trace_every=sink.every if sink is not None else 0)
+    with Session(config, model, sinks=[sink] if sink is not None else []) as session:
         session.begin(channels, rate_hz, cal, "raw")
         session.run(frames)
         events = len(session.events)
@@ -116,7 +117,7 @@ def main() -> None:
               "logging_overhead": round(trial_overhead, 4),
               "session_logging_overhead": round(overhead, 4)}
     if not args.skip_demo:
-        from graspsim.demo import run_demo
+        from graspsim.pipeline.demo import run_demo
 
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()

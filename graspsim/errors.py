@@ -59,3 +59,7 @@ class DivergenceError(SimulationError):
 
 class ModelStoreError(GraspSimError):
     """A stored classifier is malformed, tampered with, or incompatible."""
+
+
+class MissingExtraError(GraspSimError, ImportError):
+    """An optional dependency is not installed; the message names the extra to install."""

@@ -5,10 +5,12 @@ from __future__ import annotations
 from graspsim.types import UNKNOWN, GraspPrediction
 
 NEUTRAL_POSE = "open"
+#: The one confidence threshold: below this class probability a grasp type is "unknown".
+CONFIDENCE_THRESHOLD = 0.5
 
 
 def choose_preshape(
-    prediction: GraspPrediction, hand, threshold: float = 0.6
+    prediction: GraspPrediction, hand, threshold: float = CONFIDENCE_THRESHOLD
 ) -> tuple[str, dict[str, float]]:
     """(grasp type or "unknown", pre-shape posture over the hand's independent joints).
 

@@ -20,13 +20,13 @@ import numpy as np
 from graspsim.classify.features import (
     FeatureSpec,
     feature_vector,
-    find_calibration,
-    load_calibration,
-    rate_of,
     recording_angles,
 )
 from graspsim.classify.segmentation import find_segments, segment_by_phases
 from graspsim.errors import RecordingError, SpecError
+from graspsim.glove.calibration import Calibration
+from graspsim.glove.loading import find_calibration
+from graspsim.glove.rate import sample_rate
 from graspsim.types import Recording
 
 RECORDING_SUFFIXES = (".csv", ".npz", ".txt", ".tsv", ".dat", ".log")
@@ -135,7 +135,7 @@ def _frame_labels(rec: Recording) -> list[str]:
 
 def one_grasp_segment(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpec):
     """The grasp of a one-grasp recording: from phases, else the most displaced velocity hold."""
-    rate = rate_of(rec)
+    rate = sample_rate(rec)
     use_phases = spec.segmentation == "phases" or (
         spec.segmentation == "auto" and rec.phases is not None and "hold" in rec.phases
     )
@@ -181,7 +181,7 @@ def load_dataset(
             cal_path = find_calibration(f)
             if cal_path is not None:
                 if cal_path not in calibrations:
-                    calibrations[cal_path] = load_calibration(cal_path)
+                    calibrations[cal_path] = Calibration.load(cal_path)
                 cal = calibrations[cal_path]
         values, units = recording_angles(rec, spec, cal)
         units_seen.add(units)

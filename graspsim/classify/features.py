@@ -8,19 +8,17 @@ angles are used, and how segments are found. It round-trips through JSON for the
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import asdict, dataclass, fields
-from pathlib import Path
 
 import numpy as np
 
 from graspsim.errors import RecordingError, SpecError
+from graspsim.glove.angles import to_radians
 from graspsim.types import FINGER15_CHANNELS, Recording
 
 REDUCTIONS = ("keyframe", "window_mean")
 REFERENCES = ("rest", "absolute")
 SEGMENTATIONS = ("auto", "phases", "velocity")
-CALIBRATION_NAME = "calibration.yaml"
 
 
 @dataclass(frozen=True)
@@ -97,36 +95,16 @@ class FeatureSpec:
         return len(self.channels)
 
 
-# -- calibration ---------------------------------------------------------------------------
-def find_calibration(path: str | os.PathLike) -> Path | None:
-    """The ``calibration.yaml`` beside a recording file (or in its parent folders, two up)."""
-    p = Path(path).resolve()
-    for folder in (p.parent, p.parent.parent, p.parent.parent.parent)[:3]:
-        candidate = folder / CALIBRATION_NAME
-        if candidate.is_file():
-            return candidate
-    return None
-
-
-def load_calibration(path: str | os.PathLike):
-    """Load a glove calibration (graspsim.glove.calibration.Calibration)."""
-    from graspsim.glove.calibration import Calibration
-
-    return Calibration.load(path)
-
-
 def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None) -> tuple[np.ndarray, str]:
     """The spec's channels over time, (frames, n_features), and their units.
 
     Calibrated radians when ``spec.calibrate`` and a calibration are given (or the recording
     is already in angles), otherwise the raw values.
     """
-    values, channels, units = rec.values, rec.channels, rec.units
-    if spec.calibrate and calibration is not None and units == "raw":
-        values, channels = apply_calibration(calibration, rec)
-        units = "rad"
-    elif units == "deg":
-        values, units = np.deg2rad(values), "rad"
+    cal = calibration if spec.calibrate else None
+    values = to_radians(rec.values, rec.units, rec.channels, cal, strict=False, source=rec.source)
+    units = "raw" if (rec.units == "raw" and cal is None) else "rad"
+    channels = rec.channels
     missing = [c for c in spec.channels if c not in channels]
     if missing:
         raise RecordingError(
@@ -134,25 +112,6 @@ def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None) -> tup
         )
     index = [channels.index(c) for c in spec.channels]
     return np.asarray(values, dtype=np.float64)[:, index], units
-
-
-def apply_calibration(calibration, rec: Recording) -> tuple[np.ndarray, tuple[str, ...]]:
-    """Calibrated values and their channel names for a whole recording."""
-    out = np.asarray(calibration.apply(rec.values, tuple(rec.channels)), dtype=np.float64)
-    if out.shape != rec.values.shape:
-        raise RecordingError(f"{rec.source}: calibration does not fit this recording's layout")
-    return out, tuple(rec.channels)
-
-
-def rate_of(rec: Recording) -> float:
-    """Frame rate in Hz (declared, else from the median time step)."""
-    if rec.rate_hz:
-        return float(rec.rate_hz)
-    dt = np.diff(np.asarray(rec.times, dtype=np.float64))
-    dt = dt[dt > 0]
-    if len(dt) == 0:
-        raise RecordingError(f"{rec.source}: cannot tell the frame rate (no increasing times)")
-    return float(1.0 / np.median(dt))
 
 
 def feature_vector(values: np.ndarray, segment, spec: FeatureSpec) -> np.ndarray:

@@ -15,21 +15,22 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from graspsim.classify.gmm import _seed_from
+from graspsim.errors import MissingExtraError
 
 
-def _torch():
+def torch_module():
+    """The torch module, or one line naming the mlp extra when it is not installed."""
     try:
         import torch
-    except ModuleNotFoundError as exc:  # pragma: no cover - depends on the install
-        raise ModuleNotFoundError(
-            "the MLP classifier needs torch: pip install 'graspsim[mlp]'", name="torch"
-        ) from exc
+    except ImportError:
+        raise MissingExtraError("the mlp classifier needs torch, from the 'mlp' extra: "
+                                "pip install 'graspsim[mlp]'") from None
     return torch
 
 
 def build_network(n_in: int, hidden: tuple[int, ...], n_out: int, dropout: float = 0.0):
     """The torch module: Linear-ReLU(-Dropout) blocks and a linear output layer."""
-    torch = _torch()
+    torch = torch_module()
     layers, width = [], n_in
     for h in hidden:
         layers += [torch.nn.Linear(width, int(h)), torch.nn.ReLU()]
@@ -69,7 +70,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
 
     def fit(self, X, y) -> MLPGraspClassifier:
         """Train with Adam on the full batch; stop when validation loss stops improving."""
-        torch = _torch()
+        torch = torch_module()
         X, y = validate_data(self, X, y, dtype=np.float64, ensure_min_samples=2)
         check_classification_targets(y)
         self.classes_, y_idx = np.unique(y, return_inverse=True)
@@ -150,7 +151,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
 
     def decision_function_raw(self, X) -> np.ndarray:
         """Network logits for raw features, shape (n, n_classes)."""
-        torch = _torch()
+        torch = torch_module()
         check_is_fitted(self)
         X = validate_data(self, X, dtype=np.float64, reset=False)
         Z = (X - self.scaler_mean_) / self.scaler_scale_

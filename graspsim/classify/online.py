@@ -13,6 +13,7 @@ import numpy as np
 
 from graspsim.classify.features import FeatureSpec
 from graspsim.classify.segmentation import StreamSegmenter
+from graspsim.glove.angles import to_radians
 from graspsim.types import GraspPrediction
 
 
@@ -25,7 +26,7 @@ class OnlineGraspClassifier:
         self.index = np.array([list(channels).index(c) for c in spec.channels])
         self.calibration = calibration if (spec.calibrate and units == "raw") else None
         self.channels = tuple(channels)
-        self._deg = units == "deg"
+        self._units = units
         seg_units = "rad" if (self.calibration is not None or units in ("rad", "deg")) else units
         self.segmenter = StreamSegmenter(spec, rate_hz, seg_units)
         n = max(self.segmenter.n_window, 1)
@@ -46,12 +47,8 @@ class OnlineGraspClassifier:
 
     def features_of(self, values: np.ndarray) -> np.ndarray:
         """One raw frame (recording layout) -> the spec's channels in feature units."""
-        v = np.asarray(values, dtype=np.float64)
-        if self.calibration is not None:
-            v = self.calibration.apply(v, self.channels)
-        elif self._deg:
-            v = np.deg2rad(v)
-        return v[self.index]
+        return to_radians(values, self._units, self.channels, self.calibration,
+                          strict=False)[self.index]
 
     def push(self, values: np.ndarray, time: float | None = None) -> GraspPrediction | None:
         """Feed one frame; returns a prediction on a hold's key frame, else None."""

@@ -16,8 +16,8 @@ import numpy as np
 import yaml
 
 from graspsim.errors import RecordingError, SpecError
+from graspsim.model.fields import read_yaml_mapping
 from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS, GloveFrame, Recording
-from graspsim.yamlfile import read_yaml_mapping
 
 FORMAT_TAG = "graspsim-calibration 1"
 #: The cross-coupling term fitted by default: (target, source).

@@ -11,9 +11,11 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import RecordingError, SpecError
+from graspsim.glove.angles import to_radians
 from graspsim.glove.layouts import UNITS, Layout, get_layout
+from graspsim.glove.rate import rate_from_times
+from graspsim.model.fields import read_yaml_mapping
 from graspsim.types import Recording
-from graspsim.yamlfile import read_yaml_mapping
 
 _EPOCH = datetime(1970, 1, 1)
 KNOWN_KEYS = {"delimiter", "header", "comment", "skip_lines", "time", "layout", "channel_names",
@@ -180,11 +182,11 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
     values = np.asarray(rows, dtype=float) * cmap.scale
     units = cmap.units
     if units == "deg":
-        values, units = np.deg2rad(values), "rad"
+        values, units = to_radians(values, units), "rad"
     rate = cmap.rate_hz
-    if rate is None and len(times) > 1:
-        dt = float(np.median(np.diff(times)))
-        rate = round(1.0 / dt, 3) if dt > 0 else None
+    if rate is None:
+        inferred = rate_from_times(times)
+        rate = round(inferred, 3) if inferred else None
     meta = dict(cmap.meta or {})
     meta["column_map"] = cmap.source
     if skipped:

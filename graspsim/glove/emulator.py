@@ -10,8 +10,6 @@ from __future__ import annotations
 import errno
 import os
 import select
-import signal
-import sys
 import termios
 import threading
 import time
@@ -200,31 +198,3 @@ class GloveEmulator:
                     rec = self._corrupt(rec)
                 self._write(rec)
                 self.sent += 1
-
-
-def run_emulator_cli(args) -> int:
-    """Foreground emulator for ``graspsim glove emulate``: path first on stdout, then serve."""
-    rng = np.random.default_rng(args.seed)
-    values = None
-    if args.recording:
-        from graspsim.glove.calibration import Calibration
-        from graspsim.glove.recording_io import read_recording
-
-        rec = read_recording(args.recording)
-        values = rec.values if rec.units == "raw" else Calibration.nominal(rec.channels).to_raw(
-            rec.values if rec.units == "rad" else np.deg2rad(rec.values))
-        if rec.channels not in (CYBERGLOVE22_CHANNELS, CYBERGLOVE18_CHANNELS):
-            raise GloveError(f"{args.recording}: emulator plays CyberGlove-18/22 recordings only")
-    emu = GloveEmulator(values, args.sensors, args.rate, args.status, args.corrupt, args.drop,
-                        args.stall_after, rng)
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
-    with emu:
-        print(emu.port, flush=True)
-        print(f"emulating a {args.sensors}-sensor CyberGlove at {args.rate:g} Hz on {emu.port}"
-              " (Ctrl-C to stop)", file=sys.stderr, flush=True)
-        stop.wait(args.duration)
-    print(f"sent {emu.sent} records ({emu.corrupted} corrupted, {emu.dropped} dropped)",
-          file=sys.stderr)
-    return 0

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from graspsim.errors import SpecError, UnknownNameError
+from graspsim.model.fields import read_yaml_mapping
 from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS
-from graspsim.yamlfile import read_yaml_mapping
 
 #: Units a layout or recording may declare.
 UNITS = ("raw", "deg", "rad")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 from graspsim.errors import GloveError
 from graspsim.glove.recording_io import RecordingWriter
 from graspsim.glove.serial_glove import SerialGlove
@@ -33,15 +31,3 @@ def record(port: str, output: str, n_frames: int | None = None, seconds: float |
                 raise type(exc)(f"{exc}; {writer.frames} frames saved to {output}") from exc
         return {"output": output, "frames": writer.frames, "sensors": glove.n_sensors,
                 "status_byte": glove.has_status, **glove.counters()}
-
-
-def record_cli(args, out) -> int:
-    """CLI handler."""
-    info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
-                  args.mode, args.timeout, args.calibration)
-    if args.json:
-        print(json.dumps(info), file=out)
-    else:
-        print(f"recorded {info['frames']} frames ({info['sensors']} sensors) to {args.output}; "
-              f"dropped {info['dropped']}, resyncs {info['resyncs']}", file=out)
-    return 0

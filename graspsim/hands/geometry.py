@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from graspsim.hands.transforms import rpy_to_matrix
+from graspsim.model.transforms import rpy_to_matrix
 
 GEOMETRY_TYPES = ("box", "cylinder", "capsule", "sphere", "mesh")
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from graspsim.hands.spec import HandSpec
-from graspsim.hands.transforms import axis_angle_matrices, transform
+from graspsim.model.transforms import axis_angle_matrices, transform
 
 
 class HandKinematics:

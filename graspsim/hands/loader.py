@@ -20,9 +20,9 @@ from graspsim.hands.spec import (
     JointSpec,
     LinkSpec,
 )
-from graspsim.hands.transforms import segment_pose
+from graspsim.model.fields import read_yaml_mapping
+from graspsim.model.transforms import segment_pose
 from graspsim.types import GRASP_TYPES
-from graspsim.yamlfile import read_yaml_mapping
 
 MARKER = "hand.yaml"
 REQUIRED_POSES = ("zero", "open", "closed")

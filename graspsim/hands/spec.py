@@ -51,7 +51,7 @@ class FingerSpec:
 
 
 #: Fields an optional per-grasp ``approach:`` entry of hand.yaml may set (the trial planner's
-#: approach rule, graspsim.sim.defaults.ApproachRule): name -> allowed strings, or the type.
+#: approach rule, graspsim.sim.planner.ApproachRule): name -> allowed strings, or the type.
 APPROACH_FIELDS: dict[str, tuple[str, ...] | type] = {
     "side": ("top", "side", "auto"),
     "orient": ("spread_long", "spread_thin", "fingers_down", "squeeze_thin", "palm_up"),

@@ -16,7 +16,7 @@ import numpy as np
 from graspsim.errors import SpecError
 from graspsim.hands.geometry import Geometry, principal_axes
 from graspsim.hands.spec import Coupling, HandSpec, JointSpec, LinkSpec
-from graspsim.hands.transforms import matrix_to_rpy
+from graspsim.model.transforms import matrix_to_rpy
 
 
 def fmt(x: float) -> str:

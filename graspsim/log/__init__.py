@@ -1,6 +1,7 @@
-"""Logging: rerun recordings (.rrd) and mp4 video of grasp sessions."""
+"""Logging: the rerun sink of pipeline events, the .rrd writer, and mp4 video."""
 
 from graspsim.log.rerun_sink import RerunSink
+from graspsim.log.rerun_writer import RerunWriter
 from graspsim.log.video import VideoWriter
 
-__all__ = ["RerunSink", "VideoWriter"]
+__all__ = ["RerunSink", "RerunWriter", "VideoWriter"]

@@ -1,349 +1,181 @@
-"""A rerun recording (.rrd) of hands, objects, contacts, joint angles, probabilities and results.
+"""The rerun sink: pipeline events → one .rrd (and optionally an mp4), nothing else consulted.
 
-Entity layout (``<scene>`` is one hand's world, usually the hand name):
-
-- ``world/<scene>/links/<link>``: link transform (world from link) over time; the link's
-  visual mesh is a static child ``…/visual`` in the link frame.
-- ``world/<scene>/object``: object pose over time; ``…/object/mesh`` the object's mesh,
-  logged when the object is set (so a scene can change objects between trials).
-- ``world/<scene>/contacts``: contact points and normal-force arrows (sparse, immediate).
-- ``joints/<group>/<joint>``: joint angles (rad) as scalars; ``group`` is a hand name
-  (e.g. ``human`` next to ``sah``) so human and robot curves sit side by side.
-- ``classifier/<grasp_type>``: class probabilities; ``results/<scene>/…``: trial scalars.
-- ``log``: phases, recognised grasps and results as text.
-
-Time-series data is buffered and sent with ``send_columns`` on :meth:`RerunSink.flush`
-(call it at the end of each trial; :meth:`close` flushes too) — far cheaper than one
-``log`` call per step (facts.md §8). Timelines: ``step`` (sequence) and ``sim_time`` (s).
+One 3D scene per hand (``world/<hand>``). While the glove drives the hands, each frame's joint
+targets are buffered and turned into link transforms by batched numpy forward kinematics at
+flush time; a trial arrives as a sampled trace in its TrialDone event. Every hand's trial
+starts at the session time of the recognised grasp, so the viewer shows the hands grasping
+side by side; the session clock then moves on by the longest trial. Timelines: ``step``
+(rows logged) and ``sim_time`` (s).
 """
 
 from __future__ import annotations
 
-import re
-from collections.abc import Mapping, Sequence
+import time
 from pathlib import Path
 
 import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
-from scipy.spatial.transform import Rotation
 
-from graspsim.errors import GraspSimError
-from graspsim.log.geometry import urdf_link_meshes
+from graspsim.hands.kinematics import HandKinematics
+from graspsim.hands.spec import HandSpec
+from graspsim.log.rerun_writer import RerunWriter
+from graspsim.log.trial import log_trace
+from graspsim.pipeline.events import (
+    FrameProcessed,
+    GraspRecognised,
+    SessionEnded,
+    SessionStarted,
+    StreamStarted,
+    TrialDone,
+)
 
-_UNSAFE = re.compile(r"[^A-Za-z0-9_.\-+]")
-
-
-def entity_part(name: str) -> str:
-    """A name made safe as one entity-path part (no '/', spaces or other specials)."""
-    return _UNSAFE.sub("_", str(name)) or "_"
-
-
-def _rgba8(rgba: Sequence[float]) -> list[int]:
-    return [int(round(255 * min(1.0, max(0.0, float(c))))) for c in rgba]
-
-
-def _pose_rows(values: Sequence) -> np.ndarray:
-    """(K, 7) rows [x, y, z, qx, qy, qz, qw] from 4x4 matrices or (position, quat) pairs."""
-    if isinstance(values, np.ndarray) and values.ndim == 3 and values.shape[1:] == (4, 4):
-        return np.concatenate([values[:, :3, 3], Rotation.from_matrix(values[:, :3, :3])
-                               .as_quat()], axis=1)
-    rows = np.empty((len(values), 7))
-    for k, value in enumerate(values):
-        if isinstance(value, np.ndarray) and value.shape == (4, 4):
-            rows[k, :3] = value[:3, 3]
-            rows[k, 3:] = Rotation.from_matrix(value[:3, :3]).as_quat()
-        else:
-            rows[k, :3], rows[k, 3:] = value[0], value[1]
-    return rows
-
-
-class _Group:
-    """Buffered rows of a group of entities logged together: one array per time step."""
-
-    __slots__ = ("entities", "steps", "times", "rows")
-
-    def __init__(self, entities: tuple[str, ...]) -> None:
-        self.entities = entities
-        self.steps: list[int] = []
-        self.times: list[float] = []
-        self.rows: list[np.ndarray] = []
+#: Glove frames buffered before the following trajectory is sent.
+FLUSH_FRAMES = 2000
 
 
 class RerunSink:
-    """Writes one .rrd file: static geometry, buffered per-trial columns, text and a blueprint."""
+    """A pipeline Sink writing one .rrd per run (``every``: trial samples per physics step)."""
 
-    def __init__(self, path: str | Path, recording_id: str | None = None,
-                 application_id: str = "graspsim", max_rows: int = 200_000):
+    def __init__(self, path: str | Path, video: str | Path | None = None, every: int = 6,
+                 probabilities_every: int = 2, video_every: int = 8,
+                 pose_rate_hz: float = 60.0):
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.recording_id = recording_id
-        self.max_rows = int(max_rows)
-        self._rec = rr.RecordingStream(application_id, recording_id=recording_id)
-        self._rec.save(str(self.path))
-        self._step, self._time = 0, 0.0
-        self._transforms: dict[tuple, _Group] = {}  # rows: (K, 4, 4) matrices or (K, 7)
-        self._scalars: dict[tuple, _Group] = {}  # rows: (K,)
-        self._time_sent = True
-        self._rows = 0
-        self._scenes: list[str] = []
-        self._joint_groups: list[str] = []
-        self._blueprint_sent = False
-        self._closed = False
+        self.writer = RerunWriter(self.path)
+        self.every, self.probabilities_every = int(every), int(probabilities_every)
+        self.video_every = int(video_every)
+        self.video = None
+        if video:
+            from graspsim.log.video import VideoWriter
 
-    # ------------------------------------------------------------------ time
-    def set_time(self, step: int, sim_time: float) -> None:
-        """Set the current step and simulated time (s) for everything logged next."""
-        self._step, self._time = int(step), float(sim_time)
-        self._time_sent = False  # sent to rerun only before an immediate log (cheap buffering)
+            self.video = VideoWriter(video, fps=240.0 / self.video_every)
+        self.step, self.clock = 0, 0.0
+        self._hands: dict[str, HandSpec] = {}
+        self._kin: dict[str, HandKinematics] = {}
+        self._base: dict[str, np.ndarray] = {}
+        self._follow: dict[str, list[np.ndarray]] = {}
+        self._follow_steps: list[int] = []
+        self._follow_times: list[float] = []
+        self._rate = 100.0
+        #: hand link poses while following are logged at about this rate (joint angles at
+        #: every frame): enough for the 3D view, a quarter of the cost at 240 Hz
+        self.pose_rate_hz = float(pose_rate_hz)
+        self._pose_every = 1
+        self._phase = None
+        self._grasp: tuple[int, float] | None = None  # start step and clock of the trials
+        self._longest = 0
+        self._dt = 1.0 / 240.0
+        self._scene_object: dict[str, str] = {}
+        #: wall time spent logging trials, for benchmarks
+        self.trial_log_seconds = 0.0
 
-    def _send_time(self) -> None:
-        if not self._time_sent:
-            self._rec.set_time("step", sequence=self._step)
-            self._rec.set_time("sim_time", duration=self._time)
-            self._time_sent = True
+    # ------------------------------------------------------------------ Sink hooks
+    def begin(self, event: SessionStarted) -> None:
+        """Log every hand's geometry; remember where its base link sits."""
+        for info in event.hands:
+            self.writer.add_hand(info.name, info.spec.urdf_path)
+            self._hands[info.name] = info.spec
+            self._kin[info.name] = HandKinematics(info.spec)
+            self._base[info.name] = np.asarray(info.base, dtype=float)
+            self._follow[info.name] = []
+        self.writer.text(f"session: hands {', '.join(h.name for h in event.hands)}")
 
-    # ------------------------------------------------------------------ static geometry
-    def add_hand(self, scene: str, urdf_path: str | Path) -> tuple[str, ...]:
-        """Log a hand's link meshes (static, from its URDF visuals); returns the link names."""
-        scene = self._scene(scene)
-        links = []
-        for mesh in urdf_link_meshes(urdf_path):
-            entity = f"world/{scene}/links/{entity_part(mesh.link)}/visual"
-            self._rec.log(entity, rr.Mesh3D(vertex_positions=mesh.vertices,
-                                            triangle_indices=mesh.faces,
-                                            vertex_normals=mesh.normals,
-                                            albedo_factor=_rgba8(mesh.rgba)), static=True)
-            links.append(mesh.link)
-        return tuple(links)
+    def on_stream(self, event: StreamStarted) -> None:
+        """A new glove stream (file or device) starts."""
+        self._end_grasp()
+        self._rate = event.rate_hz
+        self._pose_every = max(1, int(round(self._rate / self.pose_rate_hz)))
+        self.writer.set_time(self.step, self.clock)
+        self.writer.text(f"stream: {event.source or 'glove'} at {event.rate_hz:g} Hz")
+        self._phase = None
 
-    def set_object(self, scene: str, obj, rgba: Sequence[float] | None = None) -> None:
-        """Log the object of a scene (an ObjectSpec or a trimesh) from the current time on."""
-        scene = self._scene(scene)
-        self._send_time()
-        mesh = obj.trimesh() if hasattr(obj, "trimesh") else obj
-        color = rgba or getattr(obj, "color", (0.8, 0.5, 0.2, 1.0))
-        self._rec.log(f"world/{scene}/object/mesh", rr.Mesh3D(
-            vertex_positions=np.asarray(mesh.vertices, dtype=np.float32),
-            triangle_indices=np.asarray(mesh.faces, dtype=np.uint32),
-            vertex_normals=np.asarray(mesh.vertex_normals, dtype=np.float32),
-            albedo_factor=_rgba8(color)))
+    def on_frame(self, event: FrameProcessed) -> None:
+        """Buffer one glove frame: joint angles of every hand, probabilities, phase changes."""
+        self._end_grasp()
+        self.step += 1
+        self.clock += 1.0 / self._rate
+        writer = self.writer
+        writer.set_time(self.step, self.clock)
+        pose_frame = self.step % self._pose_every == 0
+        for name, q in event.targets.items():
+            if pose_frame:
+                self._follow[name].append(q)
+            writer.joint_angles(name, self._hands[name].joint_names, q)
+        if pose_frame:
+            self._follow_steps.append(self.step)
+            self._follow_times.append(self.clock)
+        if self.step % self.probabilities_every == 0 and event.probabilities is not None:
+            writer.probabilities(event.probabilities)
+        if event.phase != self._phase:
+            writer.text(f"glove phase: {event.phase}", level="DEBUG")
+            self._phase = event.phase
+        if len(self._follow_steps) * self._pose_every >= FLUSH_FRAMES:
+            self._flush_follow()
 
-    # ------------------------------------------------------------------ buffered columns
-    def link_poses(self, scene: str, poses: Mapping[str, object]) -> None:
-        """Buffer world-from-link poses (4x4 or (position, quat xyzw)) at the current time."""
-        links = tuple(poses)
-        values = list(poses.values())
-        try:
-            row = np.asarray(values, dtype=float)  # (K, 4, 4): quaternions in bulk at flush
-        except ValueError:  # ragged: (position, quaternion) pairs
-            row = None
-        if row is None or row.shape[1:] != (4, 4):
-            row = _pose_rows(values)
-        self._buffer(self._transforms, ("links", self._scene(scene), links), row)
+    def on_grasp(self, event: GraspRecognised) -> None:
+        """A recognised grasp: its trials start at this step and time."""
+        self._end_grasp()
+        self._flush_follow()
+        self.writer.set_time(self.step, self.clock)
+        p = event.prediction.probabilities.get(event.prediction.label, 0.0)
+        self.writer.text(f"grasp {event.index}: true {event.true_label or '?'}, recognised "
+                         f"{event.prediction.label} (p={p:.2f}), pre-shape {event.chosen}")
+        self._grasp, self._longest = (self.step, self.clock), 0
 
-    def object_pose(self, scene: str, position, quaternion) -> None:
-        """Buffer the object pose (position, quaternion xyzw) at the current time."""
-        row = np.concatenate([np.asarray(position, float), np.asarray(quaternion, float)])
-        self._buffer(self._transforms, ("object", self._scene(scene), ("object",)), row[None])
-
-    def joint_angles(self, group: str, names: Sequence[str], values) -> None:
-        """Buffer joint angles (rad) of one hand under joints/<group>/<joint>."""
-        group = entity_part(group)
-        if group not in self._joint_groups:
-            self._joint_groups.append(group)
-        values = np.array(values, dtype=float).reshape(-1)
-        if len(values) != len(names):
-            raise GraspSimError(f"joint_angles: {len(names)} names but {len(values)} values")
-        self._buffer(self._scalars, ("joints", group, tuple(names)), values)
-
-    def probabilities(self, probs: Mapping[str, float]) -> None:
-        """Buffer class probabilities under classifier/<label>."""
-        self._buffer(self._scalars, ("classifier", "", tuple(probs)),
-                     np.fromiter(probs.values(), dtype=float, count=len(probs)))
-
-    def scalar(self, entity: str, value: float) -> None:
-        """Buffer any scalar time series at ``entity``."""
-        self._buffer(self._scalars, ("", "", (entity,)), np.array([float(value)]))
-
-    # ------------------------------------------------------------------ whole trajectories
-    def link_pose_columns(self, scene: str, steps, sim_times,
-                          poses: Mapping[str, np.ndarray]) -> None:
-        """Send a whole trajectory at once: ``poses`` maps link -> (N, 4, 4) world-from-link."""
-        scene = self._scene(scene)
-        indexes = self._time_columns(steps, sim_times)
-        links = list(poses)
-        if not links:
+    def on_trial(self, event: TrialDone) -> None:
+        """Log one hand's trial from the grasp's start (or why it did not run)."""
+        t0 = time.perf_counter()
+        outcome = event.outcome
+        start_step, start_clock = self._grasp or (self.step, self.clock)
+        if outcome.result is None or event.trace is None:
+            self.writer.set_time(start_step, start_clock)
+            why = outcome.skipped or "not traced"
+            self.writer.text(f"{outcome.hand}: no trial ({why})", level="WARN")
             return
-        stacked = np.stack([np.asarray(poses[k], dtype=float).reshape(-1, 4, 4) for k in links])
-        n_links, n = stacked.shape[:2]
-        rows = _pose_rows(stacked.reshape(n_links * n, 4, 4)).reshape(n_links, n, 7)  # one call
-        for k, link in enumerate(links):
-            self._rec.send_columns(f"world/{scene}/links/{entity_part(link)}", indexes=indexes,
-                                   columns=rr.Transform3D.columns(translation=rows[k, :, :3],
-                                                                  quaternion=rows[k, :, 3:]))
+        trace = event.trace
+        new_object = self._scene_object.get(outcome.hand) != trace.object  # mesh once per change
+        self._scene_object[outcome.hand] = trace.object
+        longest = log_trace(self.writer, outcome.hand, self._hands[outcome.hand], trace,
+                            outcome.result, start_step, start_clock,
+                            event.object_spec if new_object else None, self._kin[outcome.hand])
+        self._longest = max(self._longest, longest)
+        self._dt = trace.timestep
+        if self.video is not None:
+            for image in trace.images:
+                self.video.write(image)
+        self.trial_log_seconds += time.perf_counter() - t0
 
-    def joint_angle_columns(self, group: str, names: Sequence[str], steps, sim_times,
-                            values) -> None:
-        """Send a whole joint trajectory at once: ``values`` is (N, len(names)) in radians."""
-        group = entity_part(group)
-        if group not in self._joint_groups:
-            self._joint_groups.append(group)
-        values = np.asarray(values, dtype=float).reshape(len(steps), len(names))
-        indexes = self._time_columns(steps, sim_times)
-        for k, name in enumerate(names):
-            self._rec.send_columns(f"joints/{group}/{entity_part(name)}", indexes=indexes,
-                                   columns=rr.Scalars.columns(scalars=values[:, k]))
+    def end(self, event: SessionEnded | None = None) -> None:
+        """Send what is buffered and finish the file (and the video); idempotent."""
+        self._end_grasp()
+        self._flush_follow()
+        self.writer.close()
+        if self.video is not None:
+            self.video.close()
 
-    # ------------------------------------------------------------------ immediate
-    def contacts(self, scene: str, points, normals, forces, newtons_per_metre: float = 50.0
-                 ) -> None:
-        """Log contact points and normal-force arrows (length = force / newtons_per_metre)."""
-        points = np.asarray(points, dtype=float).reshape(-1, 3)
-        normals = np.asarray(normals, dtype=float).reshape(-1, 3)
-        forces = np.asarray(forces, dtype=float).reshape(-1)
-        vectors = normals * (forces / newtons_per_metre)[:, None]
-        entity = f"world/{self._scene(scene)}/contacts"
-        self._send_time()
-        self._rec.log(entity, rr.Points3D(points, radii=0.002, colors=[255, 40, 40]),
-                      rr.Arrows3D(origins=points, vectors=vectors, colors=[255, 200, 0]))
-
-    def text(self, message: str, level: str = "INFO") -> None:
-        """Log a line to the text log (phases, recognised grasps, results)."""
-        self._send_time()
-        self._rec.log("log", rr.TextLog(str(message), level=level))
-
-    def result(self, scene: str, result) -> None:
-        """Log a trial result (a TrialResult or a dict) as a text line plus scalars."""
-        data = result if isinstance(result, Mapping) else _as_dict(result)
-        scene = self._scene(scene)
-        success = bool(data.get("success"))
-        reason = data.get("reason")
-        quality = data.get("quality") or {}
-        line = (f"{scene}: {data.get('grasp_type', '?')} on {data.get('object', '?')} -> "
-                f"{'success' if success else 'failed'}" + (f" ({reason})" if reason else ""))
-        self.text(line, level="INFO" if success else "WARN")
-        self.scalar(f"results/{scene}/success", 1.0 if success else 0.0)
-        if "epsilon" in quality:
-            self.scalar(f"results/{scene}/epsilon", float(quality["epsilon"]))
-
-    # ------------------------------------------------------------------ output
-    def flush(self) -> None:
-        """Send every buffered column (one send_columns per entity) and empty the buffers."""
-        for key in sorted(self._transforms):
-            group = self._transforms[key]
-            indexes = self._indexes(group)
-            if all(r.shape[1:] == (4, 4) for r in group.rows):  # one bulk conversion
-                stacked = np.stack(group.rows)
-                n, k = stacked.shape[:2]
-                data = _pose_rows(stacked.reshape(n * k, 4, 4)).reshape(n, k, 7)
-            else:
-                data = np.stack([r if r.shape[1:] == (7,) else _pose_rows(r)
-                                 for r in group.rows])  # (N, K, 7)
-            for k, entity in enumerate(self._entities(key)):
-                self._rec.send_columns(entity, indexes=indexes, columns=rr.Transform3D.columns(
-                    translation=data[:, k, :3], quaternion=data[:, k, 3:]))
-        for key in sorted(self._scalars):
-            group = self._scalars[key]
-            indexes = self._indexes(group)
-            data = np.stack(group.rows)  # (N, K)
-            for k, entity in enumerate(self._entities(key)):
-                self._rec.send_columns(entity, indexes=indexes,
-                                       columns=rr.Scalars.columns(scalars=data[:, k]))
-        self._transforms.clear()
-        self._scalars.clear()
-        self._rows = 0
-
-    def blueprint(self) -> rrb.Blueprint:
-        """The layout: a 3D view per scene; joint angles, probabilities and the text log."""
-        views3d = [rrb.Spatial3DView(origin=f"world/{s}", name=s) for s in self._scenes]
-        joints = [rrb.TimeSeriesView(origin=f"joints/{g}", name=f"{g} joint angles")
-                  for g in self._joint_groups]
-        right = rrb.Vertical(
-            rrb.Vertical(*joints, name="joint angles: human vs robots") if joints
-            else rrb.TimeSeriesView(origin="joints", name="joint angles"),
-            rrb.TimeSeriesView(origin="classifier", name="class probabilities"),
-            rrb.TextLogView(origin="log", name="phases and results"),
-            row_shares=[3, 2, 2],
-        )
-        left = rrb.Grid(*views3d) if views3d else rrb.Spatial3DView(origin="world", name="world")
-        return rrb.Blueprint(rrb.Horizontal(left, right, column_shares=[3, 2]),
-                             collapse_panels=False)
-
-    def send_blueprint(self) -> None:
-        """Send the layout now (close() sends it if it was not sent)."""
-        self._rec.send_blueprint(self.blueprint())
-        self._blueprint_sent = True
-
-    def close(self) -> None:
-        """Flush, send the blueprint and disconnect so the file is complete (idempotent)."""
-        if self._closed:
-            return
-        self.flush()
-        if not self._blueprint_sent:
-            self.send_blueprint()
-        self._rec.flush()
-        self._rec.disconnect()
-        self._closed = True
-
-    def __enter__(self) -> RerunSink:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
+    close = end
 
     # ------------------------------------------------------------------ internals
-    def _scene(self, scene: str) -> str:
-        scene = entity_part(scene)
-        if scene not in self._scenes:
-            self._scenes.append(scene)
-        return scene
+    def _end_grasp(self) -> None:
+        """After a grasp's trials, move the session clock on by the longest one."""
+        if self._grasp is None:
+            return
+        start_step, start_clock = self._grasp
+        self.step = start_step + self._longest + 1
+        self.clock = start_clock + self._longest * self._dt
+        self.writer.set_time(self.step, self.clock)
+        self.writer.flush()
+        self._grasp = None
 
-    def _buffer(self, store: dict[tuple, _Group], key: tuple, row: np.ndarray) -> None:
-        if self._closed:
-            raise GraspSimError(f"{self.path}: the rerun recording is already closed")
-        group = store.get(key)
-        if group is None:
-            group = store[key] = _Group(key[2])
-        elif len(row) != len(group.entities):
-            raise GraspSimError(f"{key[0]} {key[1]}: {len(row)} values for "
-                                f"{len(group.entities)} names")
-        group.steps.append(self._step)
-        group.times.append(self._time)
-        group.rows.append(row)
-        self._rows += len(row)
-        if self._rows >= self.max_rows:
-            self.flush()
-
-    @staticmethod
-    def _entities(key: tuple) -> list[str]:
-        kind, owner, names = key
-        if kind == "links":
-            return [f"world/{owner}/links/{entity_part(n)}" for n in names]
-        if kind == "object":
-            return [f"world/{owner}/object"]
-        if kind == "joints":
-            return [f"joints/{owner}/{entity_part(n)}" for n in names]
-        if kind == "classifier":
-            return [f"classifier/{entity_part(n)}" for n in names]
-        return list(names)
-
-    @staticmethod
-    def _time_columns(steps, sim_times) -> list:
-        steps = np.asarray(steps, dtype=np.int64).reshape(-1)
-        times = np.asarray(sim_times, dtype=float).reshape(-1)
-        if len(steps) != len(times):
-            raise GraspSimError(f"{len(steps)} steps but {len(times)} sim times")
-        return [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("sim_time", duration=times)]
-
-    def _indexes(self, group: _Group) -> list:
-        return self._time_columns(group.steps, group.times)
-
-
-def _as_dict(result) -> dict:
-    from dataclasses import asdict, is_dataclass
-
-    if is_dataclass(result):
-        return asdict(result)
-    raise GraspSimError(f"RerunSink.result: expected a dataclass or a mapping, got {result!r}")
-
+    def _flush_follow(self) -> None:
+        if not self._follow_steps:
+            return
+        for name, rows in self._follow.items():
+            if not rows:
+                continue
+            poses = self._kin[name].link_poses(np.asarray(rows))
+            base = self._base[name]
+            self.writer.link_pose_columns(name, self._follow_steps, self._follow_times,
+                                          {link: base @ m for link, m in poses.items()})
+            rows.clear()
+        self._follow_steps.clear()
+        self._follow_times.clear()
+        self.writer.flush()

@@ -7,6 +7,7 @@ of meshes found online: holes (not watertight), millimetre units, degenerate tri
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +26,9 @@ MESH_SUFFIXES = (".obj", ".stl", ".ply")
 MIN_EXTENT, MAX_EXTENT = 0.005, 1.0
 DEFAULT_FRICTION = (0.8, 0.002, 0.0001)
 _NAME = re.compile(r"^[a-z0-9][a-z0-9_\-]*$")
+
+#: Splits a concave mesh (vertices, faces) into convex parts, each (vertices, faces).
+Decomposer = Callable[[np.ndarray, np.ndarray], Sequence[tuple[np.ndarray, np.ndarray]]]
 
 
 @dataclass(frozen=True)
@@ -101,8 +105,13 @@ def import_mesh(
     description: str = "",
     color: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0),
     overwrite: bool = False,
+    decompose: Decomposer | None = None,
 ) -> tuple[ObjectSpec, tuple[str, ...]]:
-    """Check a mesh, decompose it if concave, write object.yaml + URDF; returns (spec, notes)."""
+    """Check a mesh, decompose it if concave, write object.yaml + URDF; returns (spec, notes).
+
+    ``decompose(vertices, faces) -> [(vertices, faces), ...]`` splits a concave mesh into
+    convex parts (the CLI hands in ``graspsim.sim.decompose.convex_decomposition``: V-HACD).
+    """
     if not _NAME.match(name):
         raise SpecError("--name", None, f"{name!r}: use lower-case letters, digits, _ and -")
     if not (np.isfinite(mass) and mass > 0):
@@ -121,10 +130,10 @@ def import_mesh(
     shape: dict = {"type": "mesh", "file": mesh_file}
     notes = list(checked.notes)
     if not checked.convex:
-        from graspsim.sim.decompose import convex_decomposition
-
-        parts = convex_decomposition(np.asarray(checked.mesh.vertices),
-                                     np.asarray(checked.mesh.faces))
+        if decompose is None:
+            raise SpecError(path, None, "the mesh is concave and no convex decomposition was "
+                                        "given (decompose=...)")
+        parts = decompose(np.asarray(checked.mesh.vertices), np.asarray(checked.mesh.faces))
         (folder / "collision").mkdir(exist_ok=True)
         for old in (folder / "collision").glob("part_*.obj"):
             old.unlink()

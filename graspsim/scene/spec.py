@@ -18,6 +18,7 @@ from scipy.spatial.transform import Rotation
 
 from graspsim.assets import list_names, resolve
 from graspsim.errors import SpecError
+from graspsim.model.fields import read_yaml_mapping
 from graspsim.scene.geometry import (
     PRIMITIVE_FIELDS,
     Geom,
@@ -27,7 +28,6 @@ from graspsim.scene.geometry import (
     rpy_to_quat,
 )
 from graspsim.types import GRASP_TYPES
-from graspsim.yamlfile import read_yaml_mapping
 
 MARKER = "object.yaml"
 URDF_NAME = "object.urdf"

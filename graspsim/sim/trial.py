@@ -8,6 +8,7 @@ one), so a caller reuses one world across many trials; ``TrialRunner`` keeps one
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -15,8 +16,8 @@ from scipy.spatial.transform import Rotation
 
 from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
-from graspsim.sim.defaults import GraspPlan, plan_grasp
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
+from graspsim.sim.planner import GraspPlan, plan_grasp
 from graspsim.sim.results import DIRECTIONS, PhaseStats, Quality, TrialResult
 from graspsim.sim.world import PhysicsSettings, World
 from graspsim.types import GRASP_TYPES
@@ -198,11 +199,23 @@ class TrialRunner:
             self._worlds[key] = world
         return self._worlds[key]
 
+    def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
+        """The default plan of this hand, object and grasp type (from the reset world)."""
+        world = self.world(hand, obj)
+        world.reset()
+        return plan_grasp(world, grasp_type)
+
     def run(self, hand, obj, grasp_type: str, seed: int | None = None,
-            plan: GraspPlan | None = None, **overrides) -> TrialResult:
-        """One trial; keyword overrides replace TrialConfig fields for this trial."""
+            plan: GraspPlan | None = None, rng: np.random.Generator | None = None,
+            observer: Callable[[World], None] | None = None, **overrides) -> TrialResult:
+        """One trial; ``observer`` watches every step; overrides replace TrialConfig fields."""
         cfg = replace(self.config, **overrides) if overrides else self.config
-        return run_trial(self.world(hand, obj), grasp_type, plan=plan, config=cfg, seed=seed)
+        world = self.world(hand, obj)
+        world.on_step = observer
+        try:
+            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed)
+        finally:
+            world.on_step = None
 
     def close(self) -> None:
         """Close every world."""

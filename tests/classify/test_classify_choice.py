@@ -2,7 +2,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from graspsim.classify.choice import choose_preshape
+from graspsim.classify.choice import CONFIDENCE_THRESHOLD, choose_preshape
 from graspsim.types import GraspPrediction
 
 
@@ -20,9 +20,9 @@ def test_confident_prediction_uses_the_grasp_preshape():
 
 def test_below_threshold_or_unknown_type_is_unknown_and_open():
     hand = _hand()
-    low = GraspPrediction("chuck", {"power": 0.45, "chuck": 0.55})
+    low = GraspPrediction("chuck", {"power": 0.3, "chuck": 0.45, "hook": 0.25})
     assert choose_preshape(low, hand) == ("unknown", {"j1": 0.0, "j2": 0.1})
-    assert choose_preshape(low, hand, threshold=0.5)[0] == "chuck"
+    assert choose_preshape(low, hand, threshold=0.4)[0] == "chuck"
     other = GraspPrediction("hook", {"hook": 0.99})
     assert choose_preshape(other, hand)[0] == "unknown"
     with pytest.raises(ValueError):
@@ -35,3 +35,9 @@ def test_with_a_shipped_hand():
     label, posture = choose_preshape(GraspPrediction("cylindrical", {"cylindrical": 0.9}), hand)
     assert label == "cylindrical" and posture == dict(hand.grasps["cylindrical"].preshape)
     assert set(posture) <= set(hand.independent_joints)
+
+
+def test_one_confidence_threshold_for_the_session_and_the_preshape():
+    from graspsim.pipeline import SessionConfig
+
+    assert SessionConfig().threshold == CONFIDENCE_THRESHOLD == 0.5

@@ -7,9 +7,11 @@ import pytest
 
 from graspsim.assets import data_dir, list_names
 from graspsim.classify.dataset import load_dataset, read_recording
-from graspsim.classify.features import find_calibration, load_calibration, rate_of
 from graspsim.classify.online import OnlineGraspClassifier
 from graspsim.classify.store import load_model
+from graspsim.glove.calibration import Calibration
+from graspsim.glove.loading import find_calibration
+from graspsim.glove.rate import sample_rate
 from graspsim.types import GRASP_TYPES
 
 SHIPPED = list_names("classifiers", "manifest.json")
@@ -44,8 +46,8 @@ def test_default_model_online_over_a_continuous_stream():
     stored = load_model("default")
     files = sorted(SUBJECT.glob("*_0[12].csv"))
     recs = [read_recording(f) for f in files]
-    cal = load_calibration(find_calibration(files[0]))
-    online = OnlineGraspClassifier.from_model(stored, rate_of(recs[0]), recs[0].channels, cal)
+    cal = Calibration.load(find_calibration(files[0]))
+    online = OnlineGraspClassifier.from_model(stored, sample_rate(recs[0]), recs[0].channels, cal)
     got = []
     for rec in recs:
         for v in rec.values:

@@ -1,4 +1,4 @@
-"""RerunSink writes a complete .rrd whose entities and values read back unchanged."""
+"""RerunWriter writes a complete .rrd whose entities and values read back unchanged."""
 
 import subprocess
 import sys
@@ -11,8 +11,8 @@ from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
 from graspsim.errors import GraspSimError
-from graspsim.log import RerunSink
 from graspsim.log.geometry import urdf_link_meshes
+from graspsim.log.rerun_writer import RerunWriter
 from graspsim.scene import load_object
 
 URDF = """<?xml version="1.0"?>
@@ -84,7 +84,7 @@ def test_recording_round_trip(tmp_path, toy_urdf):
     rotations = Rotation.random(n, random_state=1)
     angles = rng.uniform(-1, 1, size=(n, 2))
     can = load_object("can_66", write_urdf=False)
-    with RerunSink(path, recording_id="trial-1") as sink:
+    with RerunWriter(path, recording_id="trial-1") as sink:
         links = sink.add_hand("toy", toy_urdf)
         assert links == ("palm", "finger/1")
         sink.set_object("toy", can)
@@ -143,7 +143,7 @@ def test_recording_round_trip(tmp_path, toy_urdf):
 
 def test_blueprint_and_complete_file(tmp_path, toy_urdf):
     path = tmp_path / "bp.rrd"
-    sink = RerunSink(path)
+    sink = RerunWriter(path)
     sink.add_hand("sah", toy_urdf)
     sink.add_hand("bh3", toy_urdf)
     sink.set_time(0, 0.0)
@@ -171,7 +171,7 @@ def test_blueprint_and_complete_file(tmp_path, toy_urdf):
 
 
 def test_joint_angle_length_mismatch(tmp_path):
-    with RerunSink(tmp_path / "x.rrd") as sink, pytest.raises(GraspSimError):
+    with RerunWriter(tmp_path / "x.rrd") as sink, pytest.raises(GraspSimError):
         sink.joint_angles("sah", ["a", "b"], [0.1])
 
 
@@ -184,7 +184,7 @@ def test_whole_trajectory_columns_match_kinematics(tmp_path):
     poses = HandKinematics(hand).link_poses(q)
     steps, times = np.arange(12) * 4, np.arange(12) * 4 / 240
     path = tmp_path / "bh3.rrd"
-    with RerunSink(path) as sink:
+    with RerunWriter(path) as sink:
         links = sink.add_hand("bh3", hand.urdf_path)
         assert set(links) <= set(poses)
         sink.link_pose_columns("bh3", steps, times, poses)

@@ -9,9 +9,9 @@ import pytest
 from rerun.chunk import RrdReader
 
 from graspsim.assets import data_dir
-from graspsim.demo import run_sources
 from graspsim.pipeline import SessionConfig
-from graspsim.pipeline_sources import replay_source
+from graspsim.pipeline.runner import run_sources
+from graspsim.pipeline.sources import replay_source
 
 RECORDING = data_dir("recordings") / "synthetic" / "s04" / "power_02.csv"
 

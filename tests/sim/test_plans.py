@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 from graspsim.errors import SpecError
 from graspsim.hands import load_hand
 from graspsim.scene import load_object
-from graspsim.sim.defaults import APPROACH, approach_rule, plan_grasp
+from graspsim.sim.planner import APPROACH, approach_rule, plan_grasp
 from graspsim.sim.world import World
 
 

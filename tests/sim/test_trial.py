@@ -9,7 +9,7 @@ import pytest
 from graspsim.cli import main
 from graspsim.hands import load_hand
 from graspsim.scene import load_object
-from graspsim.sim.defaults import plan_grasp
+from graspsim.sim.planner import plan_grasp
 from graspsim.sim.results import FAILURE_REASONS, TrialResult
 from graspsim.sim.trial import TrialConfig, run_trial
 from graspsim.sim.world import World

@@ -116,12 +116,52 @@ def _synth(args: argparse.Namespace) -> int:
 
 
 def _emulate(args: argparse.Namespace) -> int:
-    from graspsim.glove.emulator import run_emulator_cli
+    """Foreground emulator: the pty path first on stdout, then serve until stopped."""
+    import signal
+    import threading
 
-    return run_emulator_cli(args)
+    import numpy as np
+
+    from graspsim.errors import GloveError
+    from graspsim.glove.emulator import GloveEmulator
+    from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS
+
+    rng = np.random.default_rng(args.seed)
+    values = None
+    if args.recording:
+        from graspsim.glove.angles import to_radians
+        from graspsim.glove.calibration import Calibration
+        from graspsim.glove.recording_io import read_recording
+
+        rec = read_recording(args.recording)
+        values = rec.values if rec.units == "raw" else Calibration.nominal(rec.channels).to_raw(
+            to_radians(rec.values, rec.units))
+        if rec.channels not in (CYBERGLOVE22_CHANNELS, CYBERGLOVE18_CHANNELS):
+            raise GloveError(f"{args.recording}: emulator plays CyberGlove-18/22 recordings only")
+    emu = GloveEmulator(values, args.sensors, args.rate, args.status, args.corrupt, args.drop,
+                        args.stall_after, rng)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    with emu:
+        print(emu.port, flush=True)
+        print(f"emulating a {args.sensors}-sensor CyberGlove at {args.rate:g} Hz on {emu.port}"
+              " (Ctrl-C to stop)", file=sys.stderr, flush=True)
+        stop.wait(args.duration)
+    print(f"sent {emu.sent} records ({emu.corrupted} corrupted, {emu.dropped} dropped)",
+          file=sys.stderr)
+    return 0
 
 
 def _record(args: argparse.Namespace) -> int:
-    from graspsim.glove.record import record_cli
+    from graspsim.glove.record import record
 
-    return record_cli(args, out=sys.stdout)
+    info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
+                  args.mode, args.timeout, args.calibration)
+    if args.json:
+        print(json.dumps(info))
+    else:
+        print(f"recorded {info['frames']} frames ({info['sensors']} sensors) to {args.output}; "
+              f"dropped {info['dropped']}, resyncs {info['resyncs']}")
+        print(f"wrote {args.output}")
+    return 0

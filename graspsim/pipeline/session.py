@@ -5,7 +5,7 @@ calibrated, completed to a 22-joint human posture, mapped onto each robot hand a
 joint targets to that hand's own PyBullet world, where the hand follows the glove. The
 online classifier watches the stream; at each hold key frame it names the grasp type, each
 robot hand takes the type's pre-shape and the physics trial runs on the session's object.
-Nothing here reaches back upstream: stages talk through frames, postures and predictions.
+What happens is told to sinks as events (graspsim.pipeline.events), never as internals.
 """
 
 from __future__ import annotations
@@ -13,14 +13,29 @@ from __future__ import annotations
 import functools
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from graspsim.classify.choice import CONFIDENCE_THRESHOLD, choose_preshape
 from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.estimate import HumanPoseCompleter
+from graspsim.glove.angles import to_radians
 from graspsim.hands import HandSpec, load_hand
-from graspsim.hands.mapping import JointMapping, compile_mapping
+from graspsim.mapping.joints import JointMapping, compile_mapping
+from graspsim.model.transforms import transform
+from graspsim.pipeline.events import (
+    FrameProcessed,
+    GraspEvent,
+    GraspRecognised,
+    HandInfo,
+    HandOutcome,
+    SessionEnded,
+    SessionStarted,
+    Sink,
+    StreamStarted,
+    TrialDone,
+)
 from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
 
 #: Hands a session drives when none are named.
@@ -33,7 +48,7 @@ class SessionConfig:
 
     hands: tuple[str, ...] = DEFAULT_HANDS
     object: str | None = None  # None: the recording's object, else the type's default object
-    threshold: float = 0.5  # below this class probability the grasp type is ``unknown``
+    threshold: float = CONFIDENCE_THRESHOLD  # below this class probability: ``unknown``
     closing: str = "type"  # closing posture: the type's closed posture, or "mapped" from the glove
     accel: float = 9.81
     seed: int = 0
@@ -42,6 +57,10 @@ class SessionConfig:
     #: "physics" sends the posture as motor targets and steps the world follow_steps times
     follow: str = "kinematic"
     follow_steps: int = 1
+    #: sample each trial every trace_every physics steps into the TrialDone event (0: no
+    #: trace); render_every > 0 also renders a tiny-renderer image every that many steps
+    trace_every: int = 0
+    render_every: int = 0
 
     def __post_init__(self):
         if self.follow not in ("kinematic", "physics"):
@@ -51,38 +70,6 @@ class SessionConfig:
         if not 0.0 <= self.threshold <= 1.0:
             raise GraspSimError(f"threshold: expected a probability in [0, 1], got "
                                 f"{self.threshold}")
-
-
-@dataclass(frozen=True)
-class HandOutcome:
-    """One robot hand's trial for one recognised grasp (``result`` None when skipped)."""
-
-    hand: str
-    grasp_type: str
-    object: str | None
-    result: object | None  # graspsim.sim.results.TrialResult
-    skipped: str = ""
-
-
-@dataclass(frozen=True)
-class GraspEvent:
-    """A grasp found in the stream: when, what it was, what was recognised, how hands did."""
-
-    index: int
-    time: float
-    true_label: str | None
-    prediction: GraspPrediction
-    chosen: str
-    outcomes: tuple[HandOutcome, ...]
-    source: str = ""
-    preliminary: dict[str, dict[str, float]] = field(default_factory=dict)
-
-    def success(self, hand: str) -> bool | None:
-        """Whether ``hand``'s trial succeeded (None when it did not run)."""
-        for o in self.outcomes:
-            if o.hand == hand:
-                return None if o.result is None else bool(o.result.success)
-        return None
 
 
 @functools.cache
@@ -106,18 +93,17 @@ def default_object_for(grasp_type: str) -> str:
 
 
 class HandDriver:
-    """One hand in its own world: follows mapped glove postures and runs physics trials."""
+    """One hand in its own world, following mapped glove postures; trials via a TrialRunner."""
 
     def __init__(self, hand: HandSpec, mapping: JointMapping, config: SessionConfig):
+        from graspsim.sim.trial import TrialConfig, TrialRunner
         from graspsim.sim.world import World
 
         self.hand, self.mapping, self.config = hand, mapping, config
         self.world = World()
         self.world.add_hand(hand)
-        self._trial_worlds: dict[str, object] = {}
+        self.runner = TrialRunner(config=TrialConfig(accel=config.accel))
         self.targets = np.zeros(len(hand.joint_names))
-        #: set by a logger: observer_factory(hand name, world) -> World.on_step callable
-        self.observer_factory: Callable | None = None
 
     def follow(self, human22: np.ndarray) -> np.ndarray:
         """Put the hand in the mapped posture (see SessionConfig.follow); returns the targets."""
@@ -133,42 +119,29 @@ class HandDriver:
         """Current joint angles over the hand's joint names."""
         return self.world.joint_array()
 
-    def trial_world(self, object_name: str):
-        """The world holding this hand and an object (built on first use)."""
-        from graspsim.scene import load_object
-        from graspsim.sim.world import World
+    def base_matrix(self) -> np.ndarray:
+        """World from the hand's base link in its following world."""
+        return self.world.palm_matrix() @ np.linalg.inv(transform(*self.hand.palm_frame))
 
-        if object_name not in self._trial_worlds:
-            world = World()
-            world.add_hand(self.hand)
-            world.add_object(load_object(object_name))
-            self._trial_worlds[object_name] = world
-        return self._trial_worlds[object_name]
-
-    def trial(self, grasp_type: str, object_name: str, preshape: dict[str, float],
+    def trial(self, grasp_type: str, obj, preshape: dict[str, float],
               closed: dict[str, float] | None, rng: np.random.Generator):
-        """Run the physics trial with a caller-given pre-shape (and closing posture)."""
-        from graspsim.sim.defaults import plan_grasp
-        from graspsim.sim.trial import TrialConfig, run_trial
+        """Run the physics trial with a caller-given pre-shape; returns (result, trace)."""
+        from graspsim.sim.trace import TraceRecorder
 
-        world = self.trial_world(object_name)
-        world.reset()
-        plan = plan_grasp(world, grasp_type)
+        plan = self.runner.plan(self.hand, obj, grasp_type)
         plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
-        cfg = TrialConfig(accel=self.config.accel)
-        if self.observer_factory is not None:
-            world.on_step = self.observer_factory(self.hand.name, world)
-        try:
-            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng)
-        finally:
-            world.on_step = None
+        recorder = None
+        if self.config.trace_every > 0:
+            recorder = TraceRecorder(self.runner.world(self.hand, obj), self.config.trace_every,
+                                     render_every=self.config.render_every)
+        result = self.runner.run(self.hand, obj, grasp_type, plan=plan, rng=rng,
+                                 observer=recorder.observer() if recorder else None)
+        return result, (recorder.trace() if recorder else None)
 
     def close(self) -> None:
         """Close every world of this hand."""
         self.world.close()
-        for w in self._trial_worlds.values():
-            w.close()
-        self._trial_worlds.clear()
+        self.runner.close()
 
 
 def build_mappings(hands: Iterable[str]) -> dict[str, JointMapping]:
@@ -183,11 +156,11 @@ def build_mappings(hands: Iterable[str]) -> dict[str, JointMapping]:
 class Session:
     """Drives hands from a glove stream and runs a trial at each recognised grasp."""
 
-    def __init__(self, config: SessionConfig, classifier, sink=None,
+    def __init__(self, config: SessionConfig, classifier, sinks: Sequence[Sink] = (),
                  on_event: Callable[[GraspEvent], None] | None = None):
         self.config = config
         self.classifier = classifier
-        self.sink = sink
+        self.sinks = list(sinks)
         self.on_event = on_event
         self.rng = np.random.default_rng(config.seed)
         self.mappings = build_mappings(config.hands)
@@ -200,8 +173,13 @@ class Session:
         self._labels: str | None = None
         self._object_hint: str | None = None
         self._source = ""
-        if sink is not None:
-            sink.begin_session(self)
+        self._objects: dict[str, object] = {}
+        self._emit("begin", SessionStarted(tuple(
+            HandInfo(name, d.hand, d.base_matrix()) for name, d in self.drivers.items())))
+
+    def _emit(self, hook: str, event) -> None:
+        for sink in self.sinks:
+            getattr(sink, hook)(event)
 
     def begin(self, channels: tuple[str, ...], rate_hz: float, calibration=None,
               units: str = "raw", label: str | None = None, object_name: str | None = None,
@@ -218,18 +196,12 @@ class Session:
                                                        None, angle_units)
         self.completer = HumanPoseCompleter(self.channels)
         self._labels, self._object_hint, self._source = label, object_name, source
-        if self.sink is not None:
-            self.sink.begin_stream(self, source)
+        self._emit("on_stream", StreamStarted(source, self.rate_hz))
 
     # ------------------------------------------------------------------ per frame
     def angles(self, values: np.ndarray) -> np.ndarray:
         """Calibrated joint angles (radians) over the session's channels."""
-        v = np.asarray(values, dtype=float)
-        if self.calibration is not None:
-            return self.calibration.apply(v, self.channels)
-        if self.units == "deg":
-            return np.deg2rad(v)
-        return v
+        return to_radians(values, self.units, self.channels, self.calibration, strict=False)
 
     def push(self, frame: GloveFrame) -> GraspEvent | None:
         """Process one glove frame; returns a GraspEvent when a grasp was recognised and tried."""
@@ -241,52 +213,65 @@ class Session:
         human22 = self.completer.complete(angles)
         targets = {name: d.follow(human22) for name, d in self.drivers.items()}
         prediction = self.online.push(angles, frame.time)
-        if self.sink is not None:
-            self.sink.log_frame(self, frame, human22, targets, self.online.latest)
+        if self.sinks:
+            current = self.online.current()
+            self._emit("on_frame", FrameProcessed(
+                frame, human22, targets, None if current is None else current.probabilities,
+                self.online.segmenter.state))
         if prediction is None:
             return None
         return self._grasp(prediction, human22, frame.time)
 
-    def _grasp(self, prediction: GraspPrediction, human22: np.ndarray, t: float) -> GraspEvent:
-        from graspsim.classify.choice import choose_preshape
+    def _object(self, name: str):
+        from graspsim.scene import load_object
 
+        if name not in self._objects:
+            self._objects[name] = load_object(name)
+        return self._objects[name]
+
+    def _grasp(self, prediction: GraspPrediction, human22: np.ndarray, t: float) -> GraspEvent:
         p_best = max(prediction.probabilities.values())
         chosen = prediction.label if p_best >= self.config.threshold else UNKNOWN
         if chosen == UNKNOWN:
             self.unknown += 1
+        recognised = GraspRecognised(len(self.events), float(t), self._labels, prediction,
+                                     chosen, self._source)
+        self._emit("on_grasp", recognised)
         object_name = self.config.object or self._object_hint
         outcomes, preliminary = [], {}
-        for name, driver in self.drivers.items():
-            hand = driver.hand
-            mapped = dict(zip(hand.independent_joints,
-                              driver.mapping.independent(human22).tolist(), strict=True))
-            preliminary[name] = mapped
-            kind, preshape = choose_preshape(prediction, hand, self.config.threshold)
-            grasp_type = kind if kind in GRASP_TYPES else None
-            obj = object_name or (default_object_for(grasp_type) if grasp_type else None)
-            if grasp_type is None and obj is not None:
-                from graspsim.scene import load_object
-
-                grasp_type = load_object(obj).grasp_types[0]
-            if grasp_type is None or obj is None:
-                outcomes.append(HandOutcome(name, chosen, obj, None,
-                                            "grasp type unknown and no object given"))
-                continue
-            closed = mapped if self.config.closing == "mapped" else None
-            try:
-                result = driver.trial(grasp_type, obj, preshape, closed, self.rng)
-            except GraspSimError as exc:
-                outcomes.append(HandOutcome(name, grasp_type, obj, None, str(exc)))
-                continue
-            outcomes.append(HandOutcome(name, grasp_type, obj, result))
-        event = GraspEvent(len(self.events), float(t), self._labels, prediction, chosen,
+        for driver in self.drivers.values():
+            outcome, trace, spec = self._hand_trial(driver, prediction, chosen, object_name,
+                                                    human22, preliminary)
+            outcomes.append(outcome)
+            self._emit("on_trial", TrialDone(recognised, outcome, trace, spec))
+        event = GraspEvent(recognised.index, recognised.time, self._labels, prediction, chosen,
                            tuple(outcomes), source=self._source, preliminary=preliminary)
         self.events.append(event)
-        if self.sink is not None:
-            self.sink.log_event(self, event)
         if self.on_event is not None:
             self.on_event(event)
         return event
+
+    def _hand_trial(self, driver: HandDriver, prediction: GraspPrediction, chosen: str,
+                    object_name: str | None, human22: np.ndarray, preliminary: dict):
+        hand, name = driver.hand, driver.hand.name
+        mapped = dict(zip(hand.independent_joints,
+                          driver.mapping.independent(human22).tolist(), strict=True))
+        preliminary[name] = mapped
+        kind, preshape = choose_preshape(prediction, hand, self.config.threshold)
+        grasp_type = kind if kind in GRASP_TYPES else None
+        obj = object_name or (default_object_for(grasp_type) if grasp_type else None)
+        if grasp_type is None and obj is not None:
+            grasp_type = self._object(obj).grasp_types[0]
+        if grasp_type is None or obj is None:
+            return (HandOutcome(name, chosen, obj, None,
+                                "grasp type unknown and no object given"), None, None)
+        closed = mapped if self.config.closing == "mapped" else None
+        try:
+            spec = self._object(obj)
+            result, trace = driver.trial(grasp_type, spec, preshape, closed, self.rng)
+        except GraspSimError as exc:
+            return HandOutcome(name, grasp_type, obj, None, str(exc)), None, None
+        return HandOutcome(name, grasp_type, obj, result), trace, spec
 
     # ------------------------------------------------------------------ streams
     def run(self, frames: Iterable[GloveFrame], realtime: bool = False,
@@ -315,7 +300,7 @@ class Session:
         return found
 
     def run_source(self, source) -> list[GraspEvent]:
-        """Begin a SessionSource (graspsim.pipeline_sources), run it to its end, close it."""
+        """Begin a SessionSource (graspsim.pipeline.sources), run it to its end, close it."""
         try:
             self.begin(source.channels, source.rate_hz, source.calibration, source.units,
                        source.label, source.object, source.name)
@@ -324,12 +309,12 @@ class Session:
             source.close()
 
     def close(self) -> None:
-        """Close every world (and the sink)."""
+        """Close every world and end the sinks (idempotent)."""
         for d in self.drivers.values():
             d.close()
-        if self.sink is not None:
-            self.sink.close()
-            self.sink = None
+        sinks, self.sinks = self.sinks, []
+        for sink in sinks:
+            sink.end(SessionEnded(self.frames, self.dropped))
 
     def __enter__(self) -> Session:
         return self

@@ -5,8 +5,8 @@ import pytest
 
 from graspsim.errors import SpecError
 from graspsim.hands import load_hand
-from graspsim.hands.agreement import fingertip_agreement, tune_mapping
-from graspsim.hands.mapping import compile_mapping
+from graspsim.mapping.agreement import fingertip_agreement, tune_mapping
+from graspsim.mapping.joints import compile_mapping
 from graspsim.types import CYBERGLOVE22_CHANNELS
 
 ROBOTS = ("sah", "bh3")

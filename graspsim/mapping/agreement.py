@@ -14,8 +14,8 @@ import numpy as np
 
 from graspsim.errors import SpecError
 from graspsim.hands.kinematics import HandKinematics
-from graspsim.hands.mapping import JointMapping
 from graspsim.hands.spec import HandSpec
+from graspsim.mapping.joints import JointMapping
 from graspsim.types import CYBERGLOVE22_CHANNELS
 
 

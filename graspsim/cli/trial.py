@@ -39,18 +39,26 @@ def _trial(args: argparse.Namespace) -> int:
 
     hand, obj = load_hand(args.hand), load_object(args.object)
     with TrialRunner(config=TrialConfig(accel=args.accel)) as runner:
+        recorder = None
         if args.rrd:
-            from graspsim.log.trial import record_trial
+            from graspsim.sim.trace import TraceRecorder
 
-            world = runner.world(hand, obj)
-            result = record_trial(args.rrd, world,
-                                  lambda: runner.run(hand, obj, args.grasp, seed=args.seed))
-        else:
-            result = runner.run(hand, obj, args.grasp, seed=args.seed)
+            recorder = TraceRecorder(runner.world(hand, obj))
+        result = runner.run(hand, obj, args.grasp, seed=args.seed,
+                            observer=recorder.observer() if recorder else None)
+    if recorder is not None:
+        from graspsim.log.trial import write_trial_rrd
+
+        write_trial_rrd(args.rrd, hand, recorder.trace(), result, obj)
     if args.json:
-        print(json.dumps(result.to_dict()))
+        out = result.to_dict()
+        if args.rrd:
+            out["wrote"] = [str(args.rrd)]
+        print(json.dumps(out))
         return 0
     print(format_result(result))
+    if args.rrd:
+        print(f"wrote {args.rrd}")
     return 0
 
 

@@ -8,9 +8,9 @@ import pytest
 from graspsim.assets import data_dir
 from graspsim.classify.store import load_model
 from graspsim.cli import main
-from graspsim.demo import run_sources
 from graspsim.pipeline import Session, SessionConfig
-from graspsim.pipeline_sources import emulate_source, replay_source
+from graspsim.pipeline.runner import run_sources
+from graspsim.pipeline.sources import emulate_source, replay_source
 
 RECORDINGS = data_dir("recordings") / "synthetic"
 
@@ -107,7 +107,7 @@ def test_demo_smoke_on_a_reduced_set(tmp_path, capsys):
 
 def test_a_source_failing_half_way_keeps_what_was_produced(tmp_path):
     from graspsim.errors import GloveDisconnectedError
-    from graspsim.pipeline_sources import SessionSource
+    from graspsim.pipeline.sources import SessionSource
 
     first = replay_source(RECORDINGS / "s05" / "hook_02.csv")
     second = replay_source(RECORDINGS / "s05" / "power_02.csv")
@@ -164,7 +164,7 @@ def test_map_command_reports_fingertip_agreement_and_tunes(capsys, tmp_path):
     import yaml
 
     from graspsim.hands import load_hand
-    from graspsim.hands.mapping import compile_mapping
+    from graspsim.mapping.joints import compile_mapping
 
     section = yaml.safe_load(tuned.read_text())["mapping"]
     compile_mapping(load_hand("bh3"), section)  # the written section is a valid mapping

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from graspsim.errors import GraspSimError, RecordingError
+from graspsim.errors import GraspSimError
 from graspsim.types import GloveFrame
 
 SOURCE_KINDS = ("replay", "serial", "emulate", "synthetic")
@@ -45,20 +45,14 @@ class SessionSource:
 
 def replay_source(path: str | Path, column_map=None, calibration=None) -> SessionSource:
     """A recorded file, replayed as fast as possible (labels and object from the file)."""
+    from graspsim.glove.loading import load_recording_with_calibration
+    from graspsim.glove.rate import sample_rate
     from graspsim.glove.source import RecordingSource
-    from graspsim.pipeline_cli import load_recording_with_calibration
 
     rec, cal = load_recording_with_calibration(path, column_map, calibration)
-    rate = rec.rate_hz or _rate_from_times(rec.times, rec.source)
     label = rec.meta.get("grasp_type") or (rec.labels[-1] if rec.labels else None)
-    return SessionSource(str(path), iter(RecordingSource(rec)), rec.channels, float(rate),
-                         rec.units, cal, False, label, rec.meta.get("object"))
-
-
-def _rate_from_times(times: np.ndarray, source: str) -> float:
-    if len(times) < 2 or not np.all(np.diff(times) > 0):
-        raise RecordingError(f"{source}: cannot tell the sample rate from the time column")
-    return float(1.0 / np.median(np.diff(times)))
+    return SessionSource(str(path), iter(RecordingSource(rec)), rec.channels,
+                         sample_rate(rec), rec.units, cal, False, label, rec.meta.get("object"))
 
 
 def serial_source(port: str, baud: int = 115200, calibration=None, rate_hz: float = 100.0,

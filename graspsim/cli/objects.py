@@ -56,10 +56,11 @@ def _show(args: argparse.Namespace) -> int:
 
 def _import(args: argparse.Namespace) -> int:
     from graspsim.scene.importer import import_mesh
+    from graspsim.sim.decompose import convex_decomposition
 
     spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
                               out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
-                              overwrite=args.force)
+                              overwrite=args.force, decompose=convex_decomposition)
     if args.json:
         print(json.dumps({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
     else:

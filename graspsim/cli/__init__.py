@@ -1,27 +1,32 @@
 """The ``graspsim`` command.
 
-Each sub-package contributes its sub-commands through a ``register(subparsers)`` function in
-its own ``cli`` module; this file only wires them together and turns user mistakes
-(``GraspSimError``) into one line on stderr and exit code 2.
+Every sub-command's argparse lives in this package, one module per command group with a
+``register(subparsers)`` function; this file only wires them together and turns user
+mistakes (``GraspSimError``) into one line on stderr and exit code 2. Nothing else in
+graspsim imports this package (only ``__main__`` and the console script).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from graspsim import __version__
 from graspsim.errors import GraspSimError
 
-#: Modules that define ``register(subparsers)``; a missing one is simply not offered.
+#: Modules that define ``register(subparsers)``, in the order ``--help`` lists them.
 COMMAND_MODULES = (
-    "graspsim.hands.cli",
-    "graspsim.scene.cli",
-    "graspsim.sim.cli",
-    "graspsim.glove.cli",
-    "graspsim.classify.cli",
-    "graspsim.pipeline_cli",
+    "graspsim.cli.hands",
+    "graspsim.cli.objects",
+    "graspsim.cli.trial",
+    "graspsim.cli.glove",
+    "graspsim.cli.classify",
+    "graspsim.cli.map",
+    "graspsim.cli.run",
+    "graspsim.cli.demo",
+    "graspsim.cli.view",
 )
 
 
@@ -37,13 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"graspsim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module_name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name and module_name.startswith(exc.name):
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(module_name).register(sub)
     return parser
 
 
@@ -59,10 +58,23 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         result = args.func(args)
+        sys.stdout.flush()
     except GraspSimError as exc:
         print(f"graspsim: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("graspsim: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # ``graspsim ... | head`` closed our stdout: quietly stop
+        _silence_stdout()
+        return 0
     return int(result or 0)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # no real file descriptor (tests capture stdout)
+        pass

@@ -23,10 +23,9 @@ def make_estimator(model_type: str, seed: int, params: dict | None = None):
 
         return GMMGraspClassifier(**params)
     if model_type == "mlp":
-        try:
-            from graspsim.classify.mlp import MLPGraspClassifier
-        except ModuleNotFoundError as exc:
-            raise GraspSimError(f"--model mlp needs torch ({exc})") from None
+        from graspsim.classify.mlp import MLPGraspClassifier, torch_module
+
+        torch_module()  # one line naming the mlp extra when torch is missing
         return MLPGraspClassifier(**params)
     raise GraspSimError(f"unknown model type {model_type!r} (known: gmm, mlp)")
 
@@ -82,6 +81,10 @@ def cmd_train(args) -> int:
     from graspsim.classify.evaluate import evaluate, splits_for
     from graspsim.classify.store import save_model
 
+    if args.model == "mlp":
+        from graspsim.classify.mlp import torch_module
+
+        torch_module()  # before reading the data: one line naming the mlp extra
     spec = _spec_from(args)
     data = _load(args, spec)
     spec = with_thresholds(spec, data)
@@ -112,6 +115,7 @@ def cmd_train(args) -> int:
         print(f"training accuracy {100 * metrics['train_accuracy']:.1f} %"
               + (f"; {protocol} accuracy {100 * summary['cv_accuracy']:.1f} %"
                  if "cv" in metrics else ""))
+        print(f"wrote {out}")
     return 0
 
 
@@ -156,23 +160,20 @@ def cmd_eval(args) -> int:
 
 def cmd_predict(args) -> int:
     from graspsim.classify.dataset import one_grasp_segment, read_recording
-    from graspsim.classify.features import (
-        feature_vector,
-        find_calibration,
-        load_calibration,
-        rate_of,
-        recording_angles,
-    )
+    from graspsim.classify.features import feature_vector, recording_angles
     from graspsim.classify.online import OnlineGraspClassifier
     from graspsim.classify.store import load_model
+    from graspsim.glove.calibration import Calibration
+    from graspsim.glove.loading import find_calibration
+    from graspsim.glove.rate import sample_rate
 
     stored = load_model(args.model)
     rec = read_recording(args.recording, column_map=args.column_map)
     cal_path = find_calibration(args.recording) if stored.spec.calibrate else None
-    cal = load_calibration(cal_path) if cal_path is not None else None
+    cal = Calibration.load(cal_path) if cal_path is not None else None
     results = []
     if args.stream:
-        online = OnlineGraspClassifier.from_model(stored, rate_of(rec), rec.channels, cal,
+        online = OnlineGraspClassifier.from_model(stored, sample_rate(rec), rec.channels, cal,
                                                   rec.units)
         for t, v in zip(rec.times, rec.values, strict=True):
             pred = online.push(v, float(t))

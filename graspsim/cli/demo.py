@@ -1,0 +1,40 @@
+"""``graspsim demo``: the main job, shipped recordings through the whole pipeline."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    """Add ``demo`` to the graspsim command."""
+    p = subparsers.add_parser(
+        "demo", help="the main job: replay shipped recordings through the whole pipeline",
+        description=(
+            "Replays the shipped glove recordings through the whole pipeline for the human "
+            "hand, the BH3 and the SAH: recognises each grasp, pre-shapes and closes each "
+            "robot hand on a matching object, tests the grasp in physics, prints a summary "
+            "table and writes DIR/demo.rrd and DIR/results.csv. No hardware, no network."))
+    p.add_argument("--out", default="demo-out", help="output folder (default: demo-out)")
+    p.add_argument("--per-type", type=int, default=3,
+                   help="recordings replayed per grasp type (default: 3)")
+    p.add_argument("--hands", default="human,bh3,sah", help="hands (default: human,bh3,sah)")
+    p.add_argument("--classifier", default="default", help="classifier name or folder")
+    p.add_argument("--recordings", default=None,
+                   help="folder of subject folders of recordings (default: recordings/demo, "
+                        "subjects the shipped classifiers were not trained on)")
+    p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_demo)
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from graspsim.pipeline.demo import run_demo
+
+    report = run_demo(out=Path(args.out), per_type=args.per_type,
+                      hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
+                      classifier=args.classifier, recordings=args.recordings,
+                      rrd=not args.no_rrd, progress=not args.quiet)
+    print(report.table())
+    print(f"wrote {report.results_path}" + (f" and {report.rrd_path}" if report.rrd_path else ""))
+    return 0

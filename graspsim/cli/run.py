@@ -1,0 +1,86 @@
+"""``graspsim run``: drive hands from a glove source and test each recognised grasp."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from graspsim.classify.choice import CONFIDENCE_THRESHOLD
+from graspsim.errors import GraspSimError
+
+
+def register(subparsers) -> None:
+    """Add ``run`` to the graspsim command."""
+    p = subparsers.add_parser(
+        "run", help="drive hands from a glove source and test each recognised grasp",
+        description=(
+            "The glove-to-grasp pipeline: glove frames -> calibration -> online grasp-type "
+            "recognition -> pre-shape -> direct joint mapping -> each hand in its own PyBullet "
+            "world -> a physics trial per robot hand at every recognised grasp. Sources: "
+            "replay:FILE (as fast as possible), serial:PORT (live, real time), emulate (an "
+            "emulated glove on a pseudo-terminal), synthetic (a generated subject)."))
+    p.add_argument("--source", required=True,
+                   help="replay:FILE | serial:PORT | emulate | synthetic")
+    _session_args(p)
+    p.add_argument("--column-map", metavar="YAML", help="column map for replay of text files")
+    p.add_argument("--calibration", metavar="YAML",
+                   help="calibration (default: calibration.yaml beside a replayed file; "
+                        "the emulated/synthetic glove's own calibration otherwise)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="stop a live source after this long (default: until it ends)")
+    p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
+    p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
+    p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
+                   help="how hands follow the glove between grasps: joints set to the mapped "
+                        "posture (default) or driven by their motors with physics steps")
+    p.set_defaults(func=_run)
+
+
+def _session_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--hands", default="human,bh3,sah",
+                   help="comma-separated hands (default: human,bh3,sah)")
+    p.add_argument("--object", help="object for every trial (default: the recording's, else "
+                                    "the library object suited to the recognised type)")
+    p.add_argument("--classifier", default="default", help="classifier name or folder")
+    p.add_argument("--threshold", type=float, default=CONFIDENCE_THRESHOLD,
+                   help="class probability below which the grasp type is 'unknown'")
+    p.add_argument("--closing", choices=("type", "mapped"), default="type",
+                   help="closing posture: the grasp type's (default) or the glove's mapped one")
+    p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
+    p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
+    p.add_argument("--video", metavar="MP4",
+                   help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
+                        "rerun file goes beside it")
+    p.add_argument("--json", action="store_true", help="print JSON only")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+
+
+def _session_config(args):
+    from graspsim.pipeline import SessionConfig
+
+    hands = tuple(h.strip() for h in args.hands.split(",") if h.strip())
+    if not hands:
+        raise GraspSimError("--hands: name at least one hand")
+    return SessionConfig(hands=hands, object=args.object, threshold=args.threshold,
+                         closing=args.closing, seed=args.seed,
+                         follow=getattr(args, "follow", "kinematic"))
+
+
+def _run(args: argparse.Namespace) -> int:
+    from graspsim.pipeline.runner import run_sources
+    from graspsim.pipeline.sources import open_source
+
+    config = _session_config(args)
+    source = open_source(args.source, column_map=args.column_map,
+                         calibration=args.calibration, baud=args.baud, seed=args.seed,
+                         seconds=args.seconds)
+    report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
+                         progress=not (args.quiet or args.json), results=args.results)
+    written = [str(p) for p in (report.results_path, report.rrd_path, args.video) if p]
+    if args.json:
+        print(json.dumps({**report.to_dict(), "wrote": written}))
+    else:
+        print(report.table())
+        if written:
+            print("wrote " + " and ".join(written))
+    return 0

@@ -1,0 +1,31 @@
+"""``graspsim view``: open the rerun viewer on a recording."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from graspsim.errors import GraspSimError, UnknownNameError
+
+
+def register(subparsers) -> None:
+    """Add ``view`` to the graspsim command."""
+    p = subparsers.add_parser(
+        "view", help="open the rerun viewer on a recording (.rrd)",
+        description="Open the rerun viewer on a .rrd file written by --rrd or the demo.")
+    p.add_argument("path", help="the .rrd file")
+    p.set_defaults(func=_view)
+
+
+def _view(args: argparse.Namespace) -> int:
+    import shutil
+    import subprocess
+
+    path = Path(args.path)
+    if not path.is_file():
+        raise UnknownNameError("recording file", str(path), [])
+    exe = shutil.which("rerun") or str(Path(sys.executable).parent / "rerun")
+    if not Path(exe).exists():
+        raise GraspSimError("the rerun viewer is not installed (pip install rerun-sdk)")
+    return subprocess.call([exe, str(path)])

@@ -1,0 +1,1 @@
+"""Model code shared by hands/ and scene/: YAML fields, geometry, transforms, URDF (no sim)."""

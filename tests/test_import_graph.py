@@ -1,0 +1,127 @@
+"""The import graph (read with ast, imports inside functions included) keeps its layers."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1] / "graspsim"
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {_module_name(p): p for p in ROOT.rglob("*.py")}
+
+
+def _imports(name: str, path: Path) -> set[str]:
+    """Every module name ``name`` imports (resolved to the longest known graspsim module)."""
+    out: set[str] = set()
+    is_pkg = path.name == "__init__.py"
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        targets: list[str] = []
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                pkg = name.split(".") if is_pkg else name.split(".")[:-1]
+                pkg = pkg[: len(pkg) - (node.level - 1)]
+                base = ".".join(pkg + ([base] if base else []))
+            targets = [f"{base}.{a.name}" for a in node.names] + [base]
+        for target in targets:
+            while target and target not in MODULES and "." in target:
+                target = target.rsplit(".", 1)[0]
+            if target in MODULES or target.split(".")[0] == "pybullet":
+                out.add(target)
+    out.discard(name)
+    return out
+
+
+GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
+
+
+def _inside(module: str, package: str) -> bool:
+    return module == package or module.startswith(package + ".")
+
+
+def test_the_graph_sees_the_whole_package():
+    assert len(MODULES) > 60
+    assert "graspsim.sim.world" in GRAPH["graspsim.sim.trial"]
+
+
+@pytest.mark.xfail(strict=True, reason="hands.loader <-> hands.urdf: removed by the model/ step")
+def test_no_import_cycles():
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in GRAPH[v]:
+            if w not in GRAPH or _inside(v, w):  # a package's own __init__ is not a cycle
+                continue
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for v in sorted(GRAPH):
+        if v not in index:
+            visit(v)
+    assert cycles == []
+
+
+def test_only_sim_imports_pybullet():
+    importers = {m for m, deps in GRAPH.items() if any(d.startswith("pybullet") for d in deps)}
+    assert importers, "the graph should see graspsim.sim.bullet import pybullet"
+    assert {m for m in importers
+            if not (_inside(m, "graspsim.sim") or _inside(m, "graspsim.log"))} == set()
+
+
+@pytest.mark.parametrize("package", ["graspsim.model"])
+def test_model_imports_nothing_above_it(package):
+    allowed = ("graspsim.model", "graspsim.errors", "graspsim.types")
+    bad = {(m, d) for m, deps in GRAPH.items() if _inside(m, package)
+           for d in deps if d.startswith("graspsim") and not any(_inside(d, a) for a in allowed)}
+    assert bad == set()
+
+
+def test_log_consumes_events_not_the_session():
+    bad = {(m, d) for m, deps in GRAPH.items() if _inside(m, "graspsim.log")
+           for d in deps if _inside(d, "graspsim.pipeline") and d != "graspsim.pipeline.events"}
+    assert bad == set()
+
+
+def test_nothing_imports_the_cli_but_main():
+    bad = {m for m, deps in GRAPH.items()
+           if any(_inside(d, "graspsim.cli") for d in deps)
+           and not _inside(m, "graspsim.cli") and m != "graspsim.__main__"}
+    assert bad == set()
+
+
+def test_scene_and_hands_never_import_the_simulator():
+    bad = {(m, d) for m, deps in GRAPH.items()
+           if _inside(m, "graspsim.scene") or _inside(m, "graspsim.hands")
+           or _inside(m, "graspsim.model") or _inside(m, "graspsim.mapping")
+           for d in deps if _inside(d, "graspsim.sim")}
+    assert bad == set()
