@@ -65,7 +65,8 @@ def bench_hand(name: str, obj_name: str, grasp: str, trials: int) -> dict:
 
         # reference: the hand closed on the object, stepped bare for as many steps
         world.reset()
-        plan = world.plans[grasp]
+        plan = runner.plan(hand, obj, grasp)
+        world.reset()
         world.teleport_hand(plan.palm_position, plan.palm_orientation)
         world.set_joint_positions(plan.preshape)
         control.close_until_stall(world, plan.closed, max_steps=120)

@@ -54,7 +54,6 @@ def test_the_graph_sees_the_whole_package():
     assert "graspsim.sim.world" in GRAPH["graspsim.sim.trial"]
 
 
-@pytest.mark.xfail(strict=True, reason="hands.loader <-> hands.urdf: removed by the model/ step")
 def test_no_import_cycles():
     index: dict[str, int] = {}
     low: dict[str, int] = {}

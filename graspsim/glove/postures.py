@@ -41,7 +41,7 @@ def fingers(mcp: float | None = None, pip: float | None = None) -> dict[str, flo
 
 
 @dataclass(frozen=True)
-class GraspPosture:
+class HoldPostureModel:
     """Hold posture model of one grasp type (degrees; unlisted joints 0)."""
 
     base: dict[str, float]
@@ -58,10 +58,10 @@ REST_DEG: dict[str, float] = {
     "little_ring.abduction": 6, "palm.arch": 5, "wrist.flexion": 0.0, "wrist.abduction": 0.0,
 }
 
-POSTURES: dict[str, GraspPosture] = {
+POSTURES: dict[str, HoldPostureModel] = {
     # Hook: fingers hang from the handle on flexed PIP/DIP with MCPs near straight; the thumb
     # rests passively. A thicker bar moves flexion from PIP to MCP.
-    "hook": GraspPosture(
+    "hook": HoldPostureModel(
         base={"index.mcp": 18, "index.pip": 82, "middle.mcp": 20, "middle.pip": 88,
               "ring.mcp": 20, "ring.pip": 86, "little.mcp": 18, "little.pip": 80,
               "thumb.rotation": 20, "thumb.mcp": 12, "thumb.ip": 15,
@@ -77,7 +77,7 @@ POSTURES: dict[str, GraspPosture] = {
     ),
     # Power: the whole hand around a large object with palm contact and the thumb opposed;
     # a ball spreads the fingers and cups the palm, a box much less so.
-    "power": GraspPosture(
+    "power": HoldPostureModel(
         base={"index.mcp": 34, "index.pip": 38, "middle.mcp": 37, "middle.pip": 42,
               "ring.mcp": 38, "ring.pip": 42, "little.mcp": 38, "little.pip": 40,
               "thumb.rotation": 48, "thumb.mcp": 22, "thumb.ip": 26,
@@ -98,7 +98,7 @@ POSTURES: dict[str, GraspPosture] = {
     ),
     # Cylindrical: fingers and thumb wrapped around a bottle/can, fingers adducted and
     # parallel; the little finger closes further than the index on a straight cylinder.
-    "cylindrical": GraspPosture(
+    "cylindrical": HoldPostureModel(
         base={"index.mcp": 44, "index.pip": 58, "middle.mcp": 47, "middle.pip": 62,
               "ring.mcp": 48, "ring.pip": 63, "little.mcp": 50, "little.pip": 62,
               "thumb.rotation": 45, "thumb.mcp": 25, "thumb.ip": 33,
@@ -116,7 +116,7 @@ POSTURES: dict[str, GraspPosture] = {
     ),
     # Lateral pinch: the thumb pad presses a card or key against the radial side of the
     # flexed index; the other fingers curl out of the way. The thumb stays adducted.
-    "lateral_pinch": GraspPosture(
+    "lateral_pinch": HoldPostureModel(
         base={"index.mcp": 50, "index.pip": 62, "middle.mcp": 62, "middle.pip": 82,
               "ring.mcp": 66, "ring.pip": 86, "little.mcp": 66, "little.pip": 82,
               "thumb.rotation": 32, "thumb.mcp": 26, "thumb.ip": 30,
@@ -133,7 +133,7 @@ POSTURES: dict[str, GraspPosture] = {
     ),
     # Chuck: thumb, index and middle tips meet around a small object (three-jaw chuck);
     # the thumb is opposed; ring and little either curl or follow the middle finger.
-    "chuck": GraspPosture(
+    "chuck": HoldPostureModel(
         base={"index.mcp": 42, "index.pip": 44, "middle.mcp": 46, "middle.pip": 50,
               "ring.mcp": 52, "ring.pip": 64, "little.mcp": 52, "little.pip": 62,
               "thumb.rotation": 48, "thumb.mcp": 30, "thumb.ip": 20,

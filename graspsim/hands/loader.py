@@ -10,86 +10,21 @@ import numpy as np
 
 from graspsim.assets import list_names, resolve
 from graspsim.errors import SpecError
-from graspsim.hands.geometry import GEOMETRY_TYPES, Geometry, combined_mass_properties
-from graspsim.hands.spec import (
-    APPROACH_FIELDS,
-    Coupling,
-    FingerSpec,
-    GraspPosture,
-    HandSpec,
-    JointSpec,
-    LinkSpec,
-)
-from graspsim.model.fields import read_yaml_mapping
+from graspsim.hands.assemble import finalise_spec, parse_fingers
+from graspsim.hands.external import spec_from_external_urdf
+from graspsim.hands.spec import Coupling, HandSpec, JointSpec, LinkSpec
+from graspsim.model.fields import FieldReader, read_yaml_mapping
+from graspsim.model.geometry import GEOMETRY_TYPES, Geometry, combined_mass_properties
 from graspsim.model.transforms import segment_pose
-from graspsim.types import GRASP_TYPES
 
 MARKER = "hand.yaml"
-REQUIRED_POSES = ("zero", "open", "closed")
-_MISSING = object()
-
-
-class _Reader:
-    """Typed access to a YAML mapping that reports errors as file + dotted field."""
-
-    def __init__(self, source: Path, angle_scale: float):
-        self.source = source
-        self.angle_scale = angle_scale
-
-    def fail(self, where: str, message: str) -> SpecError:
-        return SpecError(self.source, where, message)
-
-    def get(self, data: dict, key: str, where: str, default=_MISSING):
-        if not isinstance(data, dict):
-            raise self.fail(where, f"expected a mapping, got {type(data).__name__}")
-        if key not in data:
-            if default is _MISSING:
-                raise self.fail(f"{where}.{key}" if where else key, "missing required field")
-            return default
-        return data[key]
-
-    def number(self, value, where: str, positive: bool = False, nonneg: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.fail(where, f"expected a number, got {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise self.fail(where, f"expected a finite number, got {value!r}")
-        if positive and value <= 0:
-            raise self.fail(where, f"must be > 0, got {value!r}")
-        if nonneg and value < 0:
-            raise self.fail(where, f"must be >= 0, got {value!r}")
-        return value
-
-    def vector(self, value, where: str, n: int = 3) -> tuple[float, ...]:
-        if not isinstance(value, (list, tuple)) or len(value) != n:
-            raise self.fail(where, f"expected a list of {n} numbers, got {value!r}")
-        return tuple(self.number(v, f"{where}[{i}]") for i, v in enumerate(value))
-
-    def angle(self, value, where: str) -> float:
-        return self.number(value, where) * self.angle_scale
-
-    def angles(self, value, where: str, n: int = 3) -> tuple[float, ...]:
-        return tuple(v * self.angle_scale for v in self.vector(value, where, n))
-
-    def name(self, value, where: str) -> str:
-        if not isinstance(value, str) or not value.strip():
-            raise self.fail(where, f"expected a non-empty name, got {value!r}")
-        return value
-
-    def origin(self, data: dict, where: str) -> tuple[tuple, tuple]:
-        origin = self.get(data, "origin", where, {}) or {}
-        if not isinstance(origin, dict):
-            raise self.fail(f"{where}.origin", "expected a mapping with xyz and rpy")
-        xyz = self.vector(origin.get("xyz", [0, 0, 0]), f"{where}.origin.xyz")
-        rpy = self.angles(origin.get("rpy", [0, 0, 0]), f"{where}.origin.rpy")
-        return xyz, rpy
 
 
 def _read_yaml(path: Path) -> dict:
     return read_yaml_mapping(path, "hand spec")
 
 
-def _geometry(r: _Reader, data, where: str, folder: Path) -> Geometry:
+def _geometry(r: FieldReader, data, where: str, folder: Path) -> Geometry:
     if not isinstance(data, dict):
         raise r.fail(where, "expected a mapping with a 'type'")
     gtype = r.get(data, "type", where)
@@ -129,7 +64,7 @@ def _geometry(r: _Reader, data, where: str, folder: Path) -> Geometry:
     return Geometry(**kw)
 
 
-def _link(r: _Reader, data, where: str, folder: Path, default_color) -> LinkSpec:
+def _link(r: FieldReader, data, where: str, folder: Path, default_color) -> LinkSpec:
     if not isinstance(data, dict):
         raise r.fail(where, "expected a mapping")
     name = r.name(r.get(data, "name", where), f"{where}.name")
@@ -163,7 +98,7 @@ def _link(r: _Reader, data, where: str, folder: Path, default_color) -> LinkSpec
     return LinkSpec(name, collisions, visuals, m, tuple(float(c) for c in com), inertia, color)
 
 
-def _joint(r: _Reader, data, where: str, parent_default: str, folder: Path, color):
+def _joint(r: FieldReader, data, where: str, parent_default: str, folder: Path, color):
     if not isinstance(data, dict):
         raise r.fail(where, "expected a mapping")
     name = r.name(r.get(data, "name", where), f"{where}.name")
@@ -193,49 +128,7 @@ def _joint(r: _Reader, data, where: str, parent_default: str, folder: Path, colo
     return joint, link, coupling
 
 
-def _postures(r: _Reader, data, where: str, independent: tuple[str, ...]) -> dict[str, float]:
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise r.fail(where, "expected a mapping joint -> angle")
-    out = {}
-    for key, value in data.items():
-        if key not in independent:
-            raise r.fail(f"{where}.{key}", f"not an independent joint (known: {independent})")
-        out[key] = r.angle(value, f"{where}.{key}")
-    return out
-
-
-def _approach(r: _Reader, data, where: str) -> dict[str, object]:
-    """The optional per-grasp approach overrides (see spec.APPROACH_FIELDS)."""
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise r.fail(where, "expected a mapping of approach settings")
-    out: dict[str, object] = {}
-    for key, value in data.items():
-        kind = APPROACH_FIELDS.get(key)
-        at = f"{where}.{key}"
-        if kind is None:
-            raise r.fail(at, f"unknown approach setting (known: {tuple(APPROACH_FIELDS)})")
-        if isinstance(kind, tuple):
-            if value not in kind:
-                raise r.fail(at, f"expected one of {kind}, got {value!r}")
-            out[key] = value
-        elif kind is bool:
-            if not isinstance(value, bool):
-                raise r.fail(at, f"expected true or false, got {value!r}")
-            out[key] = value
-        elif kind is tuple:
-            out[key] = r.vector(value, at)
-        elif key == "tilt":
-            out[key] = r.angle(value, at)
-        else:
-            out[key] = r.number(value, at)
-    return out
-
-
-def _dfs_order(r: _Reader, palm: str, joints: list[JointSpec], wheres: list[str]):
+def _dfs_order(r: FieldReader, palm: str, joints: list[JointSpec], wheres: list[str]):
     children: dict[str, list[int]] = {}
     child_of: dict[str, int] = {}
     for i, j in enumerate(joints):
@@ -261,78 +154,6 @@ def _dfs_order(r: _Reader, palm: str, joints: list[JointSpec], wheres: list[str]
     return order
 
 
-def _finalise(r: _Reader, data: dict, name: str, source: Path, palm: str, all_joints, couplings,
-              fingers, links, urdf_path: Path, generated: bool) -> HandSpec:
-    """Common tail: frames, postures, grasps, mapping, human parameters."""
-    movable = [j.name for j in all_joints if j.type != "fixed"]
-    names = set(movable)
-    for follower, c in couplings.items():
-        if follower not in names:
-            raise r.fail(f"couplings.{follower}", f"unknown coupled joint {follower!r}")
-        if c.follows not in names:
-            raise r.fail(f"couplings.{follower}.follows", f"unknown joint {c.follows!r}")
-        if c.follows in couplings:
-            raise r.fail(f"couplings.{follower}.follows", f"{c.follows!r} is itself coupled")
-    independent = tuple(n for n in movable if n not in couplings)
-    pf = r.get(data, "palm_frame", "", {}) or {}
-    pf_xyz, pf_rpy = r.origin({"origin": pf}, "palm_frame")
-    approach = np.array(r.vector(r.get(data, "approach_axis", ""), "approach_axis"))
-    if np.linalg.norm(approach) < 1e-9:
-        raise r.fail("approach_axis", "must be non-zero")
-    approach = tuple(float(a) for a in approach / np.linalg.norm(approach))
-    poses_data = r.get(data, "poses", "", {}) or {}
-    if not isinstance(poses_data, dict):
-        raise r.fail("poses", "expected a mapping of named postures")
-    poses = {k: _postures(r, v, f"poses.{k}", independent) for k, v in poses_data.items()}
-    poses.setdefault("zero", {})
-    for p in REQUIRED_POSES:
-        if p not in poses:
-            raise r.fail(f"poses.{p}", "missing required pose")
-    grasps_data = r.get(data, "grasps", "")
-    if not isinstance(grasps_data, dict):
-        raise r.fail("grasps", "expected a mapping grasp type -> {preshape, closed}")
-    grasps = {}
-    for g in GRASP_TYPES:
-        gd = r.get(grasps_data, g, "grasps")
-        grasps[g] = GraspPosture(
-            _postures(r, r.get(gd, "preshape", f"grasps.{g}"), f"grasps.{g}.preshape", independent),
-            _postures(r, r.get(gd, "closed", f"grasps.{g}"), f"grasps.{g}.closed", independent),
-            _approach(r, gd.get("approach"), f"grasps.{g}.approach"),
-        )
-    for g in grasps_data:
-        if g not in GRASP_TYPES:
-            raise r.fail(f"grasps.{g}", f"unknown grasp type (known: {GRASP_TYPES})")
-    mapping = data.get("mapping") or {}
-    if not isinstance(mapping, dict):
-        raise r.fail("mapping", "expected a mapping (or {})")
-    human = data.get("human")
-    human_length = None
-    if human is not None:
-        human_length = r.number(r.get(human, "hand_length", "human"), "human.hand_length",
-                                positive=True)
-    return HandSpec(
-        name=name, source=source, urdf_path=urdf_path, palm_link=palm,
-        all_joints=tuple(all_joints), couplings=couplings, fingers=tuple(fingers),
-        palm_frame=(pf_xyz, pf_rpy), approach_axis=approach, poses=poses, grasps=grasps,
-        mapping=mapping, links=links, human_length=human_length, human_params=human,
-        description=str(data.get("description", "")).strip(), generated=generated,
-    )
-
-
-def _fingers(r: _Reader, fingers_data: list, known_links: set[str], chains: dict[str, list[str]]):
-    fingers = []
-    for fi, fd in enumerate(fingers_data):
-        where = f"fingers[{fi}]"
-        fname = r.name(r.get(fd, "name", where), f"{where}.name")
-        tip = r.get(fd, "tip", where)
-        tip_link = r.name(r.get(tip, "link", f"{where}.tip"), f"{where}.tip.link")
-        if tip_link not in known_links:
-            raise r.fail(f"{where}.tip.link", f"unknown link {tip_link!r}")
-        point = r.vector(r.get(tip, "point", f"{where}.tip"), f"{where}.tip.point")
-        fingers.append(FingerSpec(fname, tuple(chains.get(fname, ())), tip_link, point))
-    return fingers
-
-
 def parse_spec(path: Path, data: dict | None = None) -> HandSpec:
     """Validate a hand.yaml (already read or not) into a HandSpec; no files are written."""
     path = Path(path).resolve()
@@ -341,11 +162,9 @@ def parse_spec(path: Path, data: dict | None = None) -> HandSpec:
     units = data.get("units", "rad")
     if units not in ("rad", "deg"):
         raise SpecError(path, "units", f"expected 'rad' or 'deg', got {units!r}")
-    r = _Reader(path, math.pi / 180.0 if units == "deg" else 1.0)
+    r = FieldReader(path, math.pi / 180.0 if units == "deg" else 1.0)
     name = r.name(data.get("name", folder.name), "name")
     if "urdf" in data:
-        from graspsim.hands.urdf import spec_from_external_urdf
-
         return spec_from_external_urdf(r, data, name, path)
     palm_data = r.get(data, "palm", "")
     palm_data = {"name": r.get(palm_data, "link", "palm"), **palm_data}
@@ -389,9 +208,9 @@ def parse_spec(path: Path, data: dict | None = None) -> HandSpec:
             raise r.fail(f"{wheres[i]}.follows", f"unknown coupled joint {leader!r}")
     order = _dfs_order(r, palm.name, joints, wheres)
     joints = [joints[i] for i in order]
-    fingers = _fingers(r, fingers_data, set(links), chains)
+    fingers = parse_fingers(r, fingers_data, set(links), chains)
     urdf_path = folder / "hand.urdf"
-    return _finalise(r, data, name, path, palm.name, joints, couplings, fingers, links,
+    return finalise_spec(r, data, name, path, palm.name, joints, couplings, fingers, links,
                      urdf_path, True)
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import UnknownNameError
-from graspsim.hands.geometry import Geometry
+from graspsim.model.geometry import Geometry
 
 Vec3 = tuple[float, float, float]
 

@@ -1,102 +1,29 @@
-"""The one URDF writer for every generated hand, and the reader for hands given as a URDF.
+"""The URDF writer of generated hands (deterministic, through graspsim.model.urdf).
 
-The writer is deterministic: fixed element order and float formatting, so the same spec gives
-a byte-identical file. Couplings are written as ``<mimic>`` for other tools (PyBullet ignores
-them; the simulator enforces couplings itself).
+The same spec gives a byte-identical file. Couplings are written as ``<mimic>`` for other
+tools (PyBullet ignores them; the simulator enforces couplings itself).
 """
 
 from __future__ import annotations
 
-import math
-import xml.etree.ElementTree as ET
-from pathlib import Path
-
 import numpy as np
 
 from graspsim.errors import SpecError
-from graspsim.hands.geometry import Geometry, principal_axes
-from graspsim.hands.spec import Coupling, HandSpec, JointSpec, LinkSpec
+from graspsim.hands.spec import HandSpec, LinkSpec
+from graspsim.model.geometry import principal_axes
 from graspsim.model.transforms import matrix_to_rpy
-
-
-def fmt(x: float) -> str:
-    """Fixed float formatting: 10 significant digits, no negative zero."""
-    x = float(x)
-    if abs(x) < 1e-12:
-        return "0"
-    return format(x, ".10g")
-
-
-def _vec(v) -> str:
-    return " ".join(fmt(a) for a in v)
-
-
-def _origin(xyz, rpy) -> str:
-    return f'<origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>'
-
-
-def _geometry_xml(g: Geometry) -> str:
-    if g.type == "box":
-        return f'<box size="{_vec(g.size)}"/>'
-    if g.type == "sphere":
-        return f'<sphere radius="{fmt(g.radius)}"/>'
-    if g.type in ("cylinder", "capsule"):
-        return f'<{g.type} radius="{fmt(g.radius)}" length="{fmt(g.length)}"/>'
-    return f'<mesh filename="{g.filename}" scale="{_vec(g.scale)}"/>'
+from graspsim.model.urdf import inertial_xml, joint_xml, shape_xml
 
 
 def _link_xml(link: LinkSpec) -> list[str]:
     moments, axes = principal_axes(link.inertia)
-    rpy = matrix_to_rpy(axes)
-    lines = [
-        f'  <link name="{link.name}">',
-        "    <inertial>",
-        f"      {_origin(link.com, rpy)}",
-        f'      <mass value="{fmt(link.mass)}"/>',
-        f'      <inertia ixx="{fmt(moments[0])}" ixy="0" ixz="0" iyy="{fmt(moments[1])}" '
-        f'iyz="0" izz="{fmt(moments[2])}"/>',
-        "    </inertial>",
-    ]
-    color = _vec(link.color)
+    lines = [f'  <link name="{link.name}">',
+             *inertial_xml(link.mass, link.com, matrix_to_rpy(axes), np.diag(moments))]
     for g in link.visuals:
-        lines += [
-            "    <visual>",
-            f"      {_origin(g.xyz, g.rpy)}",
-            f"      <geometry>{_geometry_xml(g)}</geometry>",
-            f'      <material name="{link.name}_color"><color rgba="{color}"/></material>',
-            "    </visual>",
-        ]
+        lines += shape_xml("visual", g, f"{link.name}_color", link.color)
     for g in link.collisions:
-        lines += [
-            "    <collision>",
-            f"      {_origin(g.xyz, g.rpy)}",
-            f"      <geometry>{_geometry_xml(g)}</geometry>",
-            "    </collision>",
-        ]
+        lines += shape_xml("collision", g)
     lines.append("  </link>")
-    return lines
-
-
-def _joint_xml(j: JointSpec, coupling: Coupling | None) -> list[str]:
-    lines = [
-        f'  <joint name="{j.name}" type="{j.type}">',
-        f'    <parent link="{j.parent}"/>',
-        f'    <child link="{j.child}"/>',
-        f"    {_origin(j.origin_xyz, j.origin_rpy)}",
-    ]
-    if j.type != "fixed":
-        lines += [
-            f'    <axis xyz="{_vec(j.axis)}"/>',
-            f'    <limit lower="{fmt(j.lower)}" upper="{fmt(j.upper)}" effort="{fmt(j.effort)}" '
-            f'velocity="{fmt(j.velocity)}"/>',
-            '    <dynamics damping="0" friction="0"/>',
-        ]
-    if coupling is not None:
-        lines.append(
-            f'    <mimic joint="{coupling.follows}" multiplier="{fmt(coupling.ratio)}" '
-            f'offset="{fmt(coupling.offset)}"/>'
-        )
-    lines.append("  </joint>")
     return lines
 
 
@@ -112,116 +39,9 @@ def write_urdf(spec: HandSpec) -> str:
     out += _link_xml(spec.links[spec.palm_link])
     for j in spec.all_joints:  # URDF order = depth-first from the palm (PyBullet's order)
         out += _link_xml(spec.links[j.child])
-        out += _joint_xml(j, spec.couplings.get(j.name))
+        c = spec.couplings.get(j.name)
+        out += joint_xml(j.name, j.type, j.parent, j.child, j.origin_xyz, j.origin_rpy, j.axis,
+                         (j.lower, j.upper, j.effort, j.velocity),
+                         (c.follows, c.ratio, c.offset) if c is not None else None)
     out.append("</robot>")
     return "\n".join(out) + "\n"
-
-
-# ---------------------------------------------------------------- reading an external URDF
-
-
-def _floats(text: str | None, n: int, default: float = 0.0) -> tuple[float, ...]:
-    if text is None:
-        return (default,) * n
-    vals = tuple(float(v) for v in text.split())
-    if len(vals) != n:
-        raise ValueError(f"expected {n} numbers, got {text!r}")
-    return vals
-
-
-def read_urdf_tree(path: Path) -> tuple[str, list[JointSpec], dict[str, Coupling]]:
-    """Root link, joints in PyBullet's (depth-first) order and <mimic> couplings of a URDF."""
-    try:
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as exc:
-        raise SpecError(path, None, f"cannot parse URDF: {exc}") from None
-    links = [e.get("name") for e in root.findall("link")]
-    joints, couplings, children = [], {}, {}
-    for i, e in enumerate(root.findall("joint")):
-        name, jtype = e.get("name"), e.get("type")
-        where = f"joint[{i}] {name}"
-        if jtype not in ("revolute", "continuous", "fixed"):
-            raise SpecError(path, where, f"unsupported joint type {jtype!r}")
-        parent, child = e.find("parent"), e.find("child")
-        if parent is None or child is None:
-            raise SpecError(path, where, "missing parent or child")
-        try:
-            origin = e.find("origin")
-            xyz = _floats(origin.get("xyz") if origin is not None else None, 3)
-            rpy = _floats(origin.get("rpy") if origin is not None else None, 3)
-            axis_el = e.find("axis")
-            axis = np.array(_floats(axis_el.get("xyz") if axis_el is not None else "1 0 0", 3))
-            limit = e.find("limit")
-            attrs = dict(limit.attrib) if limit is not None else {}
-            get = lambda k, d, attrs=attrs: float(attrs.get(k, d))  # noqa: E731
-        except ValueError as exc:
-            raise SpecError(path, where, str(exc)) from None
-        lo, hi = (-math.pi, math.pi) if jtype == "continuous" else (get("lower", 0.0),
-                                                                    get("upper", 0.0))
-        if lo > hi:
-            raise SpecError(path, f"{where}.limit", f"lower {lo} > upper {hi}")
-        axis = tuple(float(a) for a in axis / max(np.linalg.norm(axis), 1e-12))
-        out_type = "fixed" if jtype == "fixed" else "revolute"
-        j = JointSpec(name, parent.get("link"), child.get("link"), xyz, rpy, axis, lo, hi,
-                      get("effort", 1.0) or 1.0, get("velocity", 1.0) or 1.0, out_type)
-        joints.append(j)
-        children.setdefault(j.parent, []).append(j)
-        mimic = e.find("mimic")
-        if mimic is not None:
-            couplings[name] = Coupling(mimic.get("joint"), float(mimic.get("multiplier", 1.0)),
-                                       float(mimic.get("offset", 0.0)))
-    child_links = {j.child for j in joints}
-    roots = [n for n in links if n not in child_links]
-    if len(roots) != 1:
-        raise SpecError(path, "link", f"expected exactly one root link, found {roots}")
-    order: list[JointSpec] = []
-
-    def visit(link: str) -> None:
-        for j in children.get(link, []):
-            order.append(j)
-            visit(j.child)
-
-    visit(roots[0])
-    return roots[0], order, couplings
-
-
-def spec_from_external_urdf(r, data: dict, name: str, path: Path) -> HandSpec:
-    """A HandSpec for a hand.yaml that points at an existing URDF (``urdf: hand.urdf``)."""
-    from graspsim.hands.loader import _finalise, _fingers
-
-    urdf_path = (path.parent / r.name(data["urdf"], "urdf")).resolve()
-    if not urdf_path.is_file():
-        raise r.fail("urdf", f"URDF file not found: {urdf_path}")
-    root, joints, couplings = read_urdf_tree(urdf_path)
-    palm = r.name(r.get(data, "palm_link", ""), "palm_link")
-    if palm != root:
-        raise r.fail("palm_link", f"{palm!r} is not the URDF's root link {root!r}")
-    extra = r.get(data, "couplings", "", {}) or {}
-    if not isinstance(extra, dict):
-        raise r.fail("couplings", "expected a mapping joint -> {follows, ratio, offset}")
-    for follower, cd in extra.items():
-        follows = r.name(r.get(cd, "follows", f"couplings.{follower}"),
-                         f"couplings.{follower}.follows")
-        couplings[follower] = Coupling(
-            follows,
-            r.number(cd.get("ratio", 1.0), f"couplings.{follower}.ratio"),
-            r.angle(cd.get("offset", 0.0), f"couplings.{follower}.offset"),
-        )
-    fingers_data = r.get(data, "fingers", "")
-    if not isinstance(fingers_data, list) or not fingers_data:
-        raise r.fail("fingers", "expected a non-empty list of fingers")
-    parent_joint = {j.child: j for j in joints}
-    chains = {}
-    for fi, fd in enumerate(fingers_data):
-        tip = r.get(r.get(fd, "tip", f"fingers[{fi}]"), "link", f"fingers[{fi}].tip")
-        chain, link = [], tip
-        while link in parent_joint:
-            j = parent_joint[link]
-            if j.type != "fixed":
-                chain.append(j.name)
-            link = j.parent
-        chains[fd.get("name")] = list(reversed(chain))
-    links = {root, *parent_joint}
-    fingers = _fingers(r, fingers_data, links, chains)
-    return _finalise(r, data, name, path, palm, joints, couplings, fingers, None, urdf_path,
-                     False)

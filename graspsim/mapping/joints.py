@@ -24,6 +24,7 @@ import numpy as np
 
 from graspsim.errors import SpecError
 from graspsim.hands.spec import HandSpec
+from graspsim.model.fields import FieldReader
 from graspsim.types import CYBERGLOVE22_CHANNELS, JointTargets
 
 _ENTRY_KEYS = {"from", "gain", "offset", "fixed"}
@@ -104,7 +105,7 @@ def compile_mapping(hand: HandSpec, section: Mapping | None = None) -> JointMapp
     units = data.get("units", "rad")
     if units not in ("rad", "deg"):
         raise SpecError(src, "mapping.units", f"expected rad or deg, got {units!r}")
-    angle = math.pi / 180.0 if units == "deg" else 1.0
+    r = FieldReader(src, math.pi / 180.0 if units == "deg" else 1.0)
     names = CYBERGLOVE22_CHANNELS
     col = {n: i for i, n in enumerate(names)}
     rows = {n: i for i, n in enumerate(hand.independent_joints)}
@@ -125,7 +126,7 @@ def compile_mapping(hand: HandSpec, section: Mapping | None = None) -> JointMapp
         if "fixed" in entry:
             if "from" in entry:
                 raise SpecError(src, where, "give either 'fixed' or 'from', not both")
-            offset[rows[joint]] = _number(entry["fixed"], src, f"{where}.fixed") * angle
+            offset[rows[joint]] = r.angle(entry["fixed"], f"{where}.fixed")
             continue
         if "from" not in entry:
             raise SpecError(src, where, "missing 'from' (a human joint or {joint: weight})")
@@ -133,12 +134,12 @@ def compile_mapping(hand: HandSpec, section: Mapping | None = None) -> JointMapp
         weights = {sources: 1.0} if isinstance(sources, str) else sources
         if not isinstance(weights, Mapping) or not weights:
             raise SpecError(src, f"{where}.from", "expected a joint name or {joint: weight}")
-        gain = _number(entry.get("gain", 1.0), src, f"{where}.gain")
+        gain = r.number(entry.get("gain", 1.0), f"{where}.gain")
         for human, weight in weights.items():
             if human not in col:
                 raise SpecError(src, f"{where}.from", f"unknown human joint {human!r}")
-            matrix[rows[joint], col[human]] += gain * _number(weight, src, f"{where}.from.{human}")
-        offset[rows[joint]] = _number(entry.get("offset", 0.0), src, f"{where}.offset") * angle
+            matrix[rows[joint], col[human]] += gain * r.number(weight, f"{where}.from.{human}")
+        offset[rows[joint]] = r.angle(entry.get("offset", 0.0), f"{where}.offset")
     missing = [n for n in hand.independent_joints if n not in entries]
     if missing:
         raise SpecError(src, "mapping.joints", f"no entry for {', '.join(missing)}")
@@ -149,8 +150,3 @@ def compile_mapping(hand: HandSpec, section: Mapping | None = None) -> JointMapp
             raise SpecError(src, "mapping.fingers", f"unknown finger {robot_finger!r}")
     return JointMapping(hand, names, matrix, offset, fingers)
 
-
-def _number(value: object, src: str, field: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SpecError(src, field, f"expected a number, got {value!r}")
-    return float(value)

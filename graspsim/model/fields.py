@@ -1,11 +1,13 @@
 """Reading the YAML data files (hands, objects, layouts, column maps, calibrations).
 
 One reader, so every file's errors look alike: ``FILE: line L, column C: YAML syntax
-error: …`` for bad syntax, and the file named when it cannot be read or is not a mapping.
+error: …`` for bad syntax, and the file named when it cannot be read or is not a mapping;
+:class:`FieldReader` then reads typed fields and names the dotted field path on a mistake.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -31,3 +33,70 @@ def read_yaml_mapping(path: str | os.PathLike, what: str = "file") -> dict:
     if not isinstance(data, dict):
         raise SpecError(path, None, f"expected a YAML mapping at the top level of this {what}")
     return data
+
+
+_MISSING = object()
+
+
+class FieldReader:
+    """Typed access to a YAML mapping that reports errors as file + dotted field."""
+
+    def __init__(self, source: str | os.PathLike, angle_scale: float = 1.0):
+        self.source = source
+        self.angle_scale = angle_scale
+
+    def fail(self, where: str, message: str) -> SpecError:
+        """A SpecError naming this file and the dotted field ``where``."""
+        return SpecError(self.source, where, message)
+
+    def get(self, data: dict, key: str, where: str, default=_MISSING):
+        """``data[key]`` (``default`` when absent; required when no default is given)."""
+        if not isinstance(data, dict):
+            raise self.fail(where, f"expected a mapping, got {type(data).__name__}")
+        if key not in data:
+            if default is _MISSING:
+                raise self.fail(f"{where}.{key}" if where else key, "missing required field")
+            return default
+        return data[key]
+
+    def number(self, value, where: str, positive: bool = False, nonneg: bool = False) -> float:
+        """A finite number (optionally > 0 or >= 0)."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(where, f"expected a number, got {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.fail(where, f"expected a finite number, got {value!r}")
+        if positive and value <= 0:
+            raise self.fail(where, f"must be > 0, got {value!r}")
+        if nonneg and value < 0:
+            raise self.fail(where, f"must be >= 0, got {value!r}")
+        return value
+
+    def vector(self, value, where: str, n: int = 3) -> tuple[float, ...]:
+        """A list of exactly ``n`` finite numbers."""
+        if not isinstance(value, (list, tuple)) or len(value) != n:
+            raise self.fail(where, f"expected a list of {n} numbers, got {value!r}")
+        return tuple(self.number(v, f"{where}[{i}]") for i, v in enumerate(value))
+
+    def angle(self, value, where: str) -> float:
+        """An angle in the file's units, returned in radians."""
+        return self.number(value, where) * self.angle_scale
+
+    def angles(self, value, where: str, n: int = 3) -> tuple[float, ...]:
+        """``n`` angles in the file's units, returned in radians."""
+        return tuple(v * self.angle_scale for v in self.vector(value, where, n))
+
+    def name(self, value, where: str) -> str:
+        """A non-empty name."""
+        if not isinstance(value, str) or not value.strip():
+            raise self.fail(where, f"expected a non-empty name, got {value!r}")
+        return value
+
+    def origin(self, data: dict, where: str) -> tuple[tuple, tuple]:
+        """The optional ``origin: {xyz, rpy}`` of an element (rpy in the file's units)."""
+        origin = self.get(data, "origin", where, {}) or {}
+        if not isinstance(origin, dict):
+            raise self.fail(f"{where}.origin", "expected a mapping with xyz and rpy")
+        xyz = self.vector(origin.get("xyz", [0, 0, 0]), f"{where}.origin.xyz")
+        rpy = self.angles(origin.get("rpy", [0, 0, 0]), f"{where}.origin.rpy")
+        return xyz, rpy

@@ -33,6 +33,13 @@ def matrix_to_rpy(rot: np.ndarray) -> tuple[float, float, float]:
     return roll, pitch, yaw
 
 
+def rpy_to_quat(rpy: Sequence[float]) -> tuple[float, float, float, float]:
+    """Quaternion (x, y, z, w) of URDF roll-pitch-yaw angles."""
+    from scipy.spatial.transform import Rotation
+
+    return tuple(float(v) for v in Rotation.from_euler("xyz", rpy).as_quat())
+
+
 def transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     """4x4 homogeneous transform from a translation and URDF rpy."""
     out = np.eye(4)

@@ -17,7 +17,7 @@ import yaml
 
 from graspsim.assets import data_dir
 from graspsim.errors import SpecError
-from graspsim.scene.geometry import load_mesh_file, write_obj
+from graspsim.model.geometry import load_mesh_file, write_obj
 from graspsim.scene.spec import CONCAVE_RATIO, MARKER, ObjectSpec, load_object
 from graspsim.types import GRASP_TYPES
 

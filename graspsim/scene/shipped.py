@@ -13,7 +13,7 @@ import numpy as np
 import trimesh
 
 from graspsim.assets import data_dir
-from graspsim.scene.geometry import write_obj
+from graspsim.model.geometry import write_obj
 
 #: Bottle profile (radius, height) in metres: 60 mm body, shoulder, 26 mm neck, 200 mm tall.
 BOTTLE_PROFILE = (

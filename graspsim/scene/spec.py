@@ -7,26 +7,18 @@ the shape was described in. The schema is documented in ``objects/README.md``.
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import trimesh
-from scipy.spatial.transform import Rotation
 
 from graspsim.assets import list_names, resolve
 from graspsim.errors import SpecError
-from graspsim.model.fields import read_yaml_mapping
-from graspsim.scene.geometry import (
-    PRIMITIVE_FIELDS,
-    Geom,
-    geom_mesh,
-    load_mesh_file,
-    mass_properties,
-    rpy_to_quat,
-)
+from graspsim.model.fields import FieldReader, read_yaml_mapping
+from graspsim.model.geometry import PRIMITIVE_FIELDS, Geometry, mesh_mass_properties
+from graspsim.model.transforms import rpy_to_matrix, rpy_to_quat
 from graspsim.types import GRASP_TYPES
 
 MARKER = "object.yaml"
@@ -57,8 +49,8 @@ class ObjectSpec:
         (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
     color: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0)
     description: str = ""
-    visual: tuple[Geom, ...] = field(default=(), repr=False)
-    collision: tuple[Geom, ...] = field(default=(), repr=False)
+    visual: tuple[Geometry, ...] = field(default=(), repr=False)
+    collision: tuple[Geometry, ...] = field(default=(), repr=False)
     generated_urdf: bool = True
     _vertices: np.ndarray = field(default=None, repr=False, compare=False)
     _faces: np.ndarray = field(default=None, repr=False, compare=False)
@@ -176,7 +168,7 @@ def _generated_shape(source: Path, kind: str, shape: dict, data: dict):
     _check_extra_keys(source, "shape", shape, kind)
 
     try:
-        meshes = [geom_mesh(g, folder) for g in visual]
+        meshes = [g.mesh(folder) for g in visual]
     except ValueError as exc:
         raise SpecError(source, "shape", str(exc)) from exc
     mesh = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
@@ -193,7 +185,7 @@ def _generated_shape(source: Path, kind: str, shape: dict, data: dict):
                             "(graspsim objects import decomposes it)")
     mass, density = _mass_or_density(source, data)
     try:
-        mass, com, inertia = mass_properties(mesh, mass, density)
+        mass, com, inertia = mesh_mass_properties(mesh, mass, density)
     except ValueError as exc:
         raise SpecError(source, "shape", str(exc)) from exc
     offset = -com
@@ -204,40 +196,40 @@ def _generated_shape(source: Path, kind: str, shape: dict, data: dict):
         contact_vertices = np.asarray(mesh.vertices)
     else:  # the table touches the convex parts, which V-HACD makes slightly larger
         try:
-            contact_vertices = np.vstack([geom_mesh(g, folder).vertices for g in collision])
+            contact_vertices = np.vstack([g.mesh(folder).vertices for g in collision])
         except ValueError as exc:
             raise SpecError(source, "shape.collision", str(exc)) from exc
     return (mesh, visual, collision, mass, np.zeros(3), inertia, folder / URDF_NAME,
             contact_vertices)
 
 
-def _primitive_geom(source: Path, where: str, spec: object, posed: bool) -> Geom:
+def _primitive_geom(source: Path, where: str, spec: object, posed: bool) -> Geometry:
     if not isinstance(spec, dict):
         raise SpecError(source, where, "expected a mapping")
     kind = spec.get("type")
     if kind not in PRIMITIVE_FIELDS:
         raise SpecError(source, f"{where}.type",
                         f"got {kind!r}, expected one of {', '.join(PRIMITIVE_FIELDS)}")
-    params = []
+    params: dict[str, object] = {}
     for key in PRIMITIVE_FIELDS[kind]:
         if key == "size":
-            value = _vector(source, f"{where}.size", spec.get("size"), 3)
+            value = FieldReader(source).vector(spec.get("size"), f"{where}.size", 3)
             if min(value) <= 0:
                 raise SpecError(source, f"{where}.size", "every extent must be > 0 (metres)")
         else:
-            value = _positive(source, f"{where}.{key}", spec.get(key))
-        params.append((key, value))
+            value = FieldReader(source).number(spec.get(key), f"{where}.{key}", positive=True)
+        params[key] = value
     xyz = rpy = (0.0, 0.0, 0.0)
     if posed:
-        xyz = _vector(source, f"{where}.xyz", spec.get("xyz", [0, 0, 0]), 3)
-        rpy = _vector(source, f"{where}.rpy", spec.get("rpy", [0, 0, 0]), 3)
+        xyz = FieldReader(source).vector(spec.get("xyz", [0, 0, 0]), f"{where}.xyz", 3)
+        rpy = FieldReader(source).vector(spec.get("rpy", [0, 0, 0]), f"{where}.rpy", 3)
         extra = set(spec) - {"type", "xyz", "rpy", *PRIMITIVE_FIELDS[kind]}
         if extra:
             raise SpecError(source, f"{where}.{sorted(extra)[0]}", "unknown field")
-    return Geom(kind, tuple(params), xyz, rpy)
+    return Geometry(kind, xyz, rpy, **params)
 
 
-def _mesh_geom(source: Path, where: str, filename: object, scale: object) -> Geom:
+def _mesh_geom(source: Path, where: str, filename: object, scale: object) -> Geometry:
     if not isinstance(filename, str) or not filename:
         raise SpecError(source, where, "expected a mesh file name (relative to object.yaml)")
     path = source.parent / filename
@@ -245,8 +237,8 @@ def _mesh_geom(source: Path, where: str, filename: object, scale: object) -> Geo
         raise SpecError(source, where, f"no such file: {path}")
     if path.suffix.lower() not in (".obj", ".stl", ".ply"):
         raise SpecError(source, where, "mesh must be .obj, .stl or .ply")
-    scale = _positive(source, "shape.scale", scale)
-    return Geom("mesh", (("filename", filename), ("scale", scale)))
+    scale = FieldReader(source).number(scale, "shape.scale", positive=True)
+    return Geometry("mesh", filename=filename, mesh_path=path, scale=(scale, scale, scale))
 
 
 def _check_extra_keys(source: Path, where: str, shape: dict, kind: str) -> None:
@@ -277,7 +269,7 @@ def _urdf_shape(source: Path, shape: dict, data: dict):
         raise SpecError(source, "shape.file", f"no such file: {path}")
     geoms, mass, com, inertia = read_urdf_geometry(path)
     try:
-        meshes = [geom_mesh(g, path.parent) for g in geoms]
+        meshes = [g.mesh(path.parent) for g in geoms]
     except ValueError as exc:
         raise SpecError(path, "collision", str(exc)) from exc
     mesh = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
@@ -298,34 +290,13 @@ def _read_yaml(source: Path) -> dict:
     return read_yaml_mapping(source, "object spec")
 
 
-def _number(source: Path, where: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise SpecError(source, where, f"expected a finite number, got {value!r}")
-    return float(value)
-
-
-def _positive(source: Path, where: str, value: object) -> float:
-    if value is None:
-        raise SpecError(source, where, "missing (expected a number > 0)")
-    number = _number(source, where, value)
-    if number <= 0:
-        raise SpecError(source, where, f"must be > 0, got {number:g}")
-    return number
-
-
-def _vector(source: Path, where: str, value: object, n: int) -> tuple[float, ...]:
-    if not isinstance(value, (list, tuple)) or len(value) != n:
-        raise SpecError(source, where, f"expected a list of {n} numbers, got {value!r}")
-    return tuple(_number(source, f"{where}[{i}]", v) for i, v in enumerate(value))
-
-
 def _mass_or_density(source: Path, data: dict) -> tuple[float | None, float | None]:
     has_mass, has_density = "mass" in data, "density" in data
     if has_mass == has_density:
         raise SpecError(source, "mass", "give exactly one of mass (kg) or density (kg/m^3)")
     if has_mass:
-        return _positive(source, "mass", data["mass"]), None
-    return None, _positive(source, "density", data["density"])
+        return FieldReader(source).number(data["mass"], "mass", positive=True), None
+    return None, FieldReader(source).number(data["density"], "density", positive=True)
 
 
 def _check_inertia(source: Path, inertia: np.ndarray) -> None:
@@ -344,7 +315,7 @@ def _friction(source: Path, value: object) -> tuple[float, float, float]:
         raise SpecError(source, "friction.lateral", "missing (Coulomb coefficient, >= 0)")
     out = []
     for key in ("lateral", "spinning", "rolling"):
-        number = _number(source, f"friction.{key}", value.get(key, 0.0))
+        number = FieldReader(source).number(value.get(key, 0.0), f"friction.{key}")
         if number < 0:
             raise SpecError(source, f"friction.{key}", f"must be >= 0, got {number:g}")
         out.append(number)
@@ -369,18 +340,18 @@ def _rest_pose(source: Path, value: object, vertices: np.ndarray):
     extra = sorted(set(value) - {"rpy", "xy"})
     if extra:
         raise SpecError(source, f"rest.{extra[0]}", "unknown field (z is computed)")
-    rpy = _vector(source, "rest.rpy", value.get("rpy", [0, 0, 0]), 3)
-    xy = _vector(source, "rest.xy", value.get("xy", [0, 0]), 2)
-    rotated = vertices @ Rotation.from_euler("xyz", rpy).as_matrix().T
+    rpy = FieldReader(source).vector(value.get("rpy", [0, 0, 0]), "rest.rpy", 3)
+    xy = FieldReader(source).vector(value.get("xy", [0, 0]), "rest.xy", 2)
+    rotated = vertices @ rpy_to_matrix(rpy).T
     z = -float(rotated[:, 2].min())
     return (float(xy[0]), float(xy[1]), z), rpy_to_quat(rpy)
 
 
 def _color(source: Path, value: object) -> tuple[float, float, float, float]:
-    rgba = _vector(source, "color", value, 4)
+    rgba = FieldReader(source).vector(value, "color", 4)
     if min(rgba) < 0 or max(rgba) > 1:
         raise SpecError(source, "color", "rgba components must lie in [0, 1]")
     return rgba
 
 
-__all__ = ["ObjectSpec", "load_object", "list_objects", "parse_object", "load_mesh_file"]
+__all__ = ["ObjectSpec", "load_object", "list_objects", "parse_object"]

@@ -74,10 +74,11 @@ def _quality(world: World, contacts, mu: float) -> Quality | None:
 
 def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
               config: TrialConfig | None = None, rng: np.random.Generator | None = None,
-              seed: int | None = None) -> TrialResult:
+              seed: int | None = None, plans: dict[str, GraspPlan] | None = None) -> TrialResult:
     """Run one full grasp trial in ``world`` and report what happened.
 
-    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``);
+    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``,
+    taken from and stored in the caller's ``plans`` cache of this world when given);
     ``rng`` drives the object pose jitter (default: ``np.random.default_rng(seed)``).
     """
     if grasp_type not in GRASP_TYPES:
@@ -101,9 +102,11 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         s0, t0 = world.steps, time.perf_counter()
         world.reset()
         if plan is None:
-            if grasp_type not in world.plans:
-                world.plans[grasp_type] = plan_grasp(world, grasp_type)
-            plan = world.plans[grasp_type]
+            plan = plans.get(grasp_type) if plans is not None else None
+        if plan is None:
+            plan = plan_grasp(world, grasp_type)
+            if plans is not None:
+                plans[grasp_type] = plan
         phases["reset"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
@@ -188,6 +191,7 @@ class TrialRunner:
         self.settings = settings
         self.config = config or TrialConfig()
         self._worlds: dict[tuple[str, str], World] = {}
+        self._plans: dict[tuple[str, str], dict[str, GraspPlan]] = {}  # default plans per world
 
     def world(self, hand, obj) -> World:
         """The world holding this hand and object (built on first use)."""
@@ -197,6 +201,7 @@ class TrialRunner:
             world.add_hand(hand)
             world.add_object(obj)
             self._worlds[key] = world
+            self._plans[key] = {}
         return self._worlds[key]
 
     def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
@@ -213,7 +218,8 @@ class TrialRunner:
         world = self.world(hand, obj)
         world.on_step = observer
         try:
-            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed)
+            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed,
+                             plans=self._plans[(str(hand.source), str(obj.source))])
         finally:
             world.on_step = None
 
@@ -222,6 +228,7 @@ class TrialRunner:
         for world in self._worlds.values():
             world.close()
         self._worlds.clear()
+        self._plans.clear()
 
     def __enter__(self) -> TrialRunner:
         return self

@@ -95,7 +95,6 @@ class World:
         self.object_id: int | None = None
         self._palm_cid: int | None = None
         self._base: Snapshot | None = None
-        self.plans: dict = {}  # grasp plans cached by the trial protocol (cleared on reload)
         s = self.settings
         self._call(pybullet.setPhysicsEngineParameter, fixedTimeStep=s.timestep,
                    numSolverIterations=s.solver_iterations, deterministicOverlappingPairs=1)
@@ -219,7 +218,6 @@ class World:
         if self._base is not None:
             self.forget(self._base)
         self._base = None
-        self.plans = {}
 
     def reset(self) -> None:
         """Return to the state saved at the first reset after loading (restoreState path)."""

@@ -60,7 +60,7 @@ def test_convex_mesh_is_not_decomposed(tmp_path, capsys):
                                 0.05, "-o", tmp_path / "pebble")
     assert code == 0, err
     obj = load_object(tmp_path / "pebble")
-    assert len(obj.collision) == 1 and obj.collision[0].param("filename") == "pebble.obj"
+    assert len(obj.collision) == 1 and obj.collision[0].filename == "pebble.obj"
     assert not (tmp_path / "pebble" / "collision").exists()
 
 

@@ -67,7 +67,7 @@ def test_inertia_of_a_primitive_matches_the_formula():
 
 @pytest.mark.parametrize("name", sorted(SHIPPED_MESHES))
 def test_shipped_mesh_files_are_reproducible(name, tmp_path):
-    from graspsim.scene.geometry import write_obj
+    from graspsim.model.geometry import write_obj
 
     recipe = SHIPPED_MESHES[name]
     # the stored mesh is the generated one, written through the import path (same bytes)

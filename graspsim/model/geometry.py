@@ -1,20 +1,36 @@
-"""Link geometry (capsule, box, cylinder, sphere, mesh) and its mass properties.
+"""The one geometry type (box, cylinder, capsule, sphere, mesh) of hand links and objects.
 
 Primitives use the URDF conventions: box ``size`` is full extents, cylinders and capsules run
 along their local z axis and are centred on their origin (a capsule's ``length`` excludes the
-two hemispherical caps). Inertias are about the centre of mass, for unit density.
+two hemispherical caps). Inertias are about the centre of mass, for unit density unless a
+mass or density is given. Every shape can also be turned into a placed ``trimesh.Trimesh``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
+import trimesh
 
-from graspsim.model.transforms import rpy_to_matrix
+from graspsim.model.text import vec
+from graspsim.model.transforms import rpy_to_matrix, transform
 
 GEOMETRY_TYPES = ("box", "cylinder", "capsule", "sphere", "mesh")
+
+#: Primitive kinds and the size fields each one needs (metres).
+PRIMITIVE_FIELDS: dict[str, tuple[str, ...]] = {
+    "sphere": ("radius",),
+    "box": ("size",),
+    "cylinder": ("radius", "length"),
+    "capsule": ("radius", "length"),
+}
+
+_SPHERE_SUBDIVISIONS = 4
+_SECTIONS = 64
+#: Significant digits of OBJ vertex coordinates.
+OBJ_DIGITS = 7
 
 
 @dataclass(frozen=True)
@@ -27,7 +43,7 @@ class Geometry:
     size: tuple[float, float, float] | None = None  # box
     radius: float | None = None  # cylinder, capsule, sphere
     length: float | None = None  # cylinder, capsule
-    filename: str | None = None  # mesh, as written in the spec (relative to hand.yaml)
+    filename: str | None = None  # mesh, as written in the spec (relative to its YAML file)
     mesh_path: Path | None = field(default=None, compare=False)  # resolved path
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
 
@@ -41,6 +57,24 @@ class Geometry:
             volume, local_inertia = _primitive_properties(self)
             local_com = np.zeros(3)
         return volume, centre + rot @ local_com, rot @ local_inertia @ rot.T
+
+    def shifted(self, offset) -> Geometry:
+        """The same shape moved by ``offset`` (in its parent frame)."""
+        xyz = tuple(float(v) for v in np.asarray(self.xyz) + offset)
+        return replace(self, xyz=xyz)
+
+    def mesh(self, base_dir: Path | None = None) -> trimesh.Trimesh:
+        """A closed triangle mesh of the shape, placed at its origin in the parent frame."""
+        if self.type == "mesh":
+            path = self.mesh_path or Path(base_dir or ".") / str(self.filename)
+            mesh = load_mesh_file(Path(path))
+            sx, sy, sz = self.scale
+            mesh.apply_scale(sx if sx == sy == sz else self.scale)
+        else:
+            mesh = primitive_mesh(self.type, {"size": self.size, "radius": self.radius,
+                                              "length": self.length})
+        mesh.apply_transform(transform(self.xyz, self.rpy))
+        return mesh
 
 
 def _primitive_properties(g: Geometry) -> tuple[float, np.ndarray]:
@@ -71,8 +105,6 @@ def _primitive_properties(g: Geometry) -> tuple[float, np.ndarray]:
 
 
 def _mesh_properties(g: Geometry) -> tuple[float, np.ndarray, np.ndarray]:
-    import trimesh
-
     mesh = trimesh.load(str(g.mesh_path), force="mesh")
     mesh.apply_transform(np.diag([*g.scale, 1.0]))
     if not mesh.is_watertight:
@@ -114,3 +146,50 @@ def principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
     return moments, axes
+
+
+def primitive_mesh(kind: str, params: dict) -> trimesh.Trimesh:
+    """A closed triangle mesh of a primitive centred at its origin (cylinder, capsule along z)."""
+    if kind == "sphere":
+        return trimesh.creation.icosphere(_SPHERE_SUBDIVISIONS, radius=float(params["radius"]))
+    if kind == "box":
+        return trimesh.creation.box(extents=[float(v) for v in params["size"]])
+    if kind == "cylinder":
+        return trimesh.creation.cylinder(
+            radius=float(params["radius"]), height=float(params["length"]), sections=_SECTIONS
+        )
+    if kind == "capsule":
+        return trimesh.creation.capsule(
+            height=float(params["length"]), radius=float(params["radius"]), count=[32, 32]
+        )
+    raise ValueError(f"not a primitive: {kind}")
+
+
+def load_mesh_file(path: Path) -> trimesh.Trimesh:
+    """Read a mesh file (.obj/.stl/.ply) as a single Trimesh; raises ValueError if unreadable."""
+    try:
+        loaded = trimesh.load(str(path), force="mesh", process=True)
+    except Exception as exc:  # trimesh raises many types for bad files
+        raise ValueError(f"cannot read mesh: {exc}") from exc
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise ValueError("file holds no triangles")
+    return loaded
+
+
+def mesh_mass_properties(mesh: trimesh.Trimesh, mass: float | None, density: float | None):
+    """(mass, centre of mass, 3x3 inertia about the CoM) of a closed mesh of uniform density."""
+    props = mesh.mass_properties  # computed with density 1
+    volume = float(props["volume"])
+    if not volume > 0:
+        raise ValueError(f"mesh encloses no volume ({volume:.3g} m^3)")
+    total = float(mass) if mass is not None else float(density) * volume
+    inertia = np.asarray(props["inertia"], dtype=float) * (total / volume)
+    return total, np.asarray(props["center_mass"], dtype=float), inertia
+
+
+def write_obj(mesh: trimesh.Trimesh, path: Path, comment: str = "") -> None:
+    """Write a mesh as OBJ with fixed float formatting, so the same mesh gives the same bytes."""
+    lines = [f"# {comment}"] if comment else []
+    lines += ["v " + vec(v, OBJ_DIGITS) for v in np.asarray(mesh.vertices)]
+    lines += ["f " + " ".join(str(int(i) + 1) for i in f) for f in np.asarray(mesh.faces)]
+    Path(path).write_text("\n".join(lines) + "\n")
