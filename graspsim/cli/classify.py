@@ -151,10 +151,12 @@ def cmd_eval(args) -> int:
         plot_confusion(res, args.plot, f"{model_type} {args.protocol}: "
                        f"{100 * res.accuracy:.1f} %")
     if args.json:
-        print(json.dumps(res.to_json()))
+        print(json.dumps({**res.to_json(), **({"wrote": [str(args.plot)]} if args.plot else {})}))
     else:
         print(f"{model_type} on {len(data.y)} grasps, {len(set(data.groups))} subject(s)")
         print(res.table())
+        if args.plot:
+            print(f"wrote {args.plot}")
     return 0
 
 

@@ -90,6 +90,8 @@ def _map(args: argparse.Namespace) -> int:
         "times": np.round(times, 5).tolist(),
         "trajectory": np.round(robot, 5).tolist(),  # frames x joints, radians
     }
+    if args.trajectory:
+        out["wrote"] = [str(args.trajectory)]
     if args.json:
         print(json.dumps(out))
         return 0
@@ -101,6 +103,8 @@ def _map(args: argparse.Namespace) -> int:
           f"(human hand scaled x{agreement.scale:.2f})")
     for finger, d in agreement.per_finger.items():
         print(f"  {finger:<10}{d * 1000:7.1f} mm")
+    if args.trajectory:
+        print(f"wrote {args.trajectory}")
     return 0
 
 
@@ -121,12 +125,13 @@ def _map_tune(args: argparse.Namespace) -> int:
         Path(args.output).write_text(text)
     if args.json:
         print(json.dumps({"before_m": before.mean_distance, "after_m": after.mean_distance,
-                          "mapping": section["mapping"]}))
+                          "mapping": section["mapping"],
+                          **({"wrote": [str(args.output)]} if args.output else {})}))
         return 0
     print(f"mean fingertip distance: {before.mean_distance * 1000:.1f} mm -> "
           f"{after.mean_distance * 1000:.1f} mm")
     if args.output:
-        print(f"tuned mapping written to {args.output} (paste it into hand.yaml)")
+        print(f"wrote {args.output} (the tuned mapping: paste it into hand.yaml)")
     else:
         print(text, end="")
     return 0

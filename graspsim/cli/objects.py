@@ -103,6 +103,9 @@ def _build(args: argparse.Namespace) -> int:
     verb = "stale" if args.check else "rewrote"
     print(f"{verb}: {', '.join(stale)}" if stale else "all object URDFs up to date",
           file=sys.stderr if args.check and stale else sys.stdout)
+    if stale and not args.check:
+        for name in stale:
+            print(f"wrote {load_object(name, write_urdf=False).urdf_path}")
     return 1 if args.check and stale else 0
 
 
