@@ -77,6 +77,7 @@ def _layout_of(paths, column_map) -> str:
 
 
 def cmd_train(args) -> int:
+    """``graspsim classify train``: fit a classifier on recordings and save it."""
     from graspsim.classify.dataset import with_thresholds
     from graspsim.classify.evaluate import evaluate, splits_for
     from graspsim.classify.store import save_model
@@ -120,6 +121,7 @@ def cmd_train(args) -> int:
 
 
 def cmd_eval(args) -> int:
+    """``graspsim classify eval``: cross-validate (or test) a classifier on recordings."""
     from graspsim.classify.evaluate import EvalResult, evaluate, plot_confusion, splits_for
 
     if args.model:
@@ -161,6 +163,7 @@ def cmd_eval(args) -> int:
 
 
 def cmd_predict(args) -> int:
+    """``graspsim classify predict``: the grasp type(s) in one recording."""
     from graspsim.classify.dataset import one_grasp_segment, read_recording
     from graspsim.classify.features import feature_vector, recording_angles
     from graspsim.classify.online import OnlineGraspClassifier

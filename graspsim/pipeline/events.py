@@ -15,6 +15,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from graspsim.hands.spec import HandSpec
+from graspsim.scene.spec import ObjectSpec
 from graspsim.sim.results import TrialResult
 from graspsim.sim.trace import TrialTrace
 from graspsim.types import GloveFrame, GraspPrediction
@@ -85,7 +86,7 @@ class TrialDone:
     grasp: GraspRecognised
     outcome: HandOutcome
     trace: TrialTrace | None = None
-    object_spec: object | None = None  # graspsim.scene.ObjectSpec of the trial
+    object_spec: ObjectSpec | None = None  # the trial's object (for its mesh)
 
 
 @dataclass(frozen=True)
