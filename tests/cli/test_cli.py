@@ -12,4 +12,3 @@ def test_help_lists_commands(capsys):
 
 def test_no_command_prints_help_and_fails(capsys):
     assert main([]) == 2
-
