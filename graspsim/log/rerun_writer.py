@@ -26,10 +26,10 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
-from scipy.spatial.transform import Rotation
 
 from graspsim.errors import GraspSimError
 from graspsim.log.geometry import urdf_link_meshes
+from graspsim.model.transforms import matrix_to_quat
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.\-+]")
 
@@ -46,13 +46,12 @@ def _rgba8(rgba: Sequence[float]) -> list[int]:
 def _pose_rows(values: Sequence) -> np.ndarray:
     """(K, 7) rows [x, y, z, qx, qy, qz, qw] from 4x4 matrices or (position, quat) pairs."""
     if isinstance(values, np.ndarray) and values.ndim == 3 and values.shape[1:] == (4, 4):
-        return np.concatenate([values[:, :3, 3], Rotation.from_matrix(values[:, :3, :3])
-                               .as_quat()], axis=1)
+        return np.concatenate([values[:, :3, 3], matrix_to_quat(values)], axis=1)
     rows = np.empty((len(values), 7))
     for k, value in enumerate(values):
         if isinstance(value, np.ndarray) and value.shape == (4, 4):
             rows[k, :3] = value[:3, 3]
-            rows[k, 3:] = Rotation.from_matrix(value[:3, :3]).as_quat()
+            rows[k, 3:] = matrix_to_quat(value)
         else:
             rows[k, :3], rows[k, 3:] = value[0], value[1]
     return rows

@@ -10,12 +10,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.spec import HandSpec
 from graspsim.log.rerun_writer import RerunWriter
-from graspsim.model.transforms import transform
+from graspsim.model.transforms import matrix_to_quat, transform
 from graspsim.sim.trace import TrialTrace
 
 
@@ -39,7 +38,7 @@ def log_trace(writer: RerunWriter, scene: str, hand: HandSpec, trace: TrialTrace
                              {link: palm_link @ m for link, m in poses.items()})
     writer.joint_angle_columns(scene, hand.joint_names, steps, times, trace.joints)
     frames = trace.object_pose
-    quats = Rotation.from_matrix(frames[:, :3, :3]).as_quat()
+    quats = matrix_to_quat(frames)
     for k in range(len(frames)):
         writer.set_time(int(steps[k]), float(times[k]))
         writer.object_pose(scene, frames[k, :3, 3], quats[k])

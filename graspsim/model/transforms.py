@@ -40,6 +40,14 @@ def rpy_to_quat(rpy: Sequence[float]) -> tuple[float, float, float, float]:
     return tuple(float(v) for v in Rotation.from_euler("xyz", rpy).as_quat())
 
 
+def matrix_to_quat(matrices: np.ndarray) -> np.ndarray:
+    """Quaternions (x, y, z, w) of rotation (or 4x4) matrices, shape (..., 4)."""
+    from scipy.spatial.transform import Rotation
+
+    m = np.asarray(matrices, dtype=float)
+    return Rotation.from_matrix(m[..., :3, :3]).as_quat()
+
+
 def transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     """4x4 homogeneous transform from a translation and URDF rpy."""
     out = np.eye(4)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from graspsim.errors import DivergenceError, SimulationError
+from graspsim.model.transforms import matrix_to_quat
 from graspsim.sim.bullet import connect_direct, pybullet
 
 Pose = tuple[np.ndarray, np.ndarray]  # (xyz, quaternion xyzw)
@@ -65,15 +66,8 @@ def _frame(xyz, quat) -> np.ndarray:
     return t
 
 
-def _quat(matrix: np.ndarray) -> np.ndarray:
-    """Rotation matrix to quaternion (xyzw)."""
-    from scipy.spatial.transform import Rotation
-
-    return Rotation.from_matrix(matrix[:3, :3]).as_quat()
-
-
 def _pose(frame: np.ndarray) -> Pose:
-    return frame[:3, 3].copy(), _quat(frame)
+    return frame[:3, 3].copy(), matrix_to_quat(frame)
 
 
 class World:
@@ -168,7 +162,7 @@ class World:
         self._inertial_from_palm = np.linalg.inv(self._link_from_inertial) @ self._link_from_palm
         self._palm_from_inertial = np.linalg.inv(self._inertial_from_palm)
         self._palm_to_inertial = (list(self._palm_from_inertial[:3, 3]),
-                                  list(_quat(self._palm_from_inertial)))
+                                  list(matrix_to_quat(self._palm_from_inertial)))
         for link in self._link_index.values():
             self._call(pybullet.changeDynamics, body, link,
                        lateralFriction=self.settings.hand_friction)
