@@ -28,9 +28,9 @@ bench: $(STAMP)
 mutate: $(STAMP)
 	$(PY) bench/mutations.py
 
-# rewrite tests/data/demo_golden.csv after a deliberate change of the demo's verdicts
+# rewrite tests/pipeline/demo_golden.csv after a deliberate change of the demo's verdicts
 golden: $(STAMP)
-	$(PY) tests/golden_demo.py
+	$(PY) tests/pipeline/golden_demo.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check graspsim tests bench

@@ -25,19 +25,19 @@ import numpy as np
 from graspsim.assets import data_dir
 from graspsim.glove.postures import OBJECTS_BY_TYPE
 from graspsim.hands import load_hand
-from graspsim.hands.agreement import FingertipComparer
-from graspsim.hands.mapping import compile_mapping
 from graspsim.hands.pmd import load_basis
 from graspsim.hands.pmd_analysis import closed_posture_errors
 from graspsim.hands.pmd_fit import load_samples
-from graspsim.hands.pmd_mapping import mapping_for
 from graspsim.hands.pmd_report import default_heldout
+from graspsim.mapping.agreement import FingertipComparer
+from graspsim.mapping.joints import compile_mapping
+from graspsim.mapping.pmd import mapping_for
 from graspsim.types import GRASP_TYPES
 
 
 def closed_posture_trials(seeds: int) -> dict:
     from graspsim.scene import load_object
-    from graspsim.sim.defaults import plan_grasp  # sim/planner.py after issue 10
+    from graspsim.sim.planner import plan_grasp
     from graspsim.sim.trial import run_trial
     from graspsim.sim.world import World
 
@@ -120,9 +120,9 @@ def fingertip_agreement(files: int) -> dict:
 
 
 def teleoperation_success() -> dict:
-    from graspsim.demo import run_sources
     from graspsim.pipeline import SessionConfig
-    from graspsim.pipeline_sources import replay_source
+    from graspsim.pipeline.runner import run_sources
+    from graspsim.pipeline.sources import replay_source
 
     files = sorted((data_dir("recordings") / "demo").glob("*/*_[0-9][0-9].csv"))
     out = {}

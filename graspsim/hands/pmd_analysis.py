@@ -13,8 +13,8 @@ import numpy as np
 
 from graspsim.errors import SpecError
 from graspsim.glove.pmd_protocol import JOINT_GROUPS
-from graspsim.hands.mapping import JointMapping
 from graspsim.hands.pmd import PmdBasis, line_angle_deg
+from graspsim.mapping.joints import JointMapping
 
 #: Seed 000's published figures (§III, Tables II–IV).
 SEED = {

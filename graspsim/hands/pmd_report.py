@@ -209,7 +209,7 @@ def _vec(v, digits=4) -> str:
 def report_data(basis: PmdBasis, heldout: list[Path] | None = None) -> dict:
     """Every figure the report shows, as numbers (the markdown and the tests read these)."""
     from graspsim.hands import load_hand
-    from graspsim.hands.mapping import compile_mapping
+    from graspsim.mapping.joints import compile_mapping
 
     mapping = compile_mapping(load_hand(basis.hand))
     if tuple(mapping.target_names) != tuple(basis.joint_names):

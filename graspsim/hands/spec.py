@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import UnknownNameError
-from graspsim.hands.geometry import Geometry
 from graspsim.hands.synergy import Synergies
+from graspsim.model.geometry import Geometry
 
 Vec3 = tuple[float, float, float]
 
@@ -52,7 +52,7 @@ class FingerSpec:
 
 
 #: Fields an optional per-grasp ``approach:`` entry of hand.yaml may set (the trial planner's
-#: approach rule, graspsim.sim.defaults.ApproachRule): name -> allowed strings, or the type.
+#: approach rule, graspsim.sim.planner.ApproachRule): name -> allowed strings, or the type.
 APPROACH_FIELDS: dict[str, tuple[str, ...] | type] = {
     "side": ("top", "side", "auto"),
     "orient": ("spread_long", "spread_thin", "fingers_down", "squeeze_thin", "palm_up"),

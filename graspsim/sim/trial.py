@@ -8,6 +8,7 @@ one), so a caller reuses one world across many trials; ``TrialRunner`` keeps one
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -15,8 +16,8 @@ from scipy.spatial.transform import Rotation
 
 from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
-from graspsim.sim.defaults import GraspPlan, plan_grasp
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
+from graspsim.sim.planner import GraspPlan, plan_grasp
 from graspsim.sim.results import PhaseStats, Quality, TrialResult
 from graspsim.sim.verdict import disturbance_verdict, lift_verdict
 from graspsim.sim.world import PhysicsSettings, World
@@ -74,10 +75,11 @@ def _quality(world: World, contacts, mu: float) -> Quality | None:
 
 def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
               config: TrialConfig | None = None, rng: np.random.Generator | None = None,
-              seed: int | None = None) -> TrialResult:
+              seed: int | None = None, plans: dict[str, GraspPlan] | None = None) -> TrialResult:
     """Run one full grasp trial in ``world`` and report what happened.
 
-    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``);
+    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``,
+    taken from and stored in the caller's ``plans`` cache of this world when given);
     ``rng`` drives the object pose jitter (default: ``np.random.default_rng(seed)``).
     """
     if grasp_type not in GRASP_TYPES:
@@ -101,9 +103,11 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         s0, t0 = world.steps, time.perf_counter()
         world.reset()
         if plan is None:
-            if grasp_type not in world.plans:
-                world.plans[grasp_type] = plan_grasp(world, grasp_type)
-            plan = world.plans[grasp_type]
+            plan = plans.get(grasp_type) if plans is not None else None
+        if plan is None:
+            plan = plan_grasp(world, grasp_type)
+            if plans is not None:
+                plans[grasp_type] = plan
         phases["reset"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
@@ -187,6 +191,7 @@ class TrialRunner:
         self.settings = settings
         self.config = config or TrialConfig()
         self._worlds: dict[tuple[str, str], World] = {}
+        self._plans: dict[tuple[str, str], dict[str, GraspPlan]] = {}  # default plans per world
 
     def world(self, hand, obj) -> World:
         """The world holding this hand and object (built on first use)."""
@@ -196,19 +201,34 @@ class TrialRunner:
             world.add_hand(hand)
             world.add_object(obj)
             self._worlds[key] = world
+            self._plans[key] = {}
         return self._worlds[key]
 
+    def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
+        """The default plan of this hand, object and grasp type (from the reset world)."""
+        world = self.world(hand, obj)
+        world.reset()
+        return plan_grasp(world, grasp_type)
+
     def run(self, hand, obj, grasp_type: str, seed: int | None = None,
-            plan: GraspPlan | None = None, **overrides) -> TrialResult:
-        """One trial; keyword overrides replace TrialConfig fields for this trial."""
+            plan: GraspPlan | None = None, rng: np.random.Generator | None = None,
+            observer: Callable[[World], None] | None = None, **overrides) -> TrialResult:
+        """One trial; ``observer`` watches every step; overrides replace TrialConfig fields."""
         cfg = replace(self.config, **overrides) if overrides else self.config
-        return run_trial(self.world(hand, obj), grasp_type, plan=plan, config=cfg, seed=seed)
+        world = self.world(hand, obj)
+        world.on_step = observer
+        try:
+            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed,
+                             plans=self._plans[(str(hand.source), str(obj.source))])
+        finally:
+            world.on_step = None
 
     def close(self) -> None:
         """Close every world."""
         for world in self._worlds.values():
             world.close()
         self._worlds.clear()
+        self._plans.clear()
 
     def __enter__(self) -> TrialRunner:
         return self

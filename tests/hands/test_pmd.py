@@ -10,7 +10,6 @@ from graspsim.errors import RecordingError, SpecError
 from graspsim.glove.pmd_protocol import ProtocolParams
 from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.hands import load_hand
-from graspsim.hands.mapping import compile_mapping
 from graspsim.hands.pmd import line_angle_deg, load_basis
 from graspsim.hands.pmd_fit import (
     box_multiples,
@@ -22,6 +21,7 @@ from graspsim.hands.pmd_fit import (
     mode_origin,
     pca,
 )
+from graspsim.mapping.joints import compile_mapping
 
 
 @pytest.fixture(scope="module")

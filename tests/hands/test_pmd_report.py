@@ -7,7 +7,6 @@ from graspsim.errors import SpecError
 from graspsim.glove.pmd_protocol import TABLE_II_JOINTS, ProtocolParams
 from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.hands import load_hand
-from graspsim.hands.mapping import compile_mapping
 from graspsim.hands.pmd import PmdBasis
 from graspsim.hands.pmd_analysis import (
     finger_capture,
@@ -18,6 +17,7 @@ from graspsim.hands.pmd_analysis import (
 )
 from graspsim.hands.pmd_fit import fit_basis, load_samples
 from graspsim.hands.pmd_report import FIGURES, write_report
+from graspsim.mapping.joints import compile_mapping
 
 J = len(TABLE_II_JOINTS)
 

@@ -8,9 +8,9 @@ from graspsim.glove.pmd_protocol import JOINT_GROUPS, SESSION_PARAMS, group_size
 from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.glove.recording_io import read_recording
 from graspsim.hands import load_hand
-from graspsim.hands.mapping import compile_mapping
 from graspsim.hands.pmd import load_basis
 from graspsim.hands.pmd_fit import fit_basis, load_samples
+from graspsim.mapping.joints import compile_mapping
 
 SESSION = data_dir("recordings") / "pmd"
 BASIS = data_dir("models") / "sah" / "pmd"

@@ -1,0 +1,333 @@
+"""Glove stream → calibration → recognition → pre-shape → mapping → hands → physics trials.
+
+A :class:`Session` consumes glove frames one at a time (live or replayed). Every frame is
+calibrated, completed to a 22-joint human posture, mapped onto each robot hand and sent as
+joint targets to that hand's own PyBullet world, where the hand follows the glove. The
+online classifier watches the stream; at each hold key frame it names the grasp type, each
+robot hand takes the type's pre-shape and the physics trial runs on the session's object.
+What happens is told to sinks as events (graspsim.pipeline.events), never as internals.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from graspsim.classify.choice import CONFIDENCE_THRESHOLD, choose_preshape
+from graspsim.errors import GraspSimError, UnknownNameError
+from graspsim.estimate import HumanPoseCompleter
+from graspsim.glove.angles import to_radians
+from graspsim.hands import HandSpec, load_hand
+from graspsim.mapping.joints import JointMapping
+from graspsim.model.transforms import transform
+from graspsim.pipeline.events import (
+    FrameProcessed,
+    GraspEvent,
+    GraspRecognised,
+    HandInfo,
+    HandOutcome,
+    SessionEnded,
+    SessionStarted,
+    Sink,
+    StreamStarted,
+    TrialDone,
+)
+from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
+
+#: Hands a session drives when none are named.
+DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """What a session drives and how it decides."""
+
+    hands: tuple[str, ...] = DEFAULT_HANDS
+    object: str | None = None  # None: the recording's object, else the type's default object
+    threshold: float = CONFIDENCE_THRESHOLD  # below this class probability: ``unknown``
+    closing: str = "type"  # closing posture: the type's closed posture, or "mapped" from the glove
+    accel: float = 9.81
+    seed: int = 0
+    #: how a hand follows the glove in its world: "kinematic" sets its joints to the mapped
+    #: posture each frame (nothing to collide with, so no physics is needed and it is cheap);
+    #: "physics" sends the posture as motor targets and steps the world follow_steps times
+    follow: str = "kinematic"
+    follow_steps: int = 1
+    #: glove → robot: "direct", or "pmd:M" (direct, then the hand's M-PMD space and its box)
+    mapping: str = "direct"
+    #: sample each trial every trace_every physics steps into the TrialDone event (0: no
+    #: trace); render_every > 0 also renders a tiny-renderer image every that many steps
+    trace_every: int = 0
+    render_every: int = 0
+
+    def __post_init__(self):
+        from graspsim.mapping.pmd import parse_mapping_kind
+
+        parse_mapping_kind(self.mapping)
+        if self.follow not in ("kinematic", "physics"):
+            raise GraspSimError(f"follow: expected 'kinematic' or 'physics', got {self.follow!r}")
+        if self.closing not in ("type", "mapped"):
+            raise GraspSimError(f"closing: expected 'type' or 'mapped', got {self.closing!r}")
+        if not 0.0 <= self.threshold <= 1.0:
+            raise GraspSimError(f"threshold: expected a probability in [0, 1], got "
+                                f"{self.threshold}")
+
+
+@functools.cache
+def _objects_by_type() -> dict[str, tuple[str, ...]]:
+    from graspsim.scene import list_objects, load_object
+
+    table: dict[str, list[str]] = {}
+    for name in list_objects():
+        for grasp_type in load_object(name).grasp_types:
+            table.setdefault(grasp_type, []).append(name)
+    return {k: tuple(v) for k, v in table.items()}
+
+
+def default_object_for(grasp_type: str) -> str:
+    """The library object a grasp type uses when the session names none."""
+    names = _objects_by_type().get(grasp_type)
+    if not names:
+        raise UnknownNameError(f"object for grasp type {grasp_type}", grasp_type,
+                               sorted({n for v in _objects_by_type().values() for n in v}))
+    return names[0]
+
+
+class HandDriver:
+    """One hand in its own world, following mapped glove postures; trials via a TrialRunner."""
+
+    def __init__(self, hand: HandSpec, mapping: JointMapping, config: SessionConfig):
+        from graspsim.sim.trial import TrialConfig, TrialRunner
+        from graspsim.sim.world import World
+
+        self.hand, self.mapping, self.config = hand, mapping, config
+        self.world = World()
+        self.world.add_hand(hand)
+        self.runner = TrialRunner(config=TrialConfig(accel=config.accel))
+        self.targets = np.zeros(len(hand.joint_names))
+
+    def follow(self, human22: np.ndarray) -> np.ndarray:
+        """Put the hand in the mapped posture (see SessionConfig.follow); returns the targets."""
+        self.targets = self.mapping.full(human22)
+        if self.config.follow == "kinematic":
+            self.world.set_joint_positions(self.targets)
+        else:
+            self.world.set_joint_targets(self.targets)
+            self.world.step(self.config.follow_steps)
+        return self.targets
+
+    def joint_positions(self) -> np.ndarray:
+        """Current joint angles over the hand's joint names."""
+        return self.world.joint_array()
+
+    def base_matrix(self) -> np.ndarray:
+        """World from the hand's base link in its following world."""
+        return self.world.palm_matrix() @ np.linalg.inv(transform(*self.hand.palm_frame))
+
+    def trial(self, grasp_type: str, obj, preshape: dict[str, float],
+              closed: dict[str, float] | None, rng: np.random.Generator):
+        """Run the physics trial with a caller-given pre-shape; returns (result, trace)."""
+        from graspsim.sim.trace import TraceRecorder
+
+        plan = self.runner.plan(self.hand, obj, grasp_type)
+        plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
+        recorder = None
+        if self.config.trace_every > 0:
+            recorder = TraceRecorder(self.runner.world(self.hand, obj), self.config.trace_every,
+                                     render_every=self.config.render_every)
+        result = self.runner.run(self.hand, obj, grasp_type, plan=plan, rng=rng,
+                                 observer=recorder.observer() if recorder else None)
+        return result, (recorder.trace() if recorder else None)
+
+    def close(self) -> None:
+        """Close every world of this hand."""
+        self.world.close()
+        self.runner.close()
+
+
+def build_mappings(hands: Iterable[str], kind: str = "direct") -> dict[str, JointMapping]:
+    """Load each named hand and compile its glove mapping (``direct`` or ``pmd:M``)."""
+    from graspsim.mapping.pmd import mapping_for
+
+    out = {}
+    for name in hands:
+        hand = load_hand(name)
+        out[hand.name] = mapping_for(hand, kind)
+    return out
+
+
+class Session:
+    """Drives hands from a glove stream and runs a trial at each recognised grasp."""
+
+    def __init__(self, config: SessionConfig, classifier, sinks: Sequence[Sink] = (),
+                 on_event: Callable[[GraspEvent], None] | None = None):
+        self.config = config
+        self.classifier = classifier
+        self.sinks = list(sinks)
+        self.on_event = on_event
+        self.rng = np.random.default_rng(config.seed)
+        self.mappings = build_mappings(config.hands, config.mapping)
+        self.drivers = {name: HandDriver(m.hand, m, config) for name, m in self.mappings.items()}
+        self.events: list[GraspEvent] = []
+        self.frames = 0
+        self.dropped = 0
+        self.unknown = 0
+        self.online = None
+        self._labels: str | None = None
+        self._object_hint: str | None = None
+        self._source = ""
+        self._objects: dict[str, object] = {}
+        self._emit("begin", SessionStarted(tuple(
+            HandInfo(name, d.hand, d.base_matrix()) for name, d in self.drivers.items())))
+
+    def _emit(self, hook: str, event) -> None:
+        for sink in self.sinks:
+            getattr(sink, hook)(event)
+
+    def begin(self, channels: tuple[str, ...], rate_hz: float, calibration=None,
+              units: str = "raw", label: str | None = None, object_name: str | None = None,
+              source: str = "") -> None:
+        """Start a new stream (a file, a glove): its layout, rate, calibration and context."""
+        from graspsim.classify.online import OnlineGraspClassifier
+
+        self.channels = tuple(channels)
+        self.calibration = calibration
+        self.units = units
+        self.rate_hz = float(rate_hz)
+        angle_units = "rad" if (calibration is not None or units in ("rad", "deg")) else "raw"
+        self.online = OnlineGraspClassifier.from_model(self.classifier, rate_hz, self.channels,
+                                                       None, angle_units)
+        self.completer = HumanPoseCompleter(self.channels)
+        self._labels, self._object_hint, self._source = label, object_name, source
+        self._emit("on_stream", StreamStarted(source, self.rate_hz))
+
+    # ------------------------------------------------------------------ per frame
+    def angles(self, values: np.ndarray) -> np.ndarray:
+        """Calibrated joint angles (radians) over the session's channels."""
+        return to_radians(values, self.units, self.channels, self.calibration, strict=False)
+
+    def push(self, frame: GloveFrame) -> GraspEvent | None:
+        """Process one glove frame; returns a GraspEvent when a grasp was recognised and tried."""
+        if frame.values is None or not np.all(np.isfinite(frame.values)):
+            self.dropped += 1
+            return None
+        self.frames += 1
+        angles = self.angles(frame.values)
+        human22 = self.completer.complete(angles)
+        targets = {name: d.follow(human22) for name, d in self.drivers.items()}
+        prediction = self.online.push(angles, frame.time)
+        if self.sinks:
+            current = self.online.current()
+            synergy = {name: (d.mapping.coordinate_names, d.mapping.last_coordinates)
+                       for name, d in self.drivers.items()
+                       if getattr(d.mapping, "last_coordinates", None) is not None}
+            self._emit("on_frame", FrameProcessed(
+                frame, human22, targets, None if current is None else current.probabilities,
+                self.online.segmenter.state, synergy))
+        if prediction is None:
+            return None
+        return self._grasp(prediction, human22, frame.time)
+
+    def _object(self, name: str):
+        from graspsim.scene import load_object
+
+        if name not in self._objects:
+            self._objects[name] = load_object(name)
+        return self._objects[name]
+
+    def _grasp(self, prediction: GraspPrediction, human22: np.ndarray, t: float) -> GraspEvent:
+        p_best = max(prediction.probabilities.values())
+        chosen = prediction.label if p_best >= self.config.threshold else UNKNOWN
+        if chosen == UNKNOWN:
+            self.unknown += 1
+        recognised = GraspRecognised(len(self.events), float(t), self._labels, prediction,
+                                     chosen, self._source)
+        self._emit("on_grasp", recognised)
+        object_name = self.config.object or self._object_hint
+        outcomes, preliminary = [], {}
+        for driver in self.drivers.values():
+            outcome, trace, spec = self._hand_trial(driver, prediction, chosen, object_name,
+                                                    human22, preliminary)
+            outcomes.append(outcome)
+            self._emit("on_trial", TrialDone(recognised, outcome, trace, spec))
+        event = GraspEvent(recognised.index, recognised.time, self._labels, prediction, chosen,
+                           tuple(outcomes), source=self._source, preliminary=preliminary)
+        self.events.append(event)
+        if self.on_event is not None:
+            self.on_event(event)
+        return event
+
+    def _hand_trial(self, driver: HandDriver, prediction: GraspPrediction, chosen: str,
+                    object_name: str | None, human22: np.ndarray, preliminary: dict):
+        hand, name = driver.hand, driver.hand.name
+        mapped = dict(zip(hand.independent_joints,
+                          driver.mapping.independent(human22).tolist(), strict=True))
+        preliminary[name] = mapped
+        kind, preshape = choose_preshape(prediction, hand, self.config.threshold)
+        grasp_type = kind if kind in GRASP_TYPES else None
+        obj = object_name or (default_object_for(grasp_type) if grasp_type else None)
+        if grasp_type is None and obj is not None:
+            grasp_type = self._object(obj).grasp_types[0]
+        if grasp_type is None or obj is None:
+            return (HandOutcome(name, chosen, obj, None,
+                                "grasp type unknown and no object given"), None, None)
+        closed = mapped if self.config.closing == "mapped" else None
+        try:
+            spec = self._object(obj)
+            result, trace = driver.trial(grasp_type, spec, preshape, closed, self.rng)
+        except GraspSimError as exc:
+            return HandOutcome(name, grasp_type, obj, None, str(exc)), None, None
+        return HandOutcome(name, grasp_type, obj, result), trace, spec
+
+    # ------------------------------------------------------------------ streams
+    def run(self, frames: Iterable[GloveFrame], realtime: bool = False,
+            labels: Sequence[str] | None = None) -> list[GraspEvent]:
+        """Consume frames until the source ends; paced to their timestamps when ``realtime``.
+
+        ``labels`` (one per frame, by sequence number) says what each frame truly shows,
+        for streams that hold several grasps (a synthetic session).
+        """
+        if self.online is None:
+            raise GraspSimError("Session.run: call begin() with the stream's layout first")
+        start_wall, start_time = None, None
+        found = []
+        for frame in frames:
+            if realtime:
+                if start_wall is None:
+                    start_wall, start_time = time.perf_counter(), frame.time
+                delay = (frame.time - start_time) - (time.perf_counter() - start_wall)
+                if delay > 0:
+                    time.sleep(delay)
+            if labels is not None and 0 <= frame.seq < len(labels):
+                self._labels = labels[frame.seq]
+            event = self.push(frame)
+            if event is not None:
+                found.append(event)
+        return found
+
+    def run_source(self, source) -> list[GraspEvent]:
+        """Begin a SessionSource (graspsim.pipeline.sources), run it to its end, close it."""
+        try:
+            self.begin(source.channels, source.rate_hz, source.calibration, source.units,
+                       source.label, source.object, source.name)
+            return self.run(source.frames, realtime=source.realtime, labels=source.labels)
+        finally:
+            source.close()
+
+    def close(self) -> None:
+        """Close every world and end the sinks (idempotent)."""
+        for d in self.drivers.values():
+            d.close()
+        sinks, self.sinks = self.sinks, []
+        for sink in sinks:
+            sink.end(SessionEnded(self.frames, self.dropped))
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
