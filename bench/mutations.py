@@ -124,8 +124,8 @@ MUTATIONS: tuple[Mutation, ...] = (
       "return np.clip(values, lo, hi)", "return values",
       ("tests/mapping/test_joint_mapping.py",), "mapped targets leave the joint limits"),
     M("mapping-gain-ignored", "graspsim/mapping/joints.py",
-      "matrix[rows[joint], col[human]] += gain * _number(",
-      "matrix[rows[joint], col[human]] += _number(",
+      "matrix[rows[joint], col[human]] += gain * r.number(",
+      "matrix[rows[joint], col[human]] += r.number(",
       ("tests/mapping/test_joint_mapping.py",), "a mapping entry's gain ignored"),
     # -- forward kinematics -------------------------------------------------------------------
     M("fk-rotation-order", "graspsim/hands/kinematics.py",

@@ -103,21 +103,25 @@ def test_a_source_failing_half_way_keeps_what_was_produced(tmp_path):
     first = replay_source(RECORDINGS / "s05" / "hook_02.csv")
     second = replay_source(RECORDINGS / "s05" / "power_02.csv")
 
+    on_disk = []  # what results.csv held at the moment of the failure, before any cleanup
+
     def frames():
         yield from first.frames
         for i, frame in enumerate(second.frames):
             if i == 60:  # mid-reach of the second grasp: the cable is pulled
+                on_disk.append(results.read_text().splitlines())
                 raise GloveDisconnectedError("emulated: cable pulled")
             yield frame
 
+    results, rrd = tmp_path / "results.csv", tmp_path / "run.rrd"
     broken = SessionSource("flaky-glove", frames(), first.channels, first.rate_hz,
                            first.units, first.calibration, False)
-    results, rrd = tmp_path / "results.csv", tmp_path / "run.rrd"
     with pytest.raises(GloveDisconnectedError):
         run_sources([broken], SessionConfig(hands=("bh3",)), "default", rrd=rrd,
                     progress=False, results=results)
     rows = results.read_text().splitlines()
     assert len(rows) == 2 and ",hook," in rows[1]
+    assert on_disk == [rows]  # the first grasp's row was flushed as it happened
     from rerun.chunk import RrdReader
 
     entities = {c.entity_path for c in RrdReader(rrd).stream().to_chunks()}
