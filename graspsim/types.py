@@ -53,6 +53,20 @@ FINGER15_CHANNELS: tuple[str, ...] = tuple(
     c for c in CYBERGLOVE18_CHANNELS if not c.startswith(("palm.", "wrist."))
 )
 
+#: The stretch-sensing glove's nine strain sensors in frame order (seed 001, Fig. 1c; see
+#: docs/stretch-glove.md). Names say where the trace lies: t/i/m = thumb/index/middle.
+STRETCH9_CHANNELS: tuple[str, ...] = (
+    "stretch.t_ip", "stretch.t_mcp", "stretch.t_cmc_flex", "stretch.t_cmc_abd",
+    "stretch.i_pip", "stretch.i_mcp", "stretch.m_pip", "stretch.m_mcp", "stretch.im_abd",
+)
+
+#: The ten joint angles the stretch glove estimates (seed 001's 10-DoF FK model).
+STRETCH_JOINTS: tuple[str, ...] = (
+    "thumb.cmc_flex", "thumb.cmc_abd", "thumb.mcp", "thumb.ip",
+    "index.mcp_flex", "index.mcp_abd", "index.pip",
+    "middle.mcp_flex", "middle.mcp_abd", "middle.pip",
+)
+
 #: Phases of a grasp trial in a glove recording (per-frame ``phase`` column).
 GRASP_PHASES: tuple[str, ...] = ("rest", "reach", "close", "hold", "release")
 

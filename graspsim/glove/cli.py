@@ -19,9 +19,12 @@ def register(subparsers) -> None:
     e = sub.add_parser("emulate", help="emulated glove on a pseudo-terminal",
                        description="Open a pty that speaks the CyberGlove protocol (G, S, "
                        "Ctrl-C, t). Prints the device path as the first line on stdout.")
+    e.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
+                   help="glove family to emulate (stretch: seed 001, docs/stretch-glove.md)")
     e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
     e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
-    e.add_argument("--rate", type=float, default=100.0, help="stream rate in Hz (default 100)")
+    e.add_argument("--rate", type=float, default=None,
+                   help="stream rate in Hz (default 100; the stretch glove 60)")
     e.add_argument("--status", action="store_true", help="send the status byte")
     e.add_argument("--corrupt", type=float, default=0.0, help="probability a record is corrupted")
     e.add_argument("--drop", type=float, default=0.0, help="probability a record is dropped")
@@ -34,6 +37,7 @@ def register(subparsers) -> None:
     r = sub.add_parser("record", help="record frames from a glove to a file",
                        description="Record from a serial glove (or emulator) to graspsim CSV.")
     r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
+    r.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove")
     g = r.add_mutually_exclusive_group(required=True)
     g.add_argument("--frames", type=int)
     g.add_argument("--seconds", type=float)
@@ -77,6 +81,10 @@ def register(subparsers) -> None:
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_synth)
 
+    from graspsim.glove.stretch_cli import register_glove_commands
+
+    register_glove_commands(sub)
+
 
 def _replay(args: argparse.Namespace) -> int:
     from graspsim.glove.recording_io import read_recording, summarize
@@ -116,8 +124,14 @@ def _synth(args: argparse.Namespace) -> int:
 
 
 def _emulate(args: argparse.Namespace) -> int:
+    if args.glove == "stretch":
+        from graspsim.glove.stretch_emulator import run_stretch_emulator_cli
+
+        return run_stretch_emulator_cli(args)
     from graspsim.glove.emulator import run_emulator_cli
 
+    if args.rate is None:
+        args.rate = 100.0
     return run_emulator_cli(args)
 
 

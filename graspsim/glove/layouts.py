@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from graspsim.errors import SpecError, UnknownNameError
-from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS
+from graspsim.types import CYBERGLOVE18_CHANNELS, CYBERGLOVE22_CHANNELS, STRETCH9_CHANNELS
 from graspsim.yamlfile import read_yaml_mapping
 
 #: Units a layout or recording may declare.
@@ -41,7 +41,10 @@ class Layout:
 
 CYBERGLOVE18 = Layout("cyberglove18", CYBERGLOVE18_CHANNELS)
 CYBERGLOVE22 = Layout("cyberglove22", CYBERGLOVE22_CHANNELS)
-LAYOUTS: dict[str, Layout] = {CYBERGLOVE18.name: CYBERGLOVE18, CYBERGLOVE22.name: CYBERGLOVE22}
+#: The stretch-sensing glove of seed 001: nine 16-bit ADC channels (docs/stretch-glove.md).
+STRETCH9 = Layout("stretch9", STRETCH9_CHANNELS)
+LAYOUTS: dict[str, Layout] = {CYBERGLOVE18.name: CYBERGLOVE18, CYBERGLOVE22.name: CYBERGLOVE22,
+                              STRETCH9.name: STRETCH9}
 
 
 def get_layout(name_or_path: str | Path) -> Layout:
@@ -69,7 +72,7 @@ def load_layout(path: str | Path) -> Layout:
 
 def layout_for_sensor_count(n: int) -> Layout:
     """The CyberGlove layout with ``n`` sensors (18 or 22)."""
-    for layout in LAYOUTS.values():
+    for layout in (CYBERGLOVE18, CYBERGLOVE22):
         if len(layout) == n:
             return layout
     raise UnknownNameError("CyberGlove sensor count", str(n), ["18", "22"])

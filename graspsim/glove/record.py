@@ -11,14 +11,18 @@ from graspsim.glove.serial_glove import SerialGlove
 
 def record(port: str, output: str, n_frames: int | None = None, seconds: float | None = None,
            baud: int = 115200, rate_hz: float | None = None, mode: str = "stream",
-           timeout: float = 2.0, calibration: str | None = None) -> dict:
-    """Record to ``output``; on a glove error the file keeps every frame received before it."""
+           timeout: float = 2.0, calibration: str | None = None, glove: str = "cyberglove") -> dict:
+    """Record to ``output``; on a glove error the file keeps every frame received before it.
+
+    ``glove`` is ``cyberglove`` or ``stretch`` (the stretch-sensing glove of seed 001).
+    """
     cal = None
     if calibration:
         from graspsim.glove.calibration import Calibration
 
         cal = Calibration.load(calibration)
-    with SerialGlove(port, baud, timeout, mode, rate_hz) as glove:
+    driver = serial_driver(glove)
+    with driver(port, baud, timeout, mode, rate_hz) as glove:
         meta = {"port": port, "sensors": glove.n_sensors}
         with RecordingWriter(output, glove.channels, units="rad" if cal else "raw",
                              rate_hz=rate_hz, meta=meta) as writer:
@@ -35,10 +39,21 @@ def record(port: str, output: str, n_frames: int | None = None, seconds: float |
                 "status_byte": glove.has_status, **glove.counters()}
 
 
+def serial_driver(glove: str) -> type[SerialGlove]:
+    """The serial driver class of a glove family (``cyberglove`` or ``stretch``)."""
+    if glove == "cyberglove":
+        return SerialGlove
+    if glove == "stretch":
+        from graspsim.glove.stretch_serial import StretchSerialGlove
+
+        return StretchSerialGlove
+    raise GloveError(f"unknown glove family {glove!r} (known: cyberglove, stretch)")
+
+
 def record_cli(args, out) -> int:
     """CLI handler."""
     info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
-                  args.mode, args.timeout, args.calibration)
+                  args.mode, args.timeout, args.calibration, getattr(args, "glove", "cyberglove"))
     if args.json:
         print(json.dumps(info), file=out)
     else:
