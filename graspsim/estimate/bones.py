@@ -45,11 +45,12 @@ def initial_signal(rec: Recording, settle: int = 15) -> np.ndarray:
 
 
 def zero_pose_signal(rec: Recording) -> np.ndarray:
-    """Mean counts of the last worn zero-pose run: the sensor bias removed before Eq. 1."""
+    """Median counts over the first half of the last worn zero-pose run (the bias of Eq. 1)."""
     runs = label_runs(rec, "worn")
     if not runs:
         raise RecordingError(f"{rec.source}: no 'worn' (zero pose) frames to remove the bias")
-    return rec.values[runs[-1]].mean(axis=0)
+    r = runs[-1]
+    return np.median(rec.values[r.start:max(r.start + 1, (r.start + r.stop) // 2)], axis=0)
 
 
 class BoneLengthGP:
@@ -104,3 +105,48 @@ def leave_one_out(X: np.ndarray, Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         p, s = gp.predict(X[i:i + 1], return_std=True)
         pred[i], std[i] = p[0], s[0]
     return pred, std
+
+
+def auto_label(rec: Recording, rest_margin: float = 300.0, still_std: float = 40.0,
+               window: int = 30) -> Recording:
+    """Label an unlabelled live session: ``rest`` (glove off), ``worn`` (still at zero pose
+    right after a donning) and ``motion`` (everything after the last donning's still part).
+
+    Rest frames sit within ``rest_margin`` counts of every channel's floor; a worn run is the
+    still stretch (moving std below ``still_std``) that follows a rest run.
+    """
+    v = np.asarray(rec.values, float)
+    if len(v) < 4 * window:
+        raise RecordingError(f"{rec.source}: {len(v)} frames is too short for a session")
+    floor = np.percentile(v, 1, axis=0)
+    rest = np.all(v < floor + rest_margin, axis=1)
+    pad = np.pad(v, ((window // 2, window - window // 2 - 1), (0, 0)), mode="edge")
+    c1 = np.cumsum(np.vstack([np.zeros((1, v.shape[1])), pad]), axis=0)
+    c2 = np.cumsum(np.vstack([np.zeros((1, v.shape[1])), pad ** 2]), axis=0)
+    mean = (c1[window:] - c1[:-window]) / window
+    std = np.sqrt(np.maximum((c2[window:] - c2[:-window]) / window - mean ** 2, 0.0))
+    still = np.all(std < still_std, axis=1) & ~rest
+    labels = np.full(len(v), "motion", dtype=object)
+    labels[rest] = "rest"
+    i, n = 0, len(v)
+    last_worn_end = 0
+    while i < n:
+        if rest[i] or (i > 0 and not rest[i - 1]):
+            i += 1
+            continue
+        j = i  # first frame after a rest run: the glove is on
+        while j < n and still[j]:
+            j += 1
+        end = min(n, j)
+        for k in range(i, end):
+            labels[k] = "worn"
+        last_worn_end = max(last_worn_end, end)
+        i = max(end, i + 1)
+    for k in range(last_worn_end):
+        if labels[k] == "motion":
+            labels[k] = "worn" if not rest[k] else "rest"
+    if not (labels == "rest").any() or not (labels == "worn").any():
+        raise RecordingError(f"{rec.source}: found no don/doff (rest, then still worn) frames; "
+                             "a personalise session starts with the glove off, then on")
+    return type(rec)(rec.times, rec.values, rec.channels, rec.units, rec.layout, rec.rate_hz,
+                     tuple(str(x) for x in labels), rec.phases, rec.meta, rec.source)

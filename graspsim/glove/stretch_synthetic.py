@@ -293,3 +293,86 @@ def write_stretch_set(out_dir: str | Path, n_subjects: int = 13, seed: int = 1,
                                                                     sort_keys=False))
         files += 5
     return {"output": str(out), "subjects": n_subjects, "files": files, "seed": seed}
+
+
+def _small_rotations(rng: np.random.Generator, n: int, std_rad: float) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(rng.normal(0.0, std_rad, (n, 3))).as_matrix()
+
+
+def mocap_thumb_rotations(subject: StretchSubject, rng: np.random.Generator,
+                          noise_deg: float = 0.5, cycles: int = 3,
+                          rate_hz: float = sp.RATE_HZ) -> tuple[np.ndarray, np.ndarray]:
+    """Motion-capture rotations of the thumb metacarpal (CMC flexion poses) and proximal
+    phalanx (MCP flexion poses), each relative to the zero pose, with marker noise (n, 3, 3).
+    """
+    from graspsim.hands.hand10 import thumb_rotations
+
+    out = []
+    for pose in ("thumb_cmc_flex", "thumb_mcp_flex"):
+        motion, labels = refinement_motion(rng, cycles, rate_hz)
+        q = motion[np.asarray(labels) == pose]
+        r_meta, r_prox, _ = thumb_rotations(subject.alpha_abd, subject.gamma_roll, q)
+        r0_meta, r0_prox, _ = thumb_rotations(subject.alpha_abd, subject.gamma_roll,
+                                              np.zeros((1, N_JOINTS)))
+        r_bone = r_meta if pose == "thumb_cmc_flex" else r_prox
+        r0 = r0_meta[0] if pose == "thumb_cmc_flex" else r0_prox[0]
+        rel = _small_rotations(rng, len(q), np.deg2rad(noise_deg)) @ r_bone @ r0.T
+        out.append(rel)
+    return out[0], out[1]
+
+
+def square_tracing_motion(subject: StretchSubject, rng: np.random.Generator,
+                          side_mm: float | None = None, strokes_s: float = 3.0,
+                          rate_hz: float = sp.RATE_HZ, laps: int = 1,
+                          ik_every: int = 4) -> np.ndarray:
+    """Joint angles (n, 10) whose true index and thumb tips trace squares (Fig. 5a).
+
+    The index tip traces a square of ``side_mm`` (20 mm for small hands, 25 mm for large)
+    in the plane across the finger's motion; the thumb tip traces one of the same size in its
+    own workspace; each side is one 3 s stroke. Solved by damped least-squares IK on every
+    ``ik_every``-th sample, linearly interpolated between.
+    """
+    from scipy.optimize import least_squares
+
+    from graspsim.hands.hand10 import fingertip_positions
+
+    side = side_mm if side_mm is not None else (20.0 if subject.group == "small" else 25.0)
+    bones = subject.bones * 1e3
+    q0 = np.zeros(N_JOINTS)
+    for j, deg in {"index.mcp_flex": 45, "index.pip": 45, "middle.mcp_flex": 30,
+                   "middle.pip": 30, "thumb.cmc_flex": 20, "thumb.cmc_abd": 25,
+                   "thumb.mcp": 25, "thumb.ip": 25}.items():
+        q0[_J[j]] = np.deg2rad(deg)
+    tips0 = fingertip_positions(bones, subject.alpha_abd, subject.gamma_roll, q0[None],
+                                subject.dip_ratio)[0]
+    n_side = int(round(strokes_s * rate_hz))
+    t = (0.5 - 0.5 * np.cos(np.pi * np.arange(n_side) / n_side))[:, None]
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1], [-1, -1]]) * side / 2
+    path2 = np.vstack([corners[i] + t * (corners[i + 1] - corners[i]) for i in range(4)] * laps)
+    lo, hi = np.deg2rad(RANGE_DEG[:, 0]), np.deg2rad(RANGE_DEG[:, 1])
+    targets = {"index": (1, [_J[j] for j in ("index.mcp_flex", "index.mcp_abd", "index.pip")],
+                         np.array([[0, 1, 0], [0, 0, 1]])),
+               "thumb": (0, [_J[j] for j in ("thumb.cmc_flex", "thumb.cmc_abd", "thumb.mcp",
+                                             "thumb.ip")], np.array([[0, 1, 0], [1, 0, 0]]))}
+    n_all = len(path2)
+    keys = np.unique(np.append(np.arange(0, n_all, ik_every), n_all - 1))
+    path2 = path2[keys]
+    q = np.tile(q0, (len(path2), 1))
+    for tip, joints, plane in targets.values():
+        cur = q0[joints].copy()
+        for k, p2 in enumerate(path2):
+            goal = tips0[tip] + p2 @ plane
+
+            def resid(v, k=k, goal=goal, joints=joints, tip=tip):
+                qq = q[k].copy()
+                qq[joints] = v
+                pos = fingertip_positions(bones, subject.alpha_abd, subject.gamma_roll,
+                                          qq[None], subject.dip_ratio)[0, tip]
+                return np.concatenate([pos - goal, 0.05 * (v - q0[joints])])
+
+            cur = least_squares(resid, cur, bounds=(lo[joints], hi[joints])).x
+            q[k, joints] = cur
+    full = np.column_stack([np.interp(np.arange(n_all), keys, q[:, j]) for j in range(N_JOINTS)])
+    return full + np.deg2rad(0.3) * rng.standard_normal(full.shape)

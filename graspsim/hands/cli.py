@@ -41,6 +41,10 @@ def _build(args: argparse.Namespace) -> int:
             human_params["bone_lengths"] = json.loads(Path(args.bone_lengths).read_text())
         except (OSError, json.JSONDecodeError) as exc:
             raise SpecError(args.bone_lengths, None, f"cannot read bone lengths: {exc}") from None
+    if getattr(args, "bones", None):
+        from graspsim.estimate.personal import human_params_from_subject, load_subject
+
+        human_params.update(human_params_from_subject(load_subject(args.bones)))
     if args.hand == "human" and human_params:
         out = Path(args.output or "models/human")
         path = write_human_model(out, **human_params)
@@ -111,6 +115,7 @@ def register(subparsers) -> None:
     b.add_argument("--alpha", type=float, help="human hand: thumb abduction offset (deg)")
     b.add_argument("--gamma", type=float, help="human hand: thumb roll offset (deg)")
     b.add_argument("--bone-lengths", help="human hand: JSON file finger -> lengths (m)")
+    b.add_argument("--bones", help="human hand: subject YAML from `graspsim glove personalise`")
     b.set_defaults(func=_build)
 
     c = sub.add_parser("check", help="load in PyBullet: DOF, limits, masses, self-collisions")

@@ -19,6 +19,8 @@ from graspsim.types import STRETCH_JOINTS
 #: Bone order of the ten-bone vector (matches graspsim.glove.stretch_synthetic.BONES).
 BONES: tuple[str, ...] = ("index.dp", "index.mp", "index.pp", "middle.dp", "middle.mp",
                           "middle.pp", "thumb.dp", "thumb.pp", "thumb.mb", "index.mb")
+#: Their sum as fractions of hand length (Buchholz ratios), to turn bones into a hand length.
+BONE_RATIOS_SUM = 0.097 + 0.143 + 0.265 + 0.108 + 0.170 + 0.277 + 0.158 + 0.196 + 0.251 + 0.374
 MIDDLE_MB_RATIO = 0.373 / 0.374
 KNUCKLE_SPACING = 0.26  # index-middle MCP spacing as a fraction of the index metacarpal
 THUMB_CMC = (0.12, -0.10, -0.28)  # thumb CMC position (x, y, z beyond the index) / index MB

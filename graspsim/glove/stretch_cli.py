@@ -1,0 +1,67 @@
+"""``graspsim glove stretch-synth`` and ``graspsim glove personalise`` (stretch glove, seed 001)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def register_glove_commands(sub) -> None:
+    """Add the stretch-glove subcommands to the ``glove`` group."""
+    s = sub.add_parser("stretch-synth", help="write synthetic stretch-glove subjects",
+                       description="Synthetic stretch-glove subjects with ground truth: per "
+                       "subject a session (don/doff, eight refinement poses, free motion), a "
+                       "test session, true joint angles (.npz) and truth YAML.")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--subjects", type=int, default=13)
+    s.add_argument("--seed", type=int, default=1)
+    s.add_argument("--free-seconds", type=float, default=65.0)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_stretch_synth)
+
+    p = sub.add_parser("personalise", help="bone lengths and thumb offsets from a session",
+                       description="Estimate the wearer's bones (GP from the don/doff signal, "
+                       "refined over the eight poses) from a stretch-glove session and write "
+                       "the subject file that `graspsim hands build human --bones` reads. The "
+                       "estimator is calibrated on synthetic subjects (--population, --seed).")
+    p.add_argument("session", help="stretch-glove session recording (raw stretch9, labelled)")
+    p.add_argument("-o", "--output", required=True, help="subject YAML to write")
+    p.add_argument("--population", type=int, default=13, help="calibration subjects")
+    p.add_argument("--seed", type=int, default=1, help="seed of the calibration population")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_personalise)
+
+
+def _stretch_synth(args: argparse.Namespace) -> int:
+    from graspsim.glove.stretch_synthetic import write_stretch_set
+
+    info = write_stretch_set(args.output, args.subjects, args.seed, args.free_seconds)
+    print(json.dumps(info) if args.json else
+          f"wrote {info['files']} files for {info['subjects']} subjects to {args.output}")
+    return 0
+
+
+def _personalise(args: argparse.Namespace) -> int:
+    import warnings
+    from pathlib import Path
+
+    import numpy as np
+    import yaml
+
+    from graspsim.estimate.personal import StretchEstimator, subject_yaml, synthetic_population
+    from graspsim.glove.recording_io import read_recording
+
+    rec = read_recording(args.session)
+    warnings.filterwarnings("ignore", module="sklearn")
+    _, pop = synthetic_population(args.population, np.random.default_rng(args.seed))
+    est = StretchEstimator().fit(pop)
+    result = est.personalise(rec)
+    data = subject_yaml(result, str(args.session))
+    Path(args.output).write_text(yaml.safe_dump(data, sort_keys=False))
+    info = {"output": args.output, "group": data["group"],
+            "refinement_samples": result["refinement_samples"],
+            "bones_mm": {k: round(v * 1e3, 2) for k, v in data["bones_m"].items()}}
+    print(json.dumps(info) if args.json else
+          f"wrote {args.output}: {data['group']} hand, "
+          + ", ".join(f"{k} {v:.1f} mm" for k, v in info["bones_mm"].items()))
+    return 0

@@ -1,0 +1,95 @@
+"""Seed 001 estimation on small synthetic populations: GP bones, refinement, Kalman, thumb, FK."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from graspsim.errors import RecordingError
+from graspsim.estimate import bones, kalman, refine, thumb
+from graspsim.estimate.personal import StretchEstimator, synthetic_population
+from graspsim.glove import stretch_synthetic as ss
+from graspsim.hands.hand10 import FingertipModel, fingertip_positions
+
+warnings.filterwarnings("ignore", module="sklearn")
+
+
+@pytest.fixture(scope="module")
+def population():
+    return synthetic_population(8, np.random.default_rng(11))
+
+
+def test_gp_beats_the_population_mean_on_held_out_subjects(population):
+    subjects, pop = population
+    X = np.array([bones.initial_signal(p.session) for p in pop])
+    Y = np.array([p.bones_mm for p in pop])
+    pred, std = bones.leave_one_out(X, Y)
+    mean_only = np.mean([np.abs(Y[i] - np.delete(Y, i, 0).mean(0)).mean() for i in range(8)])
+    assert np.abs(pred - Y).mean() < 0.8 * mean_only
+    assert np.all(std > 0)
+
+
+def test_refinement_moves_toward_the_truth_and_shrinks_covariance(population):
+    _, pop = population
+    est = StretchEstimator().fit(pop[1:])
+    x0 = est.initial_bones(pop[0].session)
+    samples = ss_samples = pop[0].session.values[np.isin(np.asarray(pop[0].session.labels),
+                                                          list(ss.REFINEMENT_POSES))]
+    traj, P = refine.refine(x0, np.diag(est.prior_var_), ss_samples, est.likelihood_)
+    assert traj.shape == (len(samples), 10) and np.all(np.isfinite(traj))
+    assert np.trace(P) < np.trace(np.diag(est.prior_var_))
+    # the literal recursion believes every sample: its covariance collapses much further
+    _, P_lit = refine.refine(x0, np.diag(est.prior_var_), samples, est.likelihood_,
+                             subject_bias=False)
+    assert np.trace(P_lit) < np.trace(P)
+
+
+def test_kalman_recovers_a_known_linear_system():
+    rng = np.random.default_rng(0)
+    n, d = 3000, 2
+    q = ss._smooth_noise(rng, n, 60.0, 0.3, d)
+    Hs = rng.normal(0, 1, (3, d))
+    y = q @ Hs.T + 0.05 * rng.standard_normal((n, 3))
+    model = kalman.fit_kalman([q[:2000]], [y[:2000]], lags=3)
+    est = kalman.KalmanFilter(model).run(y[2000:])
+    raw = np.linalg.lstsq(Hs, y[2000:].T, rcond=None)[0].T
+    assert np.abs(est - q[2000:]).mean() < np.abs(raw - q[2000:]).mean()
+    assert np.abs(est - q[2000:]).mean() < 0.05
+
+
+def test_kalman_model_round_trips(tmp_path):
+    rng = np.random.default_rng(1)
+    q = ss._smooth_noise(rng, 500, 60.0, 0.3, 2)
+    model = kalman.fit_kalman([q], [q @ np.ones((2, 3)) + 0.01 * rng.standard_normal((500, 3))])
+    model.save(tmp_path / "k.npz")
+    back = kalman.KalmanModel.load(tmp_path / "k.npz")
+    assert np.allclose(back.K, model.K) and back.lags == 6
+
+
+def test_thumb_sweep_finds_the_true_offsets():
+    rng = np.random.default_rng(4)
+    s = ss.make_stretch_subject("x", rng)
+    rel_meta, rel_prox = ss.mocap_thumb_rotations(s, rng, noise_deg=0.3, cycles=2)
+    a, g = thumb.identify_offsets(rel_meta, rel_prox, coarse_deg=2.0, fine_deg=0.1)
+    assert abs(np.rad2deg(a - s.alpha_abd)) < 1.0
+    assert abs(np.rad2deg(g - s.gamma_roll)) < 2.0
+
+
+def test_scalar_fingertip_model_matches_vectorised_fk():
+    rng = np.random.default_rng(2)
+    b = ss.BONE_RATIOS * 185.0
+    q = rng.uniform(-0.3, 1.2, (20, 10))
+    vec = fingertip_positions(b, 0.7, -1.2, q)
+    m = FingertipModel(b, 0.7, -1.2)
+    assert np.allclose(vec, np.array([m.tips(x) for x in q.tolist()]))
+    straight = fingertip_positions(b, 0.0, 0.0, np.zeros((1, 10)))[0]
+    assert straight[1, 0] == pytest.approx(b[9] + b[2] + b[1] + b[0])  # index along x
+
+
+def test_bad_session_names_the_source(population):
+    _, pop = population
+    rec = pop[0].session
+    unlabelled = type(rec)(rec.times, rec.values, rec.channels, rec.units, rec.layout,
+                           rec.rate_hz, None, None, {}, "s.csv")
+    with pytest.raises(RecordingError, match="s.csv"):
+        bones.initial_signal(unlabelled)

@@ -1,0 +1,48 @@
+"""End to end over a pty: emulate a stretch glove playing a session -> record -> personalise ->
+build the personal human hand."""
+
+import numpy as np
+import yaml
+
+from graspsim.cli import main
+from graspsim.glove import stretch_synthetic as ss
+from graspsim.glove.record import record
+from graspsim.glove.recording_io import read_recording
+from graspsim.glove.stretch_emulator import StretchGloveEmulator
+
+
+def test_emulate_record_personalise_build(tmp_path, capsys):
+    rng = np.random.default_rng(5)
+    subject = ss.make_stretch_subject("wearer", rng)
+    session, _ = ss.session_with_truth(subject, rng, donnings=3, cycles=1, free_s=0)
+    # the live session starts with the glove off
+    values = np.vstack([session.values[120:180], session.values])
+    with StretchGloveEmulator(values, rate_hz=1500) as emu:
+        info = record(emu.port, str(tmp_path / "live.csv"), n_frames=len(values) - 5,
+                      glove="stretch")
+    assert info["frames"] == len(values) - 5 and info["dropped"] == 0
+    rec = read_recording(tmp_path / "live.csv")
+    assert rec.labels is None and rec.layout == "stretch9"
+    out = tmp_path / "subject.yaml"
+    assert main(["glove", "personalise", str(tmp_path / "live.csv"), "-o", str(out),
+                 "--population", "6"]) == 0
+    data = yaml.safe_load(out.read_text())
+    est = np.array([data["bones_m"][b] for b in ss.BONES])
+    assert np.abs(est - subject.bones).mean() < 0.004  # within 4 mm on average
+    assert main(["hands", "build", "human", "--bones", str(out), "-o",
+                 str(tmp_path / "me")]) == 0
+    assert (tmp_path / "me" / "hand.urdf").is_file()
+    text = (tmp_path / "me" / "hand.yaml").read_text()
+    assert f"{data['bones_m']['index.pp']:.4f}"[:5] in text  # the personal proximal phalanx
+    capsys.readouterr()
+
+
+def test_personalise_rejects_a_cyberglove_recording(tmp_path, capsys):
+    from graspsim.glove.recording_io import write_recording
+    from graspsim.types import CYBERGLOVE22_CHANNELS, Recording
+
+    rec = Recording(np.arange(300) / 60.0, np.full((300, 22), 100.0), CYBERGLOVE22_CHANNELS)
+    write_recording(rec, tmp_path / "cg.csv")
+    assert main(["glove", "personalise", str(tmp_path / "cg.csv"), "-o",
+                 str(tmp_path / "x.yaml"), "--population", "5"]) == 2
+    assert "stretch9" in capsys.readouterr().err
