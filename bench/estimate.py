@@ -16,7 +16,12 @@ import warnings
 import numpy as np
 
 from graspsim.estimate.bones import zero_pose_signal
-from graspsim.estimate.personal import StretchEstimator, refinement_signals, synthetic_population
+from graspsim.estimate.personal import (
+    StretchEstimator,
+    refinement_signals,
+    rest_signal,
+    synthetic_population,
+)
 from graspsim.estimate.refine import refine
 from graspsim.estimate.thumb import identify_offsets
 from graspsim.glove import stretch_synthetic as ss
@@ -44,12 +49,11 @@ def main() -> int:
     Y = np.array([p.bones_mm for p in pop])
 
     # -- bones, leave one subject out ---------------------------------------------------------
-    init, fin, literal, held = np.zeros_like(Y), np.zeros_like(Y), np.zeros_like(Y), []
+    init, fin, literal = np.zeros_like(Y), np.zeros_like(Y), np.zeros_like(Y)
     trace_fr = np.linspace(0, 1, 6)
     trace = np.zeros((n, len(trace_fr)))
     for i in range(n):
         est = StretchEstimator().fit([p for j, p in enumerate(pop) if j != i])
-        held.append(est)
         res = est.personalise(pop[i].session)
         init[i], fin[i] = res["initial_mm"], res["refined_mm"]
         samples = refinement_signals(pop[i].session)
@@ -64,20 +68,7 @@ def main() -> int:
     bones_ref = float(np.abs(fin - Y).mean())
     bones_lit = float(np.abs(literal - Y).mean())
 
-    # -- joint angles -------------------------------------------------------------------------
-    full = StretchEstimator().fit(pop)
-    groups = {i: full.personalise(pop[i].session)["group"] for i in range(n)}
-    self_err, non_err = {"small": [], "large": []}, {"small": [], "large": []}
-    for i in range(n):
-        q, y = _free(*tests[i])
-        g = groups[i]
-        self_err[g].append(np.rad2deg(np.abs(full.joint_filter(g).run(y) - q)).mean(axis=0))
-        gh = held[i].personalise(pop[i].session)["group"]
-        non_err[gh].append(np.rad2deg(np.abs(held[i].joint_filter(gh).run(y) - q)).mean(axis=0))
-    self_all = float(np.mean([e.mean() for v in self_err.values() for e in v]))
-    non_all = float(np.mean([e.mean() for v in non_err.values() for e in v]))
-
-    # -- thumb offsets ------------------------------------------------------------------------
+    # -- thumb offsets (motion capture of the thumb poses, Eqs. 2-5) --------------------------
     off = []
     for s in subjects:
         rel_meta, rel_prox = ss.mocap_thumb_rotations(s, rng)
@@ -85,25 +76,52 @@ def main() -> int:
         off.append(np.rad2deg([abs(a - s.alpha_abd), abs(g - s.gamma_roll)]))
     off = np.array(off)
 
-    # -- fingertips on the square-tracing task (held-out estimator, refined bones, swept offsets)
-    tip_err = {"small": [], "large": []}
-    for i, s in enumerate(subjects[:args.fingertip_subjects]):
+    # -- joint angles and fingertips, for both Kalman observations ----------------------------
+    square = []
+    for s in subjects[:args.fingertip_subjects]:  # the square-tracing task (Fig. 5), held out
         q = ss.square_tracing_motion(s, rng, ik_every=8)
         jitter = rng.normal(0.0, ss.ANCHOR_STD, 9)
         still = np.deg2rad(0.4) * rng.standard_normal((120, ss.N_JOINTS))
-        bias = ss.sensor_counts(s, still, rng, jitter).mean(axis=0)
-        y = ss.sensor_counts(s, q, rng, jitter) - bias
-        est = held[i]
-        res = est.personalise(pop[i].session)
+        zero = ss.sensor_counts(s, still, rng, jitter).mean(axis=0)
+        rest = ss.sensor_counts(s, still[:60], rng, worn=False).mean(axis=0)
         rel_meta, rel_prox = ss.mocap_thumb_rotations(s, rng)
-        a, g = identify_offsets(rel_meta, rel_prox)
-        q_hat = est.joint_filter(res["group"]).run(y)
-        true_tips = fingertip_positions(s.bones * 1e3, s.alpha_abd, s.gamma_roll, q, s.dip_ratio)
-        est_tips = fingertip_positions(res["refined_mm"], a, g, q_hat)
-        err = np.linalg.norm(est_tips[:, :2] - true_tips[:, :2], axis=-1).mean()
-        tip_err[s.group].append(float(err))
+        square.append((q, ss.sensor_counts(s, q, rng, jitter), zero, rest,
+                       identify_offsets(rel_meta, rel_prox)))
+    modes = {}
+    for mode in ("counts", "linearised"):
+        full = StretchEstimator(mode).fit(pop)
+        held_m = [StretchEstimator(mode).fit([p for j, p in enumerate(pop) if j != i])
+                  for i in range(n)]
+        self_err, non_err, tip_err = [], [], {"small": [], "large": []}
+        for i in range(n):
+            rec, angles = tests[i]
+            mask = np.asarray(rec.labels) == "free"
+            q = angles[mask]
+            zero, rest = zero_pose_signal(rec), rest_signal(rec)
+            r = full.personalise(pop[i].session)
+            y = full.observe(rec.values[mask], zero, rest, r["hand_length_mm"])
+            self_err.append(np.rad2deg(np.abs(full.joint_filter(r["group"]).run(y) - q)).mean(0))
+            r = held_m[i].personalise(pop[i].session)
+            y = held_m[i].observe(rec.values[mask], zero, rest, r["hand_length_mm"])
+            non_err.append(np.rad2deg(np.abs(held_m[i].joint_filter(r["group"]).run(y)
+                                             - q)).mean(0))
+        for i, (q, counts, zero, rest, (a, g)) in enumerate(square):
+            s = subjects[i]
+            r = held_m[i].personalise(pop[i].session)
+            y = held_m[i].observe(counts, zero, rest, r["hand_length_mm"])
+            q_hat = held_m[i].joint_filter(r["group"]).run(y)
+            true_tips = fingertip_positions(s.bones * 1e3, s.alpha_abd, s.gamma_roll, q,
+                                            s.dip_ratio)
+            est_tips = fingertip_positions(r["refined_mm"], a, g, q_hat)
+            err = np.linalg.norm(est_tips[:, :2] - true_tips[:, :2], axis=-1).mean()
+            tip_err[s.group].append(float(err))
+        tips = {g: (float(np.mean(v)) if v else None) for g, v in tip_err.items()}
+        modes[mode] = {"self": float(np.mean(self_err)), "non": float(np.mean(non_err)),
+                       "self_joint": np.mean(self_err, axis=0), "tips": tips, "full": full}
+    groups = {i: modes["counts"]["full"].personalise(pop[i].session)["group"] for i in range(n)}
 
     # -- per-frame cost: Kalman step + fingertip FK --------------------------------------------
+    full = modes["counts"]["full"]
     kf = full.joint_filter("large")
     fk = FingertipModel(fin[0], subjects[0].alpha_abd, subjects[0].gamma_roll)
     _, y = _free(*tests[0])
@@ -114,10 +132,13 @@ def main() -> int:
         times.append(time.perf_counter_ns() - t0)
     p99 = float(np.percentile(times, 99) / 1e3)
 
-    tips_small = float(np.mean(tip_err["small"])) if tip_err["small"] else None
-    tips_large = float(np.mean(tip_err["large"])) if tip_err["large"] else None
-    tips_fmt = " / ".join("-" if t is None else f"{t:.2f}" for t in (tips_small, tips_large))
-    tips_max = max(t for t in (tips_small, tips_large) if t is not None)
+    def tips_fmt(mode):
+        return " / ".join("-" if t is None else f"{t:.2f}"
+                          for t in (modes[mode]["tips"]["small"], modes[mode]["tips"]["large"]))
+
+    def tips_max(mode):
+        return max(t for t in modes[mode]["tips"].values() if t is not None)
+
     groups_n = {g: sum(1 for v in groups.values() if v == g) for g in ("small", "large")}
     rows = [
         ("bones, initial (GP), MAE mm", "2.06", f"{bones_init:.2f}"),
@@ -125,13 +146,16 @@ def main() -> int:
          f"{bones_ref:.2f} ({100 * (bones_ref / bones_init - 1):+.1f} %)"),
         ("bones, refined (Eqs. 9-10 literal), MAE mm", "", f"{bones_lit:.2f}"),
         ("joint angles, self-calibration, MAE deg", "4.16 (3.91 / 5.48 by hand)",
-         f"{self_all:.2f}"),
+         f"{modes['counts']['self']:.2f}"),
         ("joint angles, non-calibration, MAE deg", "4.69 / 7.14 (small / large)",
-         f"{non_all:.2f}"),
+         f"{modes['counts']['non']:.2f}"),
+        ("fingertips (thumb, index), mean 3D error mm", "3.24 / 4.02 (small / large)",
+         tips_fmt("counts")),
+        ("  linearised sensor: joints self / non-cal, deg", "(future work in the seed)",
+         f"{modes['linearised']['self']:.2f} / {modes['linearised']['non']:.2f}"),
+        ("  linearised sensor: fingertips small / large, mm", "", tips_fmt("linearised")),
         ("thumb alpha_abd / gamma_roll sweep, MAE deg", "-",
          f"{off[:, 0].mean():.2f} / {off[:, 1].mean():.2f}"),
-        ("fingertips (thumb, index), mean 3D error mm", "3.24 / 4.02 (small / large)",
-         tips_fmt),
         ("per-frame Kalman + FK, p99 us", "-", f"{p99:.1f}"),
     ]
     print(f"Synthetic stretch-glove subjects: {n} (seed {args.seed}), held out one at a time; "
@@ -143,23 +167,26 @@ def main() -> int:
     print("refinement error over the session (fraction of samples: MAE mm): "
           + ", ".join(f"{f:.1f}: {m:.3f}" for f, m in zip(trace_fr, trace.mean(axis=0),
                                                            strict=True)))
-    per_joint = np.mean([e for v in self_err.values() for e in v], axis=0)
+    per_joint = modes["counts"]["self_joint"]
     print("self-calibration MAE per joint (deg): " + ", ".join(
         f"{j} {e:.1f}" for j, e in zip(STRETCH_JOINTS, per_joint, strict=True)))
     out = {"synthetic": True, "subjects": n, "seed": args.seed,
            "bones_initial_mae_mm": round(bones_init, 3),
            "bones_refined_mae_mm": round(bones_ref, 3),
            "bones_refined_literal_mae_mm": round(bones_lit, 3),
-           "joint_self_cal_mae_deg": round(self_all, 3),
-           "joint_non_cal_mae_deg": round(non_all, 3),
+           "joint_self_cal_mae_deg": round(modes["counts"]["self"], 3),
+           "joint_non_cal_mae_deg": round(modes["counts"]["non"], 3),
            "alpha_mae_deg": round(float(off[:, 0].mean()), 3),
            "gamma_mae_deg": round(float(off[:, 1].mean()), 3),
-           "fingertip_small_mm": tips_small, "fingertip_large_mm": tips_large,
+           "fingertip_mm": modes["counts"]["tips"],
+           "linearised": {"joint_self_cal_mae_deg": round(modes["linearised"]["self"], 3),
+                          "joint_non_cal_mae_deg": round(modes["linearised"]["non"], 3),
+                          "fingertip_mm": modes["linearised"]["tips"]},
            "per_frame_p99_us": round(p99, 2),
            "goals_met": {"bones_initial": bones_init <= 2.06,
                          "bones_refined": bones_ref < bones_init,
-                         "joints_self_cal": self_all <= 4.16,
-                         "fingertips": tips_max <= 4.0, "p99": p99 <= 100.0},
+                         "joints_self_cal": modes["counts"]["self"] <= 4.16,
+                         "fingertips": tips_max("counts") <= 4.0, "p99": p99 <= 100.0},
            "seconds": round(time.perf_counter() - t_start, 1)}
     print(json.dumps(out))
     return 0

@@ -192,7 +192,16 @@ def _register_run(subparsers) -> None:
     p.add_argument("--seconds", type=float, default=None,
                    help="stop a live source after this long (default: until it ends)")
     p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
+    p.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
+                   help="glove family (stretch: seed 001, docs/stretch-glove.md)")
+    p.add_argument("--subject", metavar="YAML",
+                   help="stretch glove: the wearer's file from `graspsim glove personalise`")
     p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
+    p.add_argument("--filter", choices=("none", "kalman"), default="none",
+                   help="CyberGlove: Kalman-filter the calibrated angles (Eq. 1 of seed 001)")
+    p.add_argument("--filter-session", metavar="CSV",
+                   help="calibration session (label, phase columns) to fit the filter from "
+                        "(default: a synthetic subject's calibration session)")
     p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
                    help="how hands follow the glove between grasps: joints set to the mapped "
                         "posture (default) or driven by their motors with physics steps")
@@ -235,7 +244,25 @@ def _run(args: argparse.Namespace) -> int:
     config = _session_config(args)
     source = open_source(args.source, column_map=args.column_map,
                          calibration=args.calibration, baud=args.baud, seed=args.seed,
-                         seconds=args.seconds)
+                         seconds=args.seconds, glove=args.glove, subject=args.subject)
+    if args.filter == "kalman":
+        from graspsim.estimate.angle_filter import (
+            filter_source,
+            fit_from_calibration,
+            synthetic_calibration_filter,
+        )
+
+        if args.filter_session:
+            from graspsim.glove.recording_io import read_recording
+
+            rec = read_recording(args.filter_session)
+            if source.calibration is None:
+                raise GraspSimError(f"{args.filter_session}: --filter kalman needs the "
+                                    "stream's calibration (--calibration)")
+            model = fit_from_calibration(rec, source.calibration)
+        else:
+            model = synthetic_calibration_filter(args.seed, source.rate_hz)
+        source = filter_source(source, model)
     from graspsim.demo import run_sources
 
     report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,

@@ -144,8 +144,13 @@ def synthetic_source(seed: int = 0, rate_hz: float = 50.0, trials: int = 1) -> S
 
 
 def open_source(spec: str, column_map=None, calibration=None, baud: int = 115200,
-                seed: int = 0, seconds: float | None = None) -> SessionSource:
+                seed: int = 0, seconds: float | None = None, glove: str = "cyberglove",
+                subject: str | None = None) -> SessionSource:
     """Parse ``replay:FILE``, ``serial:PORT``, ``emulate`` or ``synthetic`` and open it."""
+    if glove == "stretch":  # seed 001's glove: Kalman joint angles (graspsim.estimate)
+        from graspsim.estimate.stretch_stream import open_stretch_source
+
+        return open_stretch_source(spec, subject, baud, seed, seconds)
     kind, _, arg = spec.partition(":")
     if kind == "replay":
         if not arg:

@@ -60,11 +60,69 @@ def check_session(rec: Recording) -> None:
                              f"{', '.join(STRETCH9_CHANNELS)}), got {rec.layout} in {rec.units}")
 
 
+@dataclass(frozen=True)
+class SensorCharacterisation:
+    """A glove's bench characterisation: dR/R0 = gauge e + gauge2 e^2, counts per dR/R0 and
+    the traces' rest lengths (m). Used only by the ``linearised`` observation."""
+
+    gauge: float
+    gauge2: float
+    counts_per_unit: float
+    rest_length: np.ndarray
+
+    def strain(self, counts: np.ndarray, rest_counts: np.ndarray) -> np.ndarray:
+        """Invert the response: trace strain from counts and the glove-off counts."""
+        r = np.maximum((np.asarray(counts, float) - rest_counts) / self.counts_per_unit, 0.0)
+        return (-self.gauge + np.sqrt(self.gauge ** 2 + 4 * self.gauge2 * r)) / (2 * self.gauge2)
+
+
+def synthetic_glove_characterisation() -> SensorCharacterisation:
+    """The synthetic glove's characterisation (exact: an optimistic assumption)."""
+    from graspsim.glove import stretch_synthetic as ss
+
+    return SensorCharacterisation(ss.GAUGE, ss.GAUGE2, ss.COUNTS_PER_UNIT, ss.REST_LENGTH)
+
+
+def rest_signal(rec: Recording) -> np.ndarray:
+    """Mean counts while the glove is off (``rest`` frames)."""
+    from graspsim.estimate.bones import label_runs
+
+    runs = label_runs(rec, "rest")
+    if not runs:
+        raise RecordingError(f"{rec.source}: no 'rest' (glove off) frames")
+    return np.mean([rec.values[r].mean(axis=0) for r in runs], axis=0)
+
+
 class StretchEstimator:
-    """Everything calibrated across subjects; then applied to one wearer's session."""
+    """Everything calibrated across subjects; then applied to one wearer's session.
+
+    ``observation="counts"`` (the seed): the Kalman filter sees counts minus the zero-pose
+    counts. ``"linearised"`` (the seed's future work, a nonlinear sensor model): it sees the
+    trace elongation per unit of hand size, from the glove's characterisation, which removes
+    most of the pre-stretch dependence a per-group linear H cannot follow.
+    """
+
+    def __init__(self, observation: str = "counts",
+                 characterisation: SensorCharacterisation | None = None):
+        self.observation = observation
+        self.characterisation = characterisation
+
+    def observe(self, counts: np.ndarray, zero: np.ndarray, rest: np.ndarray,
+                hand_length_mm: float) -> np.ndarray:
+        """The Kalman observation of counts (n, 9) given the zero-pose and glove-off counts."""
+        if self.observation == "counts":
+            return np.asarray(counts, float) - zero
+        ch = self.characterisation
+        d = (ch.strain(counts, rest) - ch.strain(zero, rest)) * ch.rest_length
+        return d * (190.0 / hand_length_mm) * 1e3  # mm of elongation for a 190 mm hand
 
     def fit(self, population: list[PopulationSubject]) -> StretchEstimator:
         """Fit GP, refinement likelihood, prior covariance and per-group Kalman models."""
+        if self.observation not in ("counts", "linearised"):
+            raise ValueError(f"observation must be 'counts' or 'linearised', "
+                             f"got {self.observation!r}")
+        if self.observation == "linearised" and self.characterisation is None:
+            self.characterisation = synthetic_glove_characterisation()
         if len(population) < 4:
             raise ValueError(f"need at least 4 calibration subjects, got {len(population)}")
         for p in population:
@@ -87,10 +145,13 @@ class StretchEstimator:
             if not members:
                 raise ValueError(f"no calibration subject falls in the {group} group")
             qs, ys = [], []
-            for p in members:
+            for p, L in zip(population, lengths, strict=True):
+                if self.group_of_length(L) != group:
+                    continue
                 mask = np.asarray(p.session.labels) == "free"
                 qs.append(p.angles[mask])
-                ys.append(p.session.values[mask] - zero_pose_signal(p.session))
+                ys.append(self.observe(p.session.values[mask], zero_pose_signal(p.session),
+                                       rest_signal(p.session), L))
             self.kalman_[group] = fit_kalman(qs, ys)
         return self
 
@@ -114,8 +175,10 @@ class StretchEstimator:
         if len(samples):
             traj, _ = refine(x0, np.diag(self.prior_var_), samples, self.likelihood_)
             refined = traj[-1]
-        group = self.group_of_length(hand_length_from_bones(refined))
+        length = hand_length_from_bones(refined)
+        group = self.group_of_length(length)
         return {"initial_mm": x0, "refined_mm": refined, "group": group,
+                "hand_length_mm": length, "rest_counts": rest_signal(rec),
                 "alpha_abd": self.alpha_abd_, "gamma_roll": self.gamma_roll_,
                 "refinement_samples": int(len(samples))}
 

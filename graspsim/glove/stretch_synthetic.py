@@ -376,3 +376,33 @@ def square_tracing_motion(subject: StretchSubject, rng: np.random.Generator,
             q[k, joints] = cur
     full = np.column_stack([np.interp(np.arange(n_all), keys, q[:, j]) for j in range(N_JOINTS)])
     return full + np.deg2rad(0.3) * rng.standard_normal(full.shape)
+
+
+def grasp_motion(rng: np.random.Generator, trials: int = 1,
+                 rate_hz: float = sp.RATE_HZ) -> tuple[np.ndarray, tuple[str, ...]]:
+    """The CyberGlove synthetic subject's grasp trials as stretch-glove joint angles (rad).
+
+    Thumb rotation drives CMC flexion, thumb-index abduction the CMC abduction; the
+    middle-index spread is shared half and half between index and middle abduction. Returns
+    angles (n, 10) clipped to the joint ranges and per-frame grasp labels.
+    """
+    from graspsim.glove.synthetic import make_subject, synthesize_subject_set
+    from graspsim.types import CYBERGLOVE22_CHANNELS
+
+    person = make_subject("stretch-grasps", rng)
+    recs = synthesize_subject_set(person, trials, rng, rate_hz=rate_hz)
+    cal = person.sensor.true_calibration()
+    rad = np.vstack([cal.apply(r.values, r.channels) for r in recs])
+    c = {name: rad[:, i] for i, name in enumerate(CYBERGLOVE22_CHANNELS)}
+    q = np.zeros((len(rad), N_JOINTS))
+    for joint, channel in (("thumb.cmc_flex", "thumb.rotation"),
+                           ("thumb.cmc_abd", "thumb_index.abduction"), ("thumb.mcp", "thumb.mcp"),
+                           ("thumb.ip", "thumb.ip"), ("index.mcp_flex", "index.mcp"),
+                           ("index.pip", "index.pip"), ("middle.mcp_flex", "middle.mcp"),
+                           ("middle.pip", "middle.pip")):
+        q[:, _J[joint]] = c[channel]
+    q[:, _J["index.mcp_abd"]] = 0.5 * c["middle_index.abduction"]
+    q[:, _J["middle.mcp_abd"]] = -0.5 * c["middle_index.abduction"]
+    lo, hi = np.deg2rad(RANGE_DEG[:, 0]), np.deg2rad(RANGE_DEG[:, 1])
+    labels = tuple(label for r in recs for label in r.labels)
+    return np.clip(q, lo, hi), labels

@@ -93,3 +93,14 @@ def test_bad_session_names_the_source(population):
                            rec.rate_hz, None, None, {}, "s.csv")
     with pytest.raises(RecordingError, match="s.csv"):
         bones.initial_signal(unlabelled)
+
+
+def test_kapandji_check_on_personal_hands(population):
+    from graspsim.estimate.kapandji import kapandji_distances
+
+    subjects, pop = population
+    est = StretchEstimator().fit(pop[1:])
+    res = est.personalise(pop[0].session)
+    d = kapandji_distances(res["refined_mm"], res["alpha_abd"], res["gamma_roll"],
+                           targets=("index.dp", "index.mp", "middle.dp"), starts=(0.3,))
+    assert d["index.dp"] < 2.0 and d["index.mp"] < 2.0 and d["middle.dp"] < 15.0

@@ -1,0 +1,45 @@
+"""The Kalman filter for CyberGlove streams: fit from a calibration session, filter frames."""
+
+import json
+
+import numpy as np
+import pytest
+
+from graspsim.cli import main
+from graspsim.errors import RecordingError
+from graspsim.estimate.angle_filter import filtered, fit_angle_kalman, fit_from_calibration
+from graspsim.glove import synthetic as sy
+from graspsim.types import GloveFrame
+
+
+def test_filter_removes_white_noise_from_slow_motion():
+    rng = np.random.default_rng(0)
+    t = np.arange(3000) / 100.0
+    truth = np.column_stack([0.5 * np.sin(0.7 * t), 0.3 * np.cos(0.4 * t)])
+    hold = (t % 4) < 1.5  # where the noise is estimated from
+    noisy = truth + rng.normal(0, 0.02, truth.shape)
+    model = fit_angle_kalman(noisy[:2000], hold[:2000], lags=3)
+    frames = (GloveFrame(float(x), i, v, ("a", "b")) for i, (x, v) in enumerate(
+        zip(t[2000:], noisy[2000:], strict=True)))
+    out = np.array([f.values for f in filtered(frames, model)])
+    assert np.abs(out - truth[2000:]).mean() < 0.7 * np.abs(noisy[2000:] - truth[2000:]).mean()
+
+
+def test_fit_from_a_synthetic_calibration_session():
+    rng = np.random.default_rng(1)
+    subject = sy.make_subject("k", rng)
+    rec = sy.synthesize_calibration(subject, rng, rate_hz=50.0)
+    model = fit_from_calibration(rec, subject.sensor.true_calibration())
+    assert model.n_joints == 22 and model.lags == 3
+    assert np.all(np.isfinite(model.K)) and np.all(np.diag(model.R) > 0)
+    no_phase = type(rec)(rec.times, rec.values, rec.channels, rec.units, rec.layout,
+                         rec.rate_hz, rec.labels, None, {}, "cal.csv")
+    with pytest.raises(RecordingError, match="cal.csv"):
+        fit_from_calibration(no_phase, subject.sensor.true_calibration())
+
+
+def test_run_with_the_kalman_filter(capsys):
+    assert main(["run", "--source", "synthetic", "--hands", "bh3", "--json", "--quiet",
+                 "--filter", "kalman"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["grasps"] >= 4 and report["recognition_accuracy"] >= 0.6

@@ -1,0 +1,68 @@
+"""Stretch glove into the product: synergy mapping, the angle stream, a pipeline run over a pty
+with the wearer's personal hand."""
+
+import numpy as np
+import pytest
+
+from graspsim.errors import GraspSimError
+from graspsim.estimate.stretch_stream import (
+    StretchAngleStream,
+    open_stretch_source,
+    to_human_angles,
+)
+from graspsim.types import CYBERGLOVE22_CHANNELS, STRETCH9_CHANNELS, STRETCH_JOINTS, GloveFrame
+
+
+def test_synergy_rule_for_the_unsensed_fingers():
+    q = np.zeros(10)
+    q[STRETCH_JOINTS.index("middle.mcp_flex")] = 0.9
+    q[STRETCH_JOINTS.index("middle.pip")] = 0.6
+    q[STRETCH_JOINTS.index("index.mcp_abd")] = 0.1
+    q[STRETCH_JOINTS.index("middle.mcp_abd")] = -0.05
+    out = dict(zip(CYBERGLOVE22_CHANNELS, to_human_angles(q), strict=True))
+    assert out["ring.mcp"] == pytest.approx(0.6) and out["little.mcp"] == pytest.approx(0.36)
+    assert out["middle.dip"] == pytest.approx(0.4) and out["ring.dip"] == pytest.approx(0.4 * 2 / 3)
+    assert out["middle_index.abduction"] == pytest.approx(0.15)
+    assert out["wrist.flexion"] == 0.0
+
+
+class _Est:
+    def __init__(self, filt):
+        self.kalman_ = {"large": None}
+        self._f = filt
+
+    def joint_filter(self, group):
+        return self._f
+
+
+class _Echo:
+    def step(self, y):
+        return np.concatenate([y, [0.0]])
+
+
+def test_stream_removes_the_zero_pose_bias_and_rejects_other_gloves():
+    stream = StretchAngleStream(_Est(_Echo()), "large", zero_frames=3)
+    frames = [GloveFrame(i / 60, i, np.full(9, 100.0 + (i >= 3) * 0.5), STRETCH9_CHANNELS)
+              for i in range(5)]
+    out = list(stream(iter(frames)))
+    assert [f.units for f in out] == ["rad"] * 5 and np.all(out[0].values == 0)
+    assert out[4].values[CYBERGLOVE22_CHANNELS.index("thumb.rotation")] == pytest.approx(0.5)
+    with pytest.raises(GraspSimError, match="stretch9"):
+        list(StretchAngleStream(_Est(_Echo()), "large")(
+            iter([GloveFrame(0.0, 0, np.zeros(22), CYBERGLOVE22_CHANNELS)])))
+
+
+def test_pipeline_runs_an_emulated_stretch_glove_on_the_personal_hand(tmp_path):
+    from graspsim.demo import run_sources
+    from graspsim.estimate.personal import human_params_from_subject, subject_yaml
+    from graspsim.hands.human import write_human_model
+    from graspsim.pipeline import SessionConfig
+
+    result = {"group": "large", "refined_mm": np.array([18, 27, 50, 20, 32, 52, 30, 37, 47, 71.]),
+              "initial_mm": np.zeros(10) + 30, "alpha_abd": 0.7, "gamma_roll": -1.2}
+    write_human_model(tmp_path / "me", **human_params_from_subject(subject_yaml(result, "x")))
+    src = open_stretch_source("emulate", seed=2, speed=6.0)
+    assert src.name.startswith("emulate:/dev/")
+    report = run_sources([src], SessionConfig(hands=(str(tmp_path / "me"), "bh3")), "default",
+                         progress=False)
+    assert report.frames > 1000 and report.dropped == 0
