@@ -93,6 +93,7 @@ def main() -> int:
         held_m = [StretchEstimator(mode).fit([p for j, p in enumerate(pop) if j != i])
                   for i in range(n)]
         self_err, non_err, tip_err = [], [], {"small": [], "large": []}
+        by_group = {"self": {"small": [], "large": []}, "non": {"small": [], "large": []}}
         for i in range(n):
             rec, angles = tests[i]
             mask = np.asarray(rec.labels) == "free"
@@ -101,10 +102,12 @@ def main() -> int:
             r = full.personalise(pop[i].session)
             y = full.observe(rec.values[mask], zero, rest, r["hand_length_mm"])
             self_err.append(np.rad2deg(np.abs(full.joint_filter(r["group"]).run(y) - q)).mean(0))
+            by_group["self"][subjects[i].group].append(float(self_err[-1].mean()))
             r = held_m[i].personalise(pop[i].session)
             y = held_m[i].observe(rec.values[mask], zero, rest, r["hand_length_mm"])
             non_err.append(np.rad2deg(np.abs(held_m[i].joint_filter(r["group"]).run(y)
                                              - q)).mean(0))
+            by_group["non"][subjects[i].group].append(float(non_err[-1].mean()))
         for i, (q, counts, zero, rest, (a, g)) in enumerate(square):
             s = subjects[i]
             r = held_m[i].personalise(pop[i].session)
@@ -116,7 +119,10 @@ def main() -> int:
             err = np.linalg.norm(est_tips[:, :2] - true_tips[:, :2], axis=-1).mean()
             tip_err[s.group].append(float(err))
         tips = {g: (float(np.mean(v)) if v else None) for g, v in tip_err.items()}
+        by_group = {k: {g: round(float(np.mean(v)), 3) if v else None for g, v in d.items()}
+                    for k, d in by_group.items()}
         modes[mode] = {"self": float(np.mean(self_err)), "non": float(np.mean(non_err)),
+                       "by_group": by_group,
                        "self_joint": np.mean(self_err, axis=0), "tips": tips, "full": full}
     groups = {i: modes["counts"]["full"].personalise(pop[i].session)["group"] for i in range(n)}
 
@@ -167,6 +173,11 @@ def main() -> int:
     print("refinement error over the session (fraction of samples: MAE mm): "
           + ", ".join(f"{f:.1f}: {m:.3f}" for f, m in zip(trace_fr, trace.mean(axis=0),
                                                            strict=True)))
+    print("joint-angle MAE by true hand size (deg, small / large): self-calibration "
+          f"{modes['counts']['by_group']['self']['small']} / "
+          f"{modes['counts']['by_group']['self']['large']}, non-calibration "
+          f"{modes['counts']['by_group']['non']['small']} / "
+          f"{modes['counts']['by_group']['non']['large']}")
     per_joint = modes["counts"]["self_joint"]
     print("self-calibration MAE per joint (deg): " + ", ".join(
         f"{j} {e:.1f}" for j, e in zip(STRETCH_JOINTS, per_joint, strict=True)))
@@ -176,6 +187,7 @@ def main() -> int:
            "bones_refined_literal_mae_mm": round(bones_lit, 3),
            "joint_self_cal_mae_deg": round(modes["counts"]["self"], 3),
            "joint_non_cal_mae_deg": round(modes["counts"]["non"], 3),
+           "joint_mae_by_group_deg": modes["counts"]["by_group"],
            "alpha_mae_deg": round(float(off[:, 0].mean()), 3),
            "gamma_mae_deg": round(float(off[:, 1].mean()), 3),
            "fingertip_mm": modes["counts"]["tips"],

@@ -8,7 +8,10 @@ by leave-one-out inside the training set) and a squared-exponential GP on its re
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
+from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 from sklearn.linear_model import RidgeCV
@@ -79,7 +82,9 @@ class BoneLengthGP:
                                             n_restarts_optimizer=self.n_restarts,
                                             random_state=self.random_state)
         z = (X - self.x_mean_) / self.x_std_
-        self.gp_.fit(z, resid / self.resid_scale_)
+        with warnings.catch_warnings():  # a length scale at its bound is fine with 12 subjects
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            self.gp_.fit(z, resid / self.resid_scale_)
         return self
 
     def predict(self, X: np.ndarray, return_std: bool = False):

@@ -9,10 +9,11 @@ import sys
 
 def register(subparsers) -> None:
     """Add the ``glove`` command group."""
-    p = subparsers.add_parser("glove", help="CyberGlove input: emulate, record, replay, "
-                              "calibrate, synthesise", description="CyberGlove input: live "
-                              "serial glove, emulated glove on a pty, recordings, calibration, "
-                              "synthetic subjects.")
+    p = subparsers.add_parser("glove", help="glove input (CyberGlove, stretch glove): emulate, "
+                              "record, replay, calibrate, synthesise, personalise",
+                              description="Glove input: live serial glove, emulated glove on a "
+                              "pty, recordings, calibration, synthetic subjects; the stretch "
+                              "glove of seed 001 (--glove stretch, docs/stretch-glove.md).")
     sub = p.add_subparsers(dest="glove_command", metavar="SUBCOMMAND")
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 

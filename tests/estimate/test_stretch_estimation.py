@@ -104,3 +104,14 @@ def test_kapandji_check_on_personal_hands(population):
     d = kapandji_distances(res["refined_mm"], res["alpha_abd"], res["gamma_roll"],
                            targets=("index.dp", "index.mp", "middle.dp"), starts=(0.3,))
     assert d["index.dp"] < 2.0 and d["index.mp"] < 2.0 and d["middle.dp"] < 15.0
+
+
+def test_same_population_same_personal_hand_and_filter(population):
+    _, pop = population
+    a = StretchEstimator().fit(pop[1:6])
+    b = StretchEstimator().fit(pop[1:6])
+    ra, rb = a.personalise(pop[0].session), b.personalise(pop[0].session)
+    assert np.array_equal(ra["refined_mm"], rb["refined_mm"]) and ra["group"] == rb["group"]
+    assert np.array_equal(a.kalman_["large"].K, b.kalman_["large"].K)
+    again = synthetic_population(8, np.random.default_rng(11))[1]
+    assert np.array_equal(again[3].session.values, pop[3].session.values)

@@ -1,5 +1,5 @@
-"""Stretch glove into the product: synergy mapping, the angle stream, a pipeline run over a pty
-with the wearer's personal hand."""
+"""Stretch glove into the product: the synergy mapping and the angle stream (the pipeline run
+over a pty is in tests/glove/test_stretch_e2e.py)."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,6 @@ import pytest
 from graspsim.errors import GraspSimError
 from graspsim.estimate.stretch_stream import (
     StretchAngleStream,
-    open_stretch_source,
     to_human_angles,
 )
 from graspsim.types import CYBERGLOVE22_CHANNELS, STRETCH9_CHANNELS, STRETCH_JOINTS, GloveFrame
@@ -50,19 +49,3 @@ def test_stream_removes_the_zero_pose_bias_and_rejects_other_gloves():
     with pytest.raises(GraspSimError, match="stretch9"):
         list(StretchAngleStream(_Est(_Echo()), "large")(
             iter([GloveFrame(0.0, 0, np.zeros(22), CYBERGLOVE22_CHANNELS)])))
-
-
-def test_pipeline_runs_an_emulated_stretch_glove_on_the_personal_hand(tmp_path):
-    from graspsim.demo import run_sources
-    from graspsim.estimate.personal import human_params_from_subject, subject_yaml
-    from graspsim.hands.human import write_human_model
-    from graspsim.pipeline import SessionConfig
-
-    result = {"group": "large", "refined_mm": np.array([18, 27, 50, 20, 32, 52, 30, 37, 47, 71.]),
-              "initial_mm": np.zeros(10) + 30, "alpha_abd": 0.7, "gamma_roll": -1.2}
-    write_human_model(tmp_path / "me", **human_params_from_subject(subject_yaml(result, "x")))
-    src = open_stretch_source("emulate", seed=2, speed=6.0)
-    assert src.name.startswith("emulate:/dev/")
-    report = run_sources([src], SessionConfig(hands=(str(tmp_path / "me"), "bh3")), "default",
-                         progress=False)
-    assert report.frames > 1000 and report.dropped == 0

@@ -1,5 +1,5 @@
-"""End to end over a pty: emulate a stretch glove playing a session -> record -> personalise ->
-build the personal human hand."""
+"""End to end over ptys: emulate a stretch glove playing a session -> record -> personalise ->
+build the personal human hand -> run the pipeline from an emulated stretch glove on it."""
 
 import numpy as np
 import yaml
@@ -36,6 +36,20 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
     assert f"{data['bones_m']['index.pp']:.4f}"[:5] in text  # the personal proximal phalanx
     capsys.readouterr()
 
+    from graspsim.classify.store import load_model
+    from graspsim.estimate.stretch_stream import open_stretch_source
+    from graspsim.pipeline import Session, SessionConfig
+
+    src = open_stretch_source("emulate", subject=str(out), seed=2, speed=6.0)
+    assert src.name.startswith("emulate:/dev/")
+    with Session(SessionConfig(hands=(str(tmp_path / "me"),)), load_model("default")) as s:
+        s.run_source(src)
+        (driver,) = s.drivers.values()
+        moved = driver.joint_positions()
+        frames, dropped = s.frames, s.dropped
+    assert frames > 1000 and dropped == 0
+    assert np.abs(moved).max() > 0.3  # the glove's grasps drove the personal hand
+
 
 def test_personalise_rejects_a_cyberglove_recording(tmp_path, capsys):
     from graspsim.glove.recording_io import write_recording
@@ -46,3 +60,14 @@ def test_personalise_rejects_a_cyberglove_recording(tmp_path, capsys):
     assert main(["glove", "personalise", str(tmp_path / "cg.csv"), "-o",
                  str(tmp_path / "x.yaml"), "--population", "5"]) == 2
     assert "stretch9" in capsys.readouterr().err
+
+
+def test_bad_subject_file_names_the_field(tmp_path, capsys):
+    bad = tmp_path / "subject.yaml"
+    bones = {b: 0.03 for b in ss.BONES}
+    bones["index.pp"] = 3.0  # millimetres typed as metres
+    bad.write_text(yaml.safe_dump({"bones_m": bones, "alpha_abd_deg": 40,
+                                   "gamma_roll_deg": -70}))
+    assert main(["hands", "build", "human", "--bones", str(bad), "-o", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert "subject.yaml" in err and "bones_m.index.pp" in err

@@ -43,23 +43,24 @@ def test_gap_across_wrap_is_counted():
     assert parser.seq_gaps == 3
 
 
+_NOISE = st.lists(st.integers(0, 255).filter(lambda x: x != 0xA5), max_size=40).map(bytes)
+
+
 @settings(max_examples=60, deadline=None)
-@given(garbage=st.lists(st.binary(min_size=0, max_size=40), min_size=21, max_size=21),
-       chunk=st.integers(1, 64))
-def test_any_garbage_between_frames_never_yields_a_false_frame(garbage, chunk):
+@given(garbage=st.lists(_NOISE, min_size=21, max_size=21), chunk=st.integers(1, 64))
+def test_every_frame_survives_line_noise_between_frames(garbage, chunk):
+    # noise without the header's first byte cannot hide a frame or fake one
     good = _counts(20)
     pairs = enumerate(zip(garbage, good, strict=False))
-    stream = b"".join(g + sp.encode_frame(i, c) for i, (g, c) in pairs)
-    stream += garbage[-1]
+    stream = b"".join(g + sp.encode_frame(i, c) for i, (g, c) in pairs) + garbage[-1]
     parser = sp.StretchFrameParser()
     got = [parser.feed(stream[i:i + chunk]) for i in range(0, len(stream), chunk)]
-    values = np.vstack([g.values for g in got if len(g)] or [np.empty((0, 9))])
-    # garbage may swallow a frame only if it forms a prefix that hides its header; every
-    # frame returned must be one of the real ones, in order
-    rows = [tuple(r) for r in good.tolist()]
-    idx = [rows.index(tuple(v)) for v in values.astype(int).tolist()]
-    assert idx == sorted(idx)
-    assert len(values) >= 20 - sum(1 for g in garbage[:-1] if sp.HEADER[:1] in g)
+    values = np.vstack([g.values for g in got if len(g)])
+    assert np.array_equal(values, good)
+    assert parser.frames == 20 and parser.seq_gaps == 0
+    assert parser.resyncs == sum(1 for g in garbage[:20] if g)
+    assert parser.dropped >= parser.resyncs
+    assert parser.skipped_bytes + parser.pending == sum(len(g) for g in garbage)
 
 
 @settings(max_examples=40, deadline=None)

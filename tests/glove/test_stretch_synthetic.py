@@ -50,3 +50,17 @@ def test_one_command_writes_the_set(tmp_path):
     assert info["files"] == 10
     rec = read_recording(tmp_path / "p01_session.csv")
     assert rec.layout == "stretch9" and rec.labels is not None and len(rec) > 1000
+
+
+def test_third_party_stretch_log_through_a_column_map(tmp_path):
+    # a firmware log: millisecond ticks, nine counts, a battery column; read with layout stretch9
+    rows = ["ms,a0,a1,a2,a3,a4,a5,a6,a7,a8,batt"]
+    rows += [f"{i * 17},{','.join(str(4000 + 10 * i + c) for c in range(9))},3.7"
+             for i in range(30)]
+    (tmp_path / "log.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "log.yaml").write_text(
+        "delimiter: ','\nheader: true\ntime: {column: ms, ticks_hz: 1000}\nlayout: stretch9\n"
+        "channels: [a0, a1, a2, a3, a4, a5, a6, a7, a8]\nunits: raw\nignore: [batt]\n")
+    rec = read_recording(tmp_path / "log.csv", column_map=tmp_path / "log.yaml")
+    assert rec.channels == STRETCH9_CHANNELS and rec.layout == "stretch9"
+    assert rec.values[2, 4] == 4024 and abs(rec.times[1] - 0.017) < 1e-9
