@@ -151,7 +151,7 @@ def main() -> int:
         ("bones, refined (Eqs. 6-10 + subject offset), MAE mm", "-8..-16 %",
          f"{bones_ref:.2f} ({100 * (bones_ref / bones_init - 1):+.1f} %)"),
         ("bones, refined (Eqs. 9-10 literal), MAE mm", "", f"{bones_lit:.2f}"),
-        ("joint angles, self-calibration, MAE deg", "4.16 (3.91 / 5.48 by hand)",
+        ("joint angles, self-calibration, MAE deg", "3.91 / 4.16 (small / large)",
          f"{modes['counts']['self']:.2f}"),
         ("joint angles, non-calibration, MAE deg", "4.69 / 7.14 (small / large)",
          f"{modes['counts']['non']:.2f}"),

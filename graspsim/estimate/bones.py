@@ -41,8 +41,8 @@ def initial_signal(rec: Recording, settle: int = 15) -> np.ndarray:
         before = [r for r in rest if r.stop <= w.start]
         after = [r for r in rest if r.start >= w.stop]
         r = before[-1] if before else after[0]
-        worn_mean = rec.values[w.start + settle:w.stop].mean(axis=0) if w.stop - w.start > \
-            2 * settle else rec.values[w].mean(axis=0)
+        settled = w.start + settle if w.stop - w.start > 2 * settle else w.start
+        worn_mean = rec.values[settled:w.stop].mean(axis=0)
         diffs.append(worn_mean - rec.values[r].mean(axis=0))
     return np.mean(diffs, axis=0)
 

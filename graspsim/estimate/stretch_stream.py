@@ -1,7 +1,8 @@
 """Stretch-glove frames -> Kalman joint angles -> human-hand joint angles, for the pipeline.
 
 The stream's first ``zero_frames`` frames must be the worn hand held flat (the zero pose):
-their median is the sensor bias of Eq. 1. Each later frame runs one Kalman step; the ten
+their median is the sensor bias of Eq. 1, and they are not passed on (a flat hand is not a
+rest posture the grasp segmenter should learn). Each later frame runs one Kalman step; the ten
 estimated joints become the CyberGlove-22 channel names the human hand and the mappings use.
 Unsensed joints follow the seed's synergy rule: ring = 2/3 and little = 2/5 of the middle
 finger's joint angles (and of the index-middle spread); DIP = 2/3 PIP; wrist and palm arch 0.
@@ -57,7 +58,7 @@ class StretchAngleStream:
         self.bias: np.ndarray | None = None
 
     def __call__(self, frames: Iterator[GloveFrame]) -> Iterator[GloveFrame]:
-        """Yield one angle frame per raw frame (the zero-pose frames as the zero pose)."""
+        """Yield one angle frame per raw frame after the zero-pose frames."""
         held: list[np.ndarray] = []
         for frame in frames:
             if tuple(frame.channels) != STRETCH9_CHANNELS:
@@ -67,10 +68,9 @@ class StretchAngleStream:
                 held.append(np.asarray(frame.values, float))
                 if len(held) >= self.zero_frames:
                     self.bias = np.median(held, axis=0)
-                angles = np.zeros(len(CYBERGLOVE22_CHANNELS))
-            else:
-                q = self.filter.step(np.asarray(frame.values, float) - self.bias)
-                angles = to_human_angles(q)
+                continue
+            q = self.filter.step(np.asarray(frame.values, float) - self.bias)
+            angles = to_human_angles(q)
             yield GloveFrame(frame.time, frame.seq, angles, CYBERGLOVE22_CHANNELS, "rad")
 
 
@@ -131,10 +131,10 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
         if group is None:
             session, _ = ss.session_with_truth(wearer, rng, cycles=1, free_s=0)
             group = estimator.personalise(session)["group"]
-        # the wearer holds the hand flat for 2 s, then performs each grasp type once
+        # the wearer holds the hand flat for 1 s, then performs each grasp type once
         grasps, grasp_labels = ss.grasp_motion(rng)
         jitter = rng.normal(0.0, ss.ANCHOR_STD, 9)
-        still = np.deg2rad(0.4) * rng.standard_normal((120, ss.N_JOINTS))
+        still = np.deg2rad(0.4) * rng.standard_normal((60, ss.N_JOINTS))
         values = np.vstack([ss.sensor_counts(wearer, still, rng, jitter),
                             ss.sensor_counts(wearer, grasps, rng, jitter)])
         truth = ("rest",) * len(still) + grasp_labels

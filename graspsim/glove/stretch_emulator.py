@@ -7,6 +7,7 @@ fails), a truncated frame, a wrong header, or stray garbage bytes before a frame
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 
@@ -94,8 +95,6 @@ def run_stretch_emulator_cli(args) -> int:
     emu = StretchGloveEmulator(values, sp.RATE_HZ if args.rate is None else args.rate,
                                args.corrupt, args.drop, args.stall_after, rng)
     stop = threading.Event()
-    import signal
-
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
     with emu:

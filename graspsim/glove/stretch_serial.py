@@ -18,11 +18,6 @@ from graspsim.glove.serial_glove import SerialGlove
 class StretchSerialGlove(SerialGlove):
     """A stretch glove on a serial port; iterate it for frames (ADC counts, stretch9 order)."""
 
-    def __init__(self, port: str, baud: int = 115200, timeout: float = 2.0,
-                 mode: str = "stream", rate_hz: float | None = None,
-                 read_chunk_timeout: float = 0.02):
-        super().__init__(port, baud, timeout, mode, rate_hz, read_chunk_timeout)
-
     def _detect(self) -> None:
         """Poll one frame (``G``) to check that a stretch glove answers."""
         parser = sp.StretchFrameParser()

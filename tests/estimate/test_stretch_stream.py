@@ -43,9 +43,9 @@ def test_stream_removes_the_zero_pose_bias_and_rejects_other_gloves():
     stream = StretchAngleStream(_Est(_Echo()), "large", zero_frames=3)
     frames = [GloveFrame(i / 60, i, np.full(9, 100.0 + (i >= 3) * 0.5), STRETCH9_CHANNELS)
               for i in range(5)]
-    out = list(stream(iter(frames)))
-    assert [f.units for f in out] == ["rad"] * 5 and np.all(out[0].values == 0)
-    assert out[4].values[CYBERGLOVE22_CHANNELS.index("thumb.rotation")] == pytest.approx(0.5)
+    out = list(stream(iter(frames)))  # the three zero-pose frames only set the bias
+    assert [f.seq for f in out] == [3, 4] and [f.units for f in out] == ["rad"] * 2
+    assert out[1].values[CYBERGLOVE22_CHANNELS.index("thumb.rotation")] == pytest.approx(0.5)
     with pytest.raises(GraspSimError, match="stretch9"):
         list(StretchAngleStream(_Est(_Echo()), "large")(
             iter([GloveFrame(0.0, 0, np.zeros(22), CYBERGLOVE22_CHANNELS)])))

@@ -43,11 +43,12 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
     src = open_stretch_source("emulate", subject=str(out), seed=2, speed=6.0)
     assert src.name.startswith("emulate:/dev/")
     with Session(SessionConfig(hands=(str(tmp_path / "me"),)), load_model("default")) as s:
-        s.run_source(src)
+        events = s.run_source(src)
         (driver,) = s.drivers.values()
         moved = driver.joint_positions()
         frames, dropped = s.frames, s.dropped
     assert frames > 1000 and dropped == 0
+    assert len(events) >= 3  # the wearer's grasps were found in the Kalman angles
     assert np.abs(moved).max() > 0.3  # the glove's grasps drove the personal hand
 
 
@@ -71,3 +72,31 @@ def test_bad_subject_file_names_the_field(tmp_path, capsys):
     assert main(["hands", "build", "human", "--bones", str(bad), "-o", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert "subject.yaml" in err and "bones_m.index.pp" in err
+
+
+def test_emulate_and_record_commands_in_separate_processes(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from graspsim.types import STRETCH9_CHANNELS
+
+    cmd = [sys.executable, "-m", "graspsim", "glove"]
+    emu = subprocess.Popen([*cmd, "emulate", "--glove", "stretch", "--rate", "600",
+                            "--corrupt", "0.05", "--seed", "2"], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    try:
+        port = emu.stdout.readline().strip()
+        assert Path(port).exists(), port
+        out = tmp_path / "s.csv"
+        done = subprocess.run([*cmd, "record", "--glove", "stretch", "--port", port, "--frames",
+                               "300", "-o", str(out), "--json"], capture_output=True, text=True,
+                              timeout=60)
+        assert done.returncode == 0, done.stderr
+        rec = read_recording(out)
+        assert len(rec) == 300 and rec.channels == STRETCH9_CHANNELS
+        assert rec.values.min() > 3000  # synthetic counts sit above the ADC offset
+    finally:
+        emu.terminate()
+        emu.wait(timeout=10)
+    assert emu.returncode == 0 and "sent" in emu.stderr.read()
