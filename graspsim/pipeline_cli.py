@@ -246,23 +246,9 @@ def _run(args: argparse.Namespace) -> int:
                          calibration=args.calibration, baud=args.baud, seed=args.seed,
                          seconds=args.seconds, glove=args.glove, subject=args.subject)
     if args.filter == "kalman":
-        from graspsim.estimate.angle_filter import (
-            filter_source,
-            fit_from_calibration,
-            synthetic_calibration_filter,
-        )
+        from graspsim.estimate.angle_filter import kalman_filtered_source
 
-        if args.filter_session:
-            from graspsim.glove.recording_io import read_recording
-
-            rec = read_recording(args.filter_session)
-            if source.calibration is None:
-                raise GraspSimError(f"{args.filter_session}: --filter kalman needs the "
-                                    "stream's calibration (--calibration)")
-            model = fit_from_calibration(rec, source.calibration)
-        else:
-            model = synthetic_calibration_filter(args.seed, source.rate_hz)
-        source = filter_source(source, model)
+        source = kalman_filtered_source(source, args.filter_session, args.seed)
     from graspsim.demo import run_sources
 
     report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,

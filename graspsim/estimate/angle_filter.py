@@ -109,3 +109,18 @@ def filter_source(source, model: KalmanModel):
     source.frames = filtered(source.frames, model, calibration)
     source.calibration, source.units = None, "rad"
     return source
+
+
+def kalman_filtered_source(source, filter_session: str | None = None, seed: int = 0):
+    """``--filter kalman``: fit from ``filter_session`` (or a synthetic one) and wrap ``source``."""
+    if filter_session:
+        from graspsim.glove.recording_io import read_recording
+
+        rec = read_recording(filter_session)
+        if source.calibration is None:
+            raise RecordingError(f"{filter_session}: --filter kalman needs the stream's "
+                                 "calibration (--calibration) to calibrate the session")
+        model = fit_from_calibration(rec, source.calibration)
+    else:
+        model = synthetic_calibration_filter(seed, source.rate_hz)
+    return filter_source(source, model)

@@ -43,3 +43,14 @@ def test_run_with_the_kalman_filter(capsys):
                  "--filter", "kalman"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["grasps"] >= 4 and report["recognition_accuracy"] >= 0.6
+
+
+def test_run_replay_with_a_filter_fitted_from_the_subjects_calibration_session(capsys):
+    from graspsim.assets import data_dir
+
+    s02 = data_dir("recordings") / "synthetic" / "s02"
+    assert main(["run", "--source", f"replay:{s02 / 'cylindrical_03.csv'}", "--hands", "bh3",
+                 "--json", "--quiet", "--filter", "kalman",
+                 "--filter-session", str(s02 / "calibration.csv")]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["grasps"] == 1 and report["rows"][0]["recognised"] == "cylindrical"
