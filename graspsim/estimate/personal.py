@@ -140,10 +140,6 @@ class StretchEstimator:
         self.gamma_roll_ = float(np.mean([p.gamma_roll for p in population]))
         self.kalman_: dict[str, KalmanModel] = {}
         for group in ("small", "large"):
-            members = [p for p, L in zip(population, lengths, strict=True)
-                       if self.group_of_length(L) == group]
-            if not members:
-                raise ValueError(f"no calibration subject falls in the {group} group")
             qs, ys = [], []
             for p, L in zip(population, lengths, strict=True):
                 if self.group_of_length(L) != group:
@@ -152,6 +148,8 @@ class StretchEstimator:
                 qs.append(p.angles[mask])
                 ys.append(self.observe(p.session.values[mask], zero_pose_signal(p.session),
                                        rest_signal(p.session), L))
+            if not qs:
+                raise ValueError(f"no calibration subject falls in the {group} group")
             self.kalman_[group] = fit_kalman(qs, ys)
         return self
 
@@ -165,7 +163,11 @@ class StretchEstimator:
         return self.gp_.predict(initial_signal(rec)[None])[0]
 
     def personalise(self, rec: Recording) -> dict:
-        """Bones (initial and refined, mm), group, thumb offsets and error trace inputs."""
+        """Bones (initial and refined, mm), hand length, group and thumb offsets.
+
+        The glove cannot see the thumb offsets: they are the calibration population's means
+        (the Eq. 2-5 sweep needs motion capture, ``graspsim.estimate.thumb``).
+        """
         check_session(rec)
         if rec.labels is None:  # a live recording: find don/doff and motion in the signal
             rec = auto_label(rec)

@@ -35,8 +35,11 @@ def record(port: str, output: str, n_frames: int | None = None, seconds: float |
             except GloveError as exc:
                 writer.close()
                 raise type(exc)(f"{exc}; {writer.frames} frames saved to {output}") from exc
+        counters = glove.counters()
+        # the parser's frame count includes frames parsed but not yet consumed: report both
+        counters["parsed_frames"] = counters.pop("frames", writer.frames)
         return {"output": output, "frames": writer.frames, "sensors": glove.n_sensors,
-                "status_byte": glove.has_status, **glove.counters()}
+                "status_byte": glove.has_status, **counters}
 
 
 def serial_driver(glove: str) -> type[SerialGlove]:

@@ -17,11 +17,13 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
     session, _ = ss.session_with_truth(subject, rng, donnings=3, cycles=1, free_s=0)
     # the live session starts with the glove off
     values = np.vstack([session.values[120:180], session.values])
-    with StretchGloveEmulator(values, rate_hz=1500) as emu:
+    with StretchGloveEmulator(values, rate_hz=600) as emu:
         info = record(emu.port, str(tmp_path / "live.csv"), n_frames=len(values) - 5,
                       glove="stretch")
     assert info["frames"] == len(values) - 5 and info["dropped"] == 0
+    assert info["parsed_frames"] >= info["frames"]
     rec = read_recording(tmp_path / "live.csv")
+    assert len(rec) == info["frames"]
     assert rec.labels is None and rec.layout == "stretch9"
     out = tmp_path / "subject.yaml"
     assert main(["glove", "personalise", str(tmp_path / "live.csv"), "-o", str(out),
