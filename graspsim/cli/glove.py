@@ -9,19 +9,23 @@ import sys
 
 def register(subparsers) -> None:
     """Add the ``glove`` command group."""
-    p = subparsers.add_parser("glove", help="CyberGlove input: emulate, record, replay, "
-                              "calibrate, synthesise", description="CyberGlove input: live "
-                              "serial glove, emulated glove on a pty, recordings, calibration, "
-                              "synthetic subjects.")
+    p = subparsers.add_parser("glove", help="glove input (CyberGlove, stretch glove): emulate, "
+                              "record, replay, calibrate, synthesise, personalise",
+                              description="Glove input: live serial glove, emulated glove on a "
+                              "pty, recordings, calibration, synthetic subjects; the stretch "
+                              "glove of seed 001 (--glove stretch, docs/stretch-glove.md).")
     sub = p.add_subparsers(dest="glove_command", metavar="SUBCOMMAND")
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
     e = sub.add_parser("emulate", help="emulated glove on a pseudo-terminal",
                        description="Open a pty that speaks the CyberGlove protocol (G, S, "
                        "Ctrl-C, t). Prints the device path as the first line on stdout.")
+    e.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
+                   help="glove family to emulate (stretch: seed 001, docs/stretch-glove.md)")
     e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
     e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
-    e.add_argument("--rate", type=float, default=100.0, help="stream rate in Hz (default 100)")
+    e.add_argument("--rate", type=float, default=None,
+                   help="stream rate in Hz (default 100; the stretch glove 60)")
     e.add_argument("--status", action="store_true", help="send the status byte")
     e.add_argument("--corrupt", type=float, default=0.0, help="probability a record is corrupted")
     e.add_argument("--drop", type=float, default=0.0, help="probability a record is dropped")
@@ -34,6 +38,7 @@ def register(subparsers) -> None:
     r = sub.add_parser("record", help="record frames from a glove to a file",
                        description="Record from a serial glove (or emulator) to graspsim CSV.")
     r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
+    r.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove")
     g = r.add_mutually_exclusive_group(required=True)
     g.add_argument("--frames", type=int)
     g.add_argument("--seconds", type=float)
@@ -77,6 +82,10 @@ def register(subparsers) -> None:
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_synth)
 
+    from graspsim.cli.stretch import register_glove_commands
+
+    register_glove_commands(sub)
+
 
 def _replay(args: argparse.Namespace) -> int:
     from graspsim.glove.recording_io import read_recording, summarize
@@ -117,6 +126,12 @@ def _synth(args: argparse.Namespace) -> int:
 
 def _emulate(args: argparse.Namespace) -> int:
     """Foreground emulator: the pty path first on stdout, then serve until stopped."""
+    if args.glove == "stretch":
+        from graspsim.glove.stretch_emulator import run_stretch_emulator_cli
+
+        return run_stretch_emulator_cli(args)
+    if args.rate is None:
+        args.rate = 100.0
     import signal
     import threading
 
@@ -157,7 +172,7 @@ def _record(args: argparse.Namespace) -> int:
     from graspsim.glove.record import record
 
     info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
-                  args.mode, args.timeout, args.calibration)
+                  args.mode, args.timeout, args.calibration, args.glove)
     if args.json:
         print(json.dumps(info))
     else:

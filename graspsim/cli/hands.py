@@ -41,6 +41,10 @@ def _build(args: argparse.Namespace) -> int:
             human_params["bone_lengths"] = json.loads(Path(args.bone_lengths).read_text())
         except (OSError, json.JSONDecodeError) as exc:
             raise SpecError(args.bone_lengths, None, f"cannot read bone lengths: {exc}") from None
+    if getattr(args, "bones", None):
+        from graspsim.estimate.personal import human_params_from_subject, load_subject
+
+        human_params.update(human_params_from_subject(load_subject(args.bones)))
     if args.hand == "human" and human_params:
         out = Path(args.output or "models/human")
         path = write_human_model(out, **human_params)
@@ -133,6 +137,7 @@ def register(subparsers) -> None:
                    help="a variant driven by M motors along the hand's PMDs (needs -o)")
     b.add_argument("--basis", help="PMD basis folder (default: models/<hand>/pmd)")
     b.add_argument("--force", action="store_true", help="overwrite the variant's hand.yaml")
+    b.add_argument("--bones", help="human hand: subject YAML from `graspsim glove personalise`")
     b.set_defaults(func=_build)
 
     c = sub.add_parser("check", help="load in PyBullet: DOF, limits, masses, self-collisions")

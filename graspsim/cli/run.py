@@ -29,7 +29,16 @@ def register(subparsers) -> None:
     p.add_argument("--seconds", type=float, default=None,
                    help="stop a live source after this long (default: until it ends)")
     p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
+    p.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
+                   help="glove family (stretch: seed 001, docs/stretch-glove.md)")
+    p.add_argument("--subject", metavar="YAML",
+                   help="stretch glove: the wearer's file from `graspsim glove personalise`")
     p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
+    p.add_argument("--filter", choices=("none", "kalman"), default="none",
+                   help="CyberGlove: Kalman-filter the calibrated angles (Eq. 1 of seed 001)")
+    p.add_argument("--filter-session", metavar="CSV",
+                   help="calibration session (label, phase columns) to fit the filter from "
+                        "(default: a synthetic subject's calibration session)")
     p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
                    help="how hands follow the glove between grasps: joints set to the mapped "
                         "posture (default) or driven by their motors with physics steps")
@@ -75,9 +84,19 @@ def _run(args: argparse.Namespace) -> int:
     from graspsim.pipeline.sources import open_source
 
     config = _session_config(args)
-    source = open_source(args.source, column_map=args.column_map,
-                         calibration=args.calibration, baud=args.baud, seed=args.seed,
-                         seconds=args.seconds)
+    if args.glove == "stretch":  # seed 001's glove: Kalman joint angles (graspsim.estimate)
+        from graspsim.pipeline.stretch_source import open_stretch_source
+
+        source = open_stretch_source(args.source, args.subject, args.baud, args.seed,
+                                     args.seconds)
+    else:
+        source = open_source(args.source, column_map=args.column_map,
+                             calibration=args.calibration, baud=args.baud, seed=args.seed,
+                             seconds=args.seconds)
+    if args.filter == "kalman":
+        from graspsim.estimate.angle_filter import kalman_filtered_source
+
+        source = kalman_filtered_source(source, args.filter_session, args.seed)
     report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
                          progress=not (args.quiet or args.json), results=args.results)
     written = [str(p) for p in (report.results_path, report.rrd_path, args.video) if p]

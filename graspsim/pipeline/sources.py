@@ -139,7 +139,10 @@ def synthetic_source(seed: int = 0, rate_hz: float = 50.0, trials: int = 1) -> S
 
 def open_source(spec: str, column_map=None, calibration=None, baud: int = 115200,
                 seed: int = 0, seconds: float | None = None) -> SessionSource:
-    """Parse ``replay:FILE``, ``serial:PORT``, ``emulate`` or ``synthetic`` and open it."""
+    """Parse ``replay:FILE``, ``serial:PORT``, ``emulate`` or ``synthetic`` and open it.
+
+    The stretch glove's sources are opened by ``pipeline.stretch_source.open_stretch_source``.
+    """
     kind, _, arg = spec.partition(":")
     if kind == "replay":
         if not arg:

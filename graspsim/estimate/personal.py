@@ -1,0 +1,247 @@
+"""A stretch-glove estimator calibrated on a population: bones, refinement, Kalman per group.
+
+``StretchEstimator.fit(population)`` learns everything seed 001 calibrates across subjects;
+``personalise(session)`` turns one don/doff + refinement session into the wearer's bones (mm),
+hand-size group and thumb offsets; ``joint_filter(group)`` gives the group's Kalman filter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from graspsim.errors import RecordingError, SpecError
+from graspsim.estimate.bones import (
+    BoneLengthGP,
+    auto_label,
+    initial_signal,
+    leave_one_out,
+    zero_pose_signal,
+)
+from graspsim.estimate.kalman import KalmanFilter, KalmanModel, fit_kalman
+from graspsim.estimate.refine import SignalLikelihood, refine
+from graspsim.hands.hand10 import BONE_RATIOS_SUM, BONES
+from graspsim.types import STRETCH9_CHANNELS, Recording
+
+REFINEMENT_LABELS = ("thumb_ip_flex", "thumb_mcp_flex", "thumb_cmc_flex", "thumb_cmc_abd",
+                     "finger_pip_flex", "finger_mcp_flex", "finger_abd", "fist")
+
+
+def hand_length_from_bones(bones_mm: np.ndarray) -> float:
+    """Hand length (mm) implied by ten bone lengths (their sum over the Buchholz ratios)."""
+    return float(np.sum(bones_mm) / BONE_RATIOS_SUM)
+
+
+def refinement_signals(rec: Recording) -> np.ndarray:
+    """Frames recorded during the eight refinement poses (k, 9); ``motion`` if auto-labelled."""
+    if rec.labels is None:
+        raise RecordingError(f"{rec.source}: the session has no label column")
+    mask = np.isin(np.asarray(rec.labels), (*REFINEMENT_LABELS, "motion"))
+    return rec.values[mask]
+
+
+@dataclass
+class PopulationSubject:
+    """One calibration subject: a session, its true bones (mm) and joint angles (rad)."""
+
+    session: Recording
+    bones_mm: np.ndarray
+    angles: np.ndarray
+    alpha_abd: float
+    gamma_roll: float
+
+
+def check_session(rec: Recording) -> None:
+    """A stretch session must hold the nine stretch9 channels in raw counts."""
+    if tuple(rec.channels) != STRETCH9_CHANNELS or rec.units != "raw":
+        raise RecordingError(f"{rec.source}: expected raw stretch9 counts (channels "
+                             f"{', '.join(STRETCH9_CHANNELS)}), got {rec.layout} in {rec.units}")
+
+
+@dataclass(frozen=True)
+class SensorCharacterisation:
+    """A glove's bench characterisation: dR/R0 = gauge e + gauge2 e^2, counts per dR/R0 and
+    the traces' rest lengths (m). Used only by the ``linearised`` observation."""
+
+    gauge: float
+    gauge2: float
+    counts_per_unit: float
+    rest_length: np.ndarray
+
+    def strain(self, counts: np.ndarray, rest_counts: np.ndarray) -> np.ndarray:
+        """Invert the response: trace strain from counts and the glove-off counts."""
+        r = np.maximum((np.asarray(counts, float) - rest_counts) / self.counts_per_unit, 0.0)
+        return (-self.gauge + np.sqrt(self.gauge ** 2 + 4 * self.gauge2 * r)) / (2 * self.gauge2)
+
+
+def synthetic_glove_characterisation() -> SensorCharacterisation:
+    """The synthetic glove's characterisation (exact: an optimistic assumption)."""
+    from graspsim.glove import stretch_synthetic as ss
+
+    return SensorCharacterisation(ss.GAUGE, ss.GAUGE2, ss.COUNTS_PER_UNIT, ss.REST_LENGTH)
+
+
+def rest_signal(rec: Recording) -> np.ndarray:
+    """Mean counts while the glove is off (``rest`` frames)."""
+    from graspsim.estimate.bones import label_runs
+
+    runs = label_runs(rec, "rest")
+    if not runs:
+        raise RecordingError(f"{rec.source}: no 'rest' (glove off) frames")
+    return np.mean([rec.values[r].mean(axis=0) for r in runs], axis=0)
+
+
+class StretchEstimator:
+    """Everything calibrated across subjects; then applied to one wearer's session.
+
+    ``observation="counts"`` (the seed): the Kalman filter sees counts minus the zero-pose
+    counts. ``"linearised"`` (the seed's future work, a nonlinear sensor model): it sees the
+    trace elongation per unit of hand size, from the glove's characterisation, which removes
+    most of the pre-stretch dependence a per-group linear H cannot follow.
+    """
+
+    def __init__(self, observation: str = "counts",
+                 characterisation: SensorCharacterisation | None = None):
+        self.observation = observation
+        self.characterisation = characterisation
+
+    def observe(self, counts: np.ndarray, zero: np.ndarray, rest: np.ndarray,
+                hand_length_mm: float) -> np.ndarray:
+        """The Kalman observation of counts (n, 9) given the zero-pose and glove-off counts."""
+        if self.observation == "counts":
+            return np.asarray(counts, float) - zero
+        ch = self.characterisation
+        d = (ch.strain(counts, rest) - ch.strain(zero, rest)) * ch.rest_length
+        return d * (190.0 / hand_length_mm) * 1e3  # mm of elongation for a 190 mm hand
+
+    def fit(self, population: list[PopulationSubject]) -> StretchEstimator:
+        """Fit GP, refinement likelihood, prior covariance and per-group Kalman models."""
+        if self.observation not in ("counts", "linearised"):
+            raise ValueError(f"observation must be 'counts' or 'linearised', "
+                             f"got {self.observation!r}")
+        if self.observation == "linearised" and self.characterisation is None:
+            self.characterisation = synthetic_glove_characterisation()
+        if len(population) < 4:
+            raise ValueError(f"need at least 4 calibration subjects, got {len(population)}")
+        for p in population:
+            check_session(p.session)
+        X = np.array([initial_signal(p.session) for p in population])
+        Y = np.array([p.bones_mm for p in population])
+        self.gp_ = BoneLengthGP().fit(X, Y)
+        loo, _ = leave_one_out(X, Y)
+        self.prior_var_ = np.maximum(((loo - Y) ** 2).mean(axis=0), 1e-4)
+        self.likelihood_ = SignalLikelihood().fit(Y, [refinement_signals(p.session)
+                                                      for p in population])
+        lengths = np.array([hand_length_from_bones(b) for b in loo])
+        self.group_threshold_mm_ = float(np.median(lengths))
+        self.alpha_abd_ = float(np.mean([p.alpha_abd for p in population]))
+        self.gamma_roll_ = float(np.mean([p.gamma_roll for p in population]))
+        self.kalman_: dict[str, KalmanModel] = {}
+        for group in ("small", "large"):
+            qs, ys = [], []
+            for p, L in zip(population, lengths, strict=True):
+                if self.group_of_length(L) != group:
+                    continue
+                mask = np.asarray(p.session.labels) == "free"
+                qs.append(p.angles[mask])
+                ys.append(self.observe(p.session.values[mask], zero_pose_signal(p.session),
+                                       rest_signal(p.session), L))
+            if not qs:
+                raise ValueError(f"no calibration subject falls in the {group} group")
+            self.kalman_[group] = fit_kalman(qs, ys)
+        return self
+
+    def group_of_length(self, hand_length_mm: float) -> str:
+        """``small`` or ``large`` by the population's median hand length."""
+        return "small" if hand_length_mm < self.group_threshold_mm_ else "large"
+
+    def initial_bones(self, rec: Recording) -> np.ndarray:
+        """Initial bone estimate (mm) from the don/doff part of a session."""
+        check_session(rec)
+        return self.gp_.predict(initial_signal(rec)[None])[0]
+
+    def personalise(self, rec: Recording) -> dict:
+        """Bones (initial and refined, mm), hand length, group and thumb offsets.
+
+        The glove cannot see the thumb offsets: they are the calibration population's means
+        (the Eq. 2-5 sweep needs motion capture, ``graspsim.estimate.thumb``).
+        """
+        check_session(rec)
+        if rec.labels is None:  # a live recording: find don/doff and motion in the signal
+            rec = auto_label(rec)
+        x0 = self.initial_bones(rec)
+        samples = refinement_signals(rec)
+        refined = x0
+        if len(samples):
+            traj, _ = refine(x0, np.diag(self.prior_var_), samples, self.likelihood_)
+            refined = traj[-1]
+        length = hand_length_from_bones(refined)
+        group = self.group_of_length(length)
+        return {"initial_mm": x0, "refined_mm": refined, "group": group,
+                "hand_length_mm": length, "rest_counts": rest_signal(rec),
+                "alpha_abd": self.alpha_abd_, "gamma_roll": self.gamma_roll_,
+                "refinement_samples": int(len(samples))}
+
+    def joint_filter(self, group: str) -> KalmanFilter:
+        """A fresh Kalman filter of the group's model."""
+        return KalmanFilter(self.kalman_[group])
+
+
+def subject_yaml(result: dict, source: str) -> dict:
+    """The personal-hand file: bones in metres (hand.yaml units), offsets in degrees."""
+    return {"format": "graspsim-subject 1", "source": source, "group": result["group"],
+            "bones_m": {b: round(float(v) / 1e3, 6) for b, v in zip(BONES, result["refined_mm"],
+                                                                       strict=True)},
+            "initial_bones_m": {b: round(float(v) / 1e3, 6)
+                                for b, v in zip(BONES, result["initial_mm"], strict=True)},
+            "alpha_abd_deg": round(float(np.rad2deg(result["alpha_abd"])), 3),
+            "gamma_roll_deg": round(float(np.rad2deg(result["gamma_roll"])), 3)}
+
+
+def load_subject(path: str | Path) -> dict:
+    """Read a subject file written by ``graspsim glove personalise``; errors name the field."""
+    from graspsim.model.fields import read_yaml_mapping
+
+    data = read_yaml_mapping(Path(path), "subject (bones_m, alpha_abd_deg, gamma_roll_deg)")
+    bones = data.get("bones_m")
+    if not isinstance(bones, dict) or set(bones) != set(BONES):
+        raise SpecError(path, "bones_m", f"expected the ten bones {', '.join(BONES)}")
+    for b, v in bones.items():
+        if not isinstance(v, (int, float)) or not 0.005 <= v <= 0.15:
+            raise SpecError(path, f"bones_m.{b}",
+                            f"expected a length in m (0.005..0.15), got {v!r}")
+    for key in ("alpha_abd_deg", "gamma_roll_deg"):
+        if not isinstance(data.get(key), (int, float)):
+            raise SpecError(path, key, "expected a number (degrees)")
+    return data
+
+
+def synthetic_population(n_subjects: int, rng) -> tuple[list, list[PopulationSubject]]:
+    """Synthetic subjects and their calibration sessions (graspsim.glove.stretch_synthetic)."""
+    from graspsim.glove.stretch_synthetic import make_stretch_subjects, session_with_truth
+
+    subjects = make_stretch_subjects(n_subjects, rng)
+    pop = []
+    for s in subjects:
+        rec, angles = session_with_truth(s, rng)
+        pop.append(PopulationSubject(rec, s.bones * 1e3, angles, s.alpha_abd, s.gamma_roll))
+    return subjects, pop
+
+
+def human_params_from_subject(data: dict) -> dict:
+    """Arguments of ``human_hand_data`` for a subject file: bones, hand length, thumb offsets.
+
+    The ring and little fingers, which the glove does not sense, scale with the hand length.
+    """
+    from graspsim.hands.hand10 import MIDDLE_MB_RATIO
+
+    b = {k: float(v) for k, v in data["bones_m"].items()}
+    length = hand_length_from_bones(np.array([b[k] for k in BONES]) * 1e3) / 1e3
+    bones = {"thumb": [b["thumb.mb"], b["thumb.pp"], b["thumb.dp"]],
+             "index": [b["index.mb"], b["index.pp"], b["index.mp"], b["index.dp"]],
+             "middle": [b["index.mb"] * MIDDLE_MB_RATIO, b["middle.pp"], b["middle.mp"],
+                        b["middle.dp"]]}
+    return {"hand_length": float(np.clip(length, 0.08, 0.30)), "bone_lengths": bones,
+            "alpha_deg": float(data["alpha_abd_deg"]), "gamma_deg": float(data["gamma_roll_deg"])}
