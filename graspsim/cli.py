@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "graspsim.glove.cli",
     "graspsim.classify.cli",
     "graspsim.pipeline_cli",
+    "graspsim.experiments.cli",
 )
 
 

@@ -1,0 +1,307 @@
+"""Running chunks of trials: a local process pool or Ray, behind one interface.
+
+Work goes out in chunks of one (hand, object) pair, so a worker reuses the pair's World
+(``TrialRunner`` keeps one per pair for the life of the worker process). A trial that raises
+becomes a ``failed`` row inside its chunk. A worker that dies takes only its chunk with it:
+the chunks in flight are split into single trials and re-run one at a time, and a trial
+that kills its worker again is stored as a ``failed`` row.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from collections import deque
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+
+from graspsim.errors import GraspSimError
+from graspsim.experiments.seeds import trial_seed
+from graspsim.experiments.spec import TrialKey, trial_config
+from graspsim.experiments.store import failed_row, not_supported_row, result_row
+
+BACKENDS = ("local", "ray")
+DIED = "the worker process died while running this trial (killed or crashed)"
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """Trials of one (hand, object) pair, with what a worker needs to run them."""
+
+    hand: str  # what load_hand is given
+    object: str  # what load_object is given
+    keys: tuple[TrialKey, ...]
+    trial: tuple[tuple[str, float], ...]  # fixed TrialConfig overrides of the spec
+    context: tuple[tuple[str, str], ...]  # experiment name and spec hash
+
+    def split(self) -> list[Chunk]:
+        """One chunk per trial."""
+        return [Chunk(self.hand, self.object, (k,), self.trial, self.context) for k in self.keys]
+
+
+def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10) -> list[Chunk]:
+    """Group keys by (hand, object), in pieces of at most ``size`` trials."""
+    if size < 1:
+        raise GraspSimError(f"chunk size: expected >= 1, got {size}")
+    groups: dict[tuple[str, str], list[TrialKey]] = {}
+    for key in keys:
+        groups.setdefault((key.hand, key.object), []).append(key)
+    context = (("experiment", spec.name), ("spec_hash", spec.hash))
+    trial = tuple(sorted(spec.trial.items()))
+    chunks = []
+    for (hand, obj), group in groups.items():
+        for i in range(0, len(group), size):
+            chunks.append(Chunk(spec.hands[hand], spec.objects[obj], tuple(group[i:i + size]),
+                                trial, context))
+    return chunks
+
+
+# ---------------------------------------------------------------------- in the worker
+_RUNNER = None
+_SPECS: dict[tuple[str, str], object] = {}
+
+
+def _spec(kind: str, name: str):
+    if (kind, name) not in _SPECS:
+        if kind == "hand":
+            from graspsim.hands import load_hand
+
+            _SPECS[(kind, name)] = load_hand(name)
+        else:
+            from graspsim.scene import load_object
+
+            _SPECS[(kind, name)] = load_object(name)
+    return _SPECS[(kind, name)]
+
+
+def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict) -> dict:
+    """Run one trial in the runner's world for (hand, object); always returns a row."""
+    from graspsim.sim.trial import run_trial
+
+    seed = trial_seed(key)
+    if key.grasp_type not in hand.grasps:
+        return not_supported_row(key, seed, context)
+    start = time.perf_counter()
+    try:
+        world = runner.world(hand, obj)
+        scale = key.param("friction_scale")
+        if scale is not None:
+            lateral, spinning, rolling = obj.friction
+            world.set_object_friction((lateral * scale, spinning, rolling))
+        try:
+            config = trial_config(fixed, key.params)
+            result = run_trial(world, key.grasp_type, config=config, seed=seed)
+        finally:
+            if scale is not None:
+                world.set_object_friction(obj.friction)
+    except Exception as exc:  # noqa: BLE001 - any error of one trial becomes its failed row
+        runner.close()  # the world may be in any state: rebuild it for the next trial
+        return failed_row(key, seed, context, f"{type(exc).__name__}: {exc}",
+                          time.perf_counter() - start)
+    return result_row(key, seed, context, result, hand, time.perf_counter() - start,
+                      world.settings.timestep)
+
+
+def run_chunk(chunk: Chunk) -> list[dict]:
+    """Run every trial of a chunk in this process (worlds kept for the next chunk)."""
+    global _RUNNER
+    from graspsim.sim.trial import TrialRunner
+
+    if _RUNNER is None:
+        _RUNNER = TrialRunner()
+    context = dict(chunk.context)
+    try:
+        hand, obj = _spec("hand", chunk.hand), _spec("object", chunk.object)
+    except Exception as exc:  # noqa: BLE001 - a file that no longer loads fails its trials
+        return [failed_row(k, trial_seed(k), context, f"{type(exc).__name__}: {exc}")
+                for k in chunk.keys]
+    fixed = dict(chunk.trial)
+    return [run_key(_RUNNER, hand, obj, key, fixed, context) for key in chunk.keys]
+
+
+def _worker_init() -> None:
+    """Workers leave signals to the parent, which ends them."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+# ---------------------------------------------------------------------- executors
+class _Scheduler:
+    """Keeps ``depth`` chunks in flight; on a lost worker re-runs its chunks trial by trial."""
+
+    depth: int
+    shared_fate: bool = False  # one lost worker loses every chunk in flight
+    _suspected: set
+
+    def _submit(self, chunk: Chunk):
+        raise NotImplementedError
+
+    def _wait(self, handles: list) -> list:
+        raise NotImplementedError
+
+    def _result(self, handle) -> list[dict]:
+        """Rows of a finished handle; raises _WorkerLost when its worker died."""
+        raise NotImplementedError
+
+    def _recover(self) -> None:
+        """Make the executor usable again after a lost worker."""
+
+    def run(self, chunks: Iterable[Chunk]) -> Iterator[tuple[Chunk, list[dict]]]:
+        """Yield (chunk, rows) as chunks finish, in any order."""
+        pending = deque(chunks)
+        suspects: deque[Chunk] = deque()
+        inflight: dict = {}
+        while pending or suspects or inflight:
+            if not inflight and suspects:  # one at a time, so a death is attributed
+                chunk = suspects.popleft()
+                inflight[self._submit(chunk)] = chunk
+            while pending and not suspects and len(inflight) < self.depth:
+                chunk = pending.popleft()
+                inflight[self._submit(chunk)] = chunk
+            lost = []
+            for handle in self._wait(list(inflight)):
+                chunk = inflight.pop(handle)
+                try:
+                    rows = self._result(handle)
+                except _WorkerLost:
+                    lost.append(chunk)
+                    continue
+                yield chunk, rows
+            if lost:
+                if self.shared_fate:  # a broken pool fails everything in flight
+                    lost += list(inflight.values())
+                    inflight.clear()
+                self._recover()
+                for chunk in lost:
+                    if len(chunk.keys) == 1 and chunk in self._suspected:
+                        key = chunk.keys[0]
+                        yield chunk, [failed_row(key, trial_seed(key), dict(chunk.context), DIED)]
+                    else:
+                        for single in chunk.split():
+                            self._suspected.add(single)
+                            suspects.append(single)
+
+    def close(self) -> None:
+        """Stop the workers."""
+
+
+class _WorkerLost(Exception):
+    pass
+
+
+class LocalPool(_Scheduler):
+    """A local process pool of ``jobs`` workers (fork on Linux; worlds live in the workers)."""
+
+    def __init__(self, jobs: int = 1):
+        if jobs < 1:
+            raise GraspSimError(f"--jobs: expected >= 1, got {jobs}")
+        self.jobs = jobs
+        self.depth = jobs + 1  # one queued chunk per pool keeps every worker busy
+        self.shared_fate = True
+        self._suspected: set[Chunk] = set()
+        self._pool = None
+
+    def _ensure(self):
+        if self._pool is None:
+            import multiprocessing as mp
+            from concurrent.futures import ProcessPoolExecutor
+
+            method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+            self._pool = ProcessPoolExecutor(self.jobs, mp_context=mp.get_context(method),
+                                             initializer=_worker_init)
+        return self._pool
+
+    def _submit(self, chunk):
+        return self._ensure().submit(run_chunk, chunk)
+
+    def _wait(self, handles):
+        from concurrent.futures import FIRST_COMPLETED, wait
+
+        done, _ = wait(handles, return_when=FIRST_COMPLETED)
+        return list(done)
+
+    def _result(self, handle):
+        from concurrent.futures.process import BrokenProcessPool
+
+        try:
+            return handle.result()
+        except BrokenProcessPool:
+            raise _WorkerLost from None
+
+    def _recover(self):
+        self.close()
+
+    def close(self) -> None:
+        """Stop the workers now (in-flight chunks are abandoned)."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        processes = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            if p.is_alive():
+                p.terminate()
+        for p in processes:
+            p.join(timeout=5)
+
+
+class RayExecutor(_Scheduler):
+    """The same chunks as Ray tasks, on a local Ray instance or the cluster at ``address``."""
+
+    def __init__(self, jobs: int = 1, address: str | None = None):
+        # a local Ray needs no token auth; the setting is read when ray is first imported
+        os.environ.setdefault("RAY_AUTH_MODE", "disabled")
+        try:
+            import ray
+        except ImportError:
+            raise GraspSimError("--backend ray needs ray: pip install 'graspsim[ray]'") from None
+        if jobs < 1:
+            raise GraspSimError(f"--jobs: expected >= 1, got {jobs}")
+        self._ray = ray
+        self._started = False
+        if not ray.is_initialized():
+            if address:
+                ray.init(address=address, log_to_driver=False)
+            else:
+                ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+            self._started = True
+        self.jobs = jobs
+        self.depth = jobs + 1
+        self._suspected: set[Chunk] = set()
+        self._task = ray.remote(max_retries=0, num_cpus=1)(run_chunk)
+
+    def _submit(self, chunk):
+        return self._task.remote(chunk)
+
+    def _wait(self, handles):
+        done, _ = self._ray.wait(handles, num_returns=1)
+        return done
+
+    def _result(self, handle):
+        exc = self._ray.exceptions
+        try:
+            return self._ray.get(handle)
+        except (exc.WorkerCrashedError, exc.RayTaskError, exc.NodeDiedError) as err:
+            if isinstance(err, exc.RayTaskError) and not isinstance(
+                    getattr(err, "cause", None), (SystemExit, MemoryError)):
+                raise
+            raise _WorkerLost from None
+
+    def close(self) -> None:
+        """Shut Ray down if this executor started it."""
+        if self._started and self._ray.is_initialized():
+            self._ray.shutdown()
+        self._started = False
+
+
+def make_executor(backend: str = "local", jobs: int = 1, address: str | None = None):
+    """The executor for ``--backend`` (local process pool or Ray)."""
+    if backend == "local":
+        if address:
+            raise GraspSimError("--address applies to --backend ray only")
+        return LocalPool(jobs)
+    if backend == "ray":
+        return RayExecutor(jobs, address)
+    raise GraspSimError(f"--backend: expected one of {', '.join(BACKENDS)}, got {backend!r}")

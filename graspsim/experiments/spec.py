@@ -1,0 +1,279 @@
+"""Experiment specs: a YAML file naming hands, objects, grasp types, seeds and parameter sweeps.
+
+``load_experiment`` validates the file (errors name the file and the field) and ``expand``
+turns it into the experiment's trial keys, one per (hand, object, grasp type, seed, parameter
+values). The schema::
+
+    name: hands                  # optional, default: the file's stem
+    hands: [bh3, sah, human]     # names or folders (relative to the spec file)
+    objects: all                 # all | [names or folders] | {grasp_type: [..]} | {by_type: [..]}
+    grasp_types: suited          # suited (each object's own grasp_types) | [types]
+    seeds: 10                    # a count (0..N-1) or a list of seed indices
+    sweep:                       # optional: every combination of the listed values is run
+      accel: [4.9, 9.81]         # TrialConfig fields (effort_scale, max_displacement, ...)
+      friction_scale: [0.5, 1.0] # multiplies the object's lateral friction
+    trial: {hold_time: 0.5}      # optional fixed TrialConfig overrides
+    plan: default                # the grasp planner (only ``default`` exists)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import os
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+from graspsim.errors import GraspSimError, SpecError
+from graspsim.sim.trial import TrialConfig
+from graspsim.types import GRASP_TYPES
+from graspsim.yamlfile import read_yaml_mapping
+
+_TOP_KEYS = ("name", "description", "hands", "objects", "grasp_types", "seeds", "sweep",
+             "trial", "plan")
+#: Numeric TrialConfig fields a sweep or ``trial:`` may set.
+TRIAL_PARAMETERS: tuple[str, ...] = tuple(
+    f.name for f in fields(TrialConfig) if f.type in ("float", "int"))
+#: Parameters applied to the world rather than to TrialConfig.
+WORLD_PARAMETERS: tuple[str, ...] = ("friction_scale",)
+PARAMETERS: tuple[str, ...] = (*TRIAL_PARAMETERS, *WORLD_PARAMETERS)
+PLANS: tuple[str, ...] = ("default",)
+
+
+@dataclass(frozen=True)
+class TrialKey:
+    """What identifies one trial: hand, object, grasp type, seed index and parameter values."""
+
+    hand: str
+    object: str
+    grasp_type: str
+    seed_index: int
+    params: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def id(self) -> str:
+        """A canonical string of the key (stable across runs, machines and orderings)."""
+        return json.dumps([self.hand, self.object, self.grasp_type, self.seed_index,
+                           [[k, float(v)] for k, v in self.params]], separators=(",", ":"))
+
+    def param(self, name: str, default: float | None = None) -> float | None:
+        """The value of one swept parameter (``default`` when not swept)."""
+        return dict(self.params).get(name, default)
+
+
+@dataclass(frozen=True)
+class ExperimentSpec:
+    """A validated experiment: what to run, resolved to hand and object files."""
+
+    name: str
+    source: Path
+    hands: dict[str, str]  # hand name -> what load_hand is given (a name or a folder)
+    objects: dict[str, str]  # object name -> what load_object is given
+    grasp_types: tuple[str, ...] | None  # None = each object's suited types
+    seeds: tuple[int, ...]
+    sweep: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    trial: dict[str, float] = field(default_factory=dict)
+    plan: str = "default"
+    description: str = ""
+
+    def to_dict(self) -> dict:
+        """The spec as plain JSON (what its hash covers)."""
+        return {"name": self.name, "hands": dict(self.hands), "objects": dict(self.objects),
+                "grasp_types": None if self.grasp_types is None else list(self.grasp_types),
+                "seeds": list(self.seeds),
+                "sweep": {k: list(v) for k, v in sorted(self.sweep.items())},
+                "trial": dict(sorted(self.trial.items())), "plan": self.plan}
+
+    @property
+    def hash(self) -> str:
+        """A short hash of the spec's content (not of its file's formatting)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def trial_config(self, key: TrialKey) -> TrialConfig:
+        """The TrialConfig of one trial: defaults, then ``trial:``, then the key's sweep values."""
+        return trial_config(self.trial, key.params)
+
+
+def trial_config(fixed: dict, params: tuple[tuple[str, float], ...] = ()) -> TrialConfig:
+    """TrialConfig defaults replaced by ``fixed`` values, then by swept ``params``."""
+    values = {**fixed, **{k: v for k, v in params if k in TRIAL_PARAMETERS}}
+    typed = {f.name: (int(values[f.name]) if f.type == "int" else float(values[f.name]))
+             for f in fields(TrialConfig) if f.name in values}
+    return TrialConfig(**typed)
+
+
+def _names(source: Path, value, where: str, kind: str) -> tuple[str, ...]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not value:
+        raise SpecError(source, where, f"expected a non-empty list of {kind} names or folders")
+    out = []
+    for k, item in enumerate(value):
+        if not isinstance(item, str) or not item.strip():
+            raise SpecError(source, f"{where}[{k}]", f"expected a {kind} name or folder")
+        out.append(_local(source, item.strip()))
+    return tuple(out)
+
+
+def _local(source: Path, item: str) -> str:
+    """A folder given relative to the spec file becomes absolute; a plain name stays a name."""
+    if "/" in item or item.startswith("."):
+        return str((source.parent / item).resolve())
+    return item
+
+
+def _load_all(source: Path, items: tuple[str, ...], where: str, loader) -> dict[str, str]:
+    """Load each item; returns its name -> how to load it (names must not repeat)."""
+    out: dict[str, str] = {}
+    for k, item in enumerate(items):
+        try:
+            name = loader(item).name
+        except GraspSimError as exc:
+            raise SpecError(source, f"{where}[{k}]", str(exc)) from None
+        if name in out:
+            raise SpecError(source, f"{where}[{k}]", f"{name!r} is listed twice")
+        out[name] = item
+    return out
+
+
+def _objects(source: Path, value) -> dict[str, str]:
+    from graspsim.scene import list_objects, load_object
+
+    if value is None or value == "all":
+        return {n: n for n in list_objects()}
+    if isinstance(value, dict):  # by grasp type: every shipped object suited to these types
+        types = value.get("by_type")
+        if set(value) != {"by_type"}:
+            raise SpecError(source, "objects", "a mapping must be {by_type: [grasp types]}")
+        types = _grasp_list(source, types, "objects.by_type")
+        names = [n for n in list_objects() if set(load_object(n).grasp_types) & set(types)]
+        if not names:
+            raise SpecError(source, "objects.by_type", f"no shipped object suits {types}")
+        return {n: n for n in names}
+    return _load_all(source, _names(source, value, "objects", "object"), "objects", load_object)
+
+
+def _grasp_list(source: Path, value, where: str) -> tuple[str, ...]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not value:
+        raise SpecError(source, where, f"expected 'suited' or a list of {', '.join(GRASP_TYPES)}")
+    for k, g in enumerate(value):
+        if g not in GRASP_TYPES:
+            raise SpecError(source, f"{where}[{k}]",
+                            f"unknown grasp type {g!r} (known: {', '.join(GRASP_TYPES)})")
+    return tuple(dict.fromkeys(value))
+
+
+def _seeds(source: Path, value) -> tuple[int, ...]:
+    if isinstance(value, bool):
+        raise SpecError(source, "seeds", "expected a count or a list of seed indices")
+    if isinstance(value, int):
+        if value < 1:
+            raise SpecError(source, "seeds", f"expected a count >= 1, got {value}")
+        return tuple(range(value))
+    if isinstance(value, list) and value:
+        for k, s in enumerate(value):
+            if isinstance(s, bool) or not isinstance(s, int) or s < 0:
+                raise SpecError(source, f"seeds[{k}]", f"expected an integer >= 0, got {s!r}")
+        if len(set(value)) != len(value):
+            raise SpecError(source, "seeds", "seed indices repeat")
+        return tuple(value)
+    raise SpecError(source, "seeds", "expected a count or a non-empty list of seed indices")
+
+
+def _number(source: Path, value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SpecError(source, where, f"expected a number, got {value!r}")
+    if not value >= 0:
+        raise SpecError(source, where, f"expected a number >= 0, got {value!r}")
+    return float(value)
+
+
+def _parameters(source: Path, value, where: str, sweep: bool) -> dict:
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise SpecError(source, where, "expected a mapping parameter -> value")
+    allowed = PARAMETERS if sweep else TRIAL_PARAMETERS
+    out = {}
+    for name, v in value.items():
+        if name not in allowed:
+            raise SpecError(source, f"{where}.{name}",
+                            f"unknown parameter (allowed: {', '.join(allowed)})")
+        if sweep:
+            values = v if isinstance(v, list) else [v]
+            if not values:
+                raise SpecError(source, f"{where}.{name}", "expected a non-empty list of values")
+            nums = tuple(_number(source, x, f"{where}.{name}[{k}]") for k, x in enumerate(values))
+            if len(set(nums)) != len(nums):
+                raise SpecError(source, f"{where}.{name}", "values repeat")
+            out[name] = nums
+        else:
+            out[name] = _number(source, v, f"{where}.{name}")
+    return out
+
+
+def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
+    """Validate an experiment mapping read from ``source``."""
+    from graspsim.hands import load_hand
+
+    unknown = sorted(set(data) - set(_TOP_KEYS))
+    if unknown:
+        raise SpecError(source, unknown[0], f"unknown field (allowed: {', '.join(_TOP_KEYS)})")
+    name = data.get("name", source.stem)
+    if not isinstance(name, str) or not name:
+        raise SpecError(source, "name", "expected a non-empty string")
+    if "hands" not in data:
+        raise SpecError(source, "hands", "missing (a list of hand names or folders)")
+    hands = _load_all(source, _names(source, data["hands"], "hands", "hand"), "hands", load_hand)
+    objects = _objects(source, data.get("objects", "all"))
+    gt = data.get("grasp_types", "suited")
+    grasp_types = None if gt == "suited" else _grasp_list(source, gt, "grasp_types")
+    if "seeds" not in data:
+        raise SpecError(source, "seeds", "missing (a count or a list of seed indices)")
+    seeds = _seeds(source, data["seeds"])
+    sweep = _parameters(source, data.get("sweep"), "sweep", sweep=True)
+    trial = _parameters(source, data.get("trial"), "trial", sweep=False)
+    both = sorted(set(sweep) & set(trial))
+    if both:
+        raise SpecError(source, f"trial.{both[0]}", "also swept; give it in one place only")
+    plan = data.get("plan", "default")
+    if plan not in PLANS:
+        raise SpecError(source, "plan", f"unknown planner {plan!r} (known: {', '.join(PLANS)})")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise SpecError(source, "description", "expected a string")
+    spec = ExperimentSpec(name, source, hands, objects, grasp_types, seeds, sweep, trial, plan,
+                          description)
+    try:
+        spec.trial_config(TrialKey("", "", "", 0, tuple((k, v[0]) for k, v in sweep.items())))
+    except (TypeError, ValueError) as exc:
+        raise SpecError(source, "trial", str(exc)) from None
+    return spec
+
+
+def load_experiment(path: str | os.PathLike) -> ExperimentSpec:
+    """Read and validate an experiment YAML file."""
+    source = Path(path).resolve()
+    return parse_experiment(read_yaml_mapping(source, "experiment"), source)
+
+
+def expand(spec: ExperimentSpec) -> list[TrialKey]:
+    """Every trial key of the experiment, in a canonical order."""
+    from graspsim.scene import load_object
+
+    names = sorted(spec.sweep)
+    combos = [tuple(zip(names, values, strict=True))
+              for values in itertools.product(*(spec.sweep[n] for n in names))]
+    keys = []
+    for hand in spec.hands:
+        for obj in spec.objects:
+            types = spec.grasp_types or load_object(spec.objects[obj]).grasp_types
+            for grasp_type in types:
+                for params in combos:
+                    for seed in spec.seeds:
+                        keys.append(TrialKey(hand, obj, grasp_type, seed, params))
+    return keys
