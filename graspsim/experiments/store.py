@@ -152,6 +152,54 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
+class FolderLock:
+    """One writer per output folder: ``FOLDER/.lock`` holds the writer's pid and host.
+
+    A lock left by a process that no longer runs on this host (killed) is taken over.
+    """
+
+    def __init__(self, root: str | os.PathLike):
+        self.path = Path(root) / LOCK
+        self.held = False
+
+    def acquire(self) -> FolderLock:
+        """Take the lock or raise GraspSimError naming the process that holds it."""
+        me = f"{os.getpid()} {socket.gethostname()}"
+        for _ in range(2):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                try:
+                    pid_text, host = self.path.read_text().split()
+                    pid = int(pid_text)
+                except (OSError, ValueError):
+                    pid, host = -1, ""
+                if host == socket.gethostname() and pid > 0 and not _pid_alive(pid):
+                    self.path.unlink(missing_ok=True)  # a writer that was killed left it
+                    continue
+                raise GraspSimError(
+                    f"{self.path.parent}: another run (process {pid} on {host or '?'}) is "
+                    f"writing here ({self.path}); wait for it, or delete the lock if it is "
+                    f"gone") from None
+            with os.fdopen(fd, "w") as f:
+                f.write(me)
+            self.held = True
+            return self
+        raise GraspSimError(f"{self.path}: cannot take the lock")
+
+    def release(self) -> None:
+        """Remove the lock file (idempotent)."""
+        if self.held:
+            self.path.unlink(missing_ok=True)
+            self.held = False
+
+    def __enter__(self) -> FolderLock:
+        return self.acquire()
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+
 class ResultsStore:
     """A results folder opened by one writer (``.lock``); commits rows as atomic part files."""
 
@@ -203,33 +251,13 @@ class ResultsStore:
             p.unlink(missing_ok=True)
 
     def _lock(self) -> None:
-        path = self.root / LOCK
-        me = f"{os.getpid()} {socket.gethostname()}"
-        for _ in range(2):
-            try:
-                fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                try:
-                    pid_text, host = path.read_text().split()
-                    pid = int(pid_text)
-                except (OSError, ValueError):
-                    pid, host = -1, ""
-                if host == socket.gethostname() and pid > 0 and not _pid_alive(pid):
-                    path.unlink(missing_ok=True)  # a writer that was killed left it
-                    continue
-                raise GraspSimError(
-                    f"{self.root}: another run (process {pid} on {host or '?'}) is writing "
-                    f"here ({path}); wait for it, or delete the lock if it is gone") from None
-            with os.fdopen(fd, "w") as f:
-                f.write(me)
-            self._locked = True
-            return
-        raise GraspSimError(f"{path}: cannot take the lock")
+        self._lock_file = FolderLock(self.root).acquire()
+        self._locked = True
 
     def close(self) -> None:
         """Release the lock (idempotent)."""
         if self._locked:
-            (self.root / LOCK).unlink(missing_ok=True)
+            self._lock_file.release()
             self._locked = False
 
     def __enter__(self) -> ResultsStore:

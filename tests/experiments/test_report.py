@@ -1,0 +1,92 @@
+"""The report: Wilson intervals, tables and plots from stored rows, failures re-run for rerun."""
+
+import math
+
+import pytest
+
+from graspsim.errors import GraspSimError
+from graspsim.experiments.report import wilson_interval, write_report
+from graspsim.experiments.runner import manifest, run_experiment
+from graspsim.experiments.seeds import trial_seed
+from graspsim.experiments.spec import expand, load_experiment
+from graspsim.experiments.store import ResultsStore, key_columns, not_supported_row
+
+
+def test_wilson_interval_known_values():
+    # Wilson 95 % for 8/10 (e.g. Brown, Cai & DasGupta 2001): 0.490 .. 0.943
+    lo, hi = wilson_interval(8, 10)
+    assert lo == pytest.approx(0.4902, abs=1e-4) and hi == pytest.approx(0.9433, abs=1e-4)
+    assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == pytest.approx(1.0)
+    assert wilson_interval(0, 10)[1] == pytest.approx(0.2775, abs=1e-4)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
+
+
+def _fake_results(folder, spec, outcomes):
+    """Rows as a run stores them, with chosen verdicts (the report's logic, not physics)."""
+    rows = []
+    for key in expand(spec):
+        seed = trial_seed(key)
+        ctx = {"experiment": spec.name, "spec_hash": spec.hash}
+        verdict = outcomes(key)
+        if verdict == "not_supported":
+            rows.append(not_supported_row(key, seed, ctx))
+            continue
+        rows.append({**key_columns(key, seed, ctx), "status": "ok", "success": verdict == "ok",
+                     "reason": "" if verdict == "ok" else verdict, "epsilon": 0.05,
+                     "force_closure": True, "steps": 600})
+    with ResultsStore(folder, manifest(spec), tuple(spec.sweep)).open() as store:
+        store.commit(rows)
+
+
+def test_report_tables_plots_and_ranking(spec_file, tmp_path):
+    spec = load_experiment(spec_file(hands=["bh3", "sah"], objects=["can_66", "handle_bar"],
+                                     grasp_types="suited", seeds=10,
+                                     sweep={"accel": [4.9, 9.81]}))
+
+    def outcomes(key):
+        if key.hand == "sah" and key.grasp_type == "hook":
+            return "not_supported"
+        if key.hand == "bh3":
+            return "ok" if key.seed_index < 9 else "slipped_in_lift"
+        return "ok" if key.seed_index < 3 else "lost_under_+x"
+
+    _fake_results(tmp_path / "r", spec, outcomes)
+    report = write_report(tmp_path / "r", tmp_path / "rep")
+    md = (tmp_path / "rep" / "report.md").read_text()
+    page = (tmp_path / "rep" / "report.html").read_text()
+    for name in ("heatmap.png", "bars.png", "epsilon.png", "sweep_accel.png"):
+        assert (tmp_path / "rep" / name).stat().st_size > 5000
+        assert f"({name})" in md and f"src='{name}'" in page
+    # bh3: 9 of 10 seeds x 2 accel x 3 (object, type) pairs; sah: 3 of 10 on the 2 can pairs
+    assert report.by_hand_type["bh3"]["cylindrical"].successes == 18
+    assert report.by_hand_type["bh3"]["cylindrical"].n == 20
+    assert report.by_hand_type["sah"]["hook"].n == 0
+    assert "not supported" in md
+    assert [h for h, _ in report.ranking] == ["bh3", "sah"]
+    assert report.ranking[1][1].successes == 12 and report.ranking[1][1].n == 40
+    assert "non-overlapping" in md
+    # failure reasons, columns lost_under_+x then slipped_in_lift
+    assert "| bh3 | 0 | 6 |" in md and "| sah | 28 | 0 |" in md
+    for cell in ("90 % [70, 97] n=20", "30 % [18, 45] n=40"):
+        assert cell in md and cell in page
+    with pytest.raises(GraspSimError, match="--force"):
+        write_report(tmp_path / "r", tmp_path / "rep")
+    write_report(tmp_path / "r", tmp_path / "rep", force=True)
+
+
+def test_rrd_failures_rerun_the_stored_failure(spec_file, tmp_path):
+    spec = load_experiment(spec_file(seeds=2, trial={"max_displacement": 0.0001}))
+    run_experiment(spec, tmp_path / "r", quiet=True)
+    report = write_report(tmp_path / "r", tmp_path / "rep", rrd_failures=1)
+    assert len(report.failures) == 1
+    failure = report.failures[0]
+    assert failure["reproduced"] and failure["stored_reason"] == "slipped_in_lift"
+    assert (tmp_path / "rep" / "failures").is_dir()
+    from pathlib import Path
+
+    assert Path(failure["rrd"]).stat().st_size > 10_000
+
+
+def test_report_of_a_missing_folder_names_it(tmp_path):
+    with pytest.raises(GraspSimError, match="not a results folder"):
+        write_report(tmp_path / "nothing", tmp_path / "rep")
