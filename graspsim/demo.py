@@ -21,7 +21,7 @@ from graspsim.types import GRASP_TYPES
 
 #: Columns of results.csv, one row per (grasp, hand).
 RESULT_COLUMNS = ("grasp", "source", "true_type", "recognised", "probability", "chosen",
-                  "hand", "object", "success", "reason", "lift_displacement_mm",
+                  "hand", "object", "seed", "success", "reason", "lift_displacement_mm",
                   "epsilon", "force_closure", "steps", "trial_seconds")
 
 
@@ -111,6 +111,7 @@ def event_rows(e: GraspEvent) -> list[dict]:
             "grasp": e.index, "source": e.source, "true_type": e.true_label or "",
             "recognised": e.prediction.label, "probability": round(p, 4),
             "chosen": e.chosen, "hand": o.hand, "object": o.object or "",
+            "seed": "" if r is None or r.seed is None else r.seed,
             "success": "" if r is None else bool(r.success),
             "reason": o.skipped if r is None else (r.reason or ""),
             "lift_displacement_mm": "" if r is None else round(r.lift_displacement * 1000, 2),
@@ -243,14 +244,14 @@ def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Pat
 
 def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "bh3", "sah"),
              classifier: str = "default", recordings: str | Path | None = None,
-             rrd: bool = True, progress: bool = True) -> Report:
+             rrd: bool = True, progress: bool = True, seed: int = 0) -> Report:
     """Replay shipped recordings through the pipeline; write results.csv and demo.rrd."""
     from graspsim.pipeline_sources import replay_source
 
     files = demo_recordings(per_type, recordings)
     out.mkdir(parents=True, exist_ok=True)
     rrd_path = out / "demo.rrd" if rrd else None
-    config = SessionConfig(hands=hands)
+    config = SessionConfig(hands=hands, seed=seed)
     sources = (replay_source(f) for f in files)
     return run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
                        total=len(files), results=out / "results.csv")

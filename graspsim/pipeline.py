@@ -19,9 +19,18 @@ import numpy as np
 
 from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.estimate import HumanPoseCompleter
+from graspsim.experiments.seeds import session_trial_seed
 from graspsim.hands import HandSpec, load_hand
 from graspsim.hands.mapping import JointMapping, compile_mapping
 from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
+
+
+def recording_key(source: str) -> str:
+    """A recording's name for seeding: its folder and file name (``demo01/hook_01.csv``)."""
+    from pathlib import PurePath
+
+    return "/".join(PurePath(source).parts[-2:]) if source else ""
+
 
 #: Hands a session drives when none are named.
 DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
@@ -146,7 +155,7 @@ class HandDriver:
         return self._trial_worlds[object_name]
 
     def trial(self, grasp_type: str, object_name: str, preshape: dict[str, float],
-              closed: dict[str, float] | None, rng: np.random.Generator):
+              closed: dict[str, float] | None, seed: int):
         """Run the physics trial with a caller-given pre-shape (and closing posture)."""
         from graspsim.sim.defaults import plan_grasp
         from graspsim.sim.trial import TrialConfig, run_trial
@@ -159,7 +168,7 @@ class HandDriver:
         if self.observer_factory is not None:
             world.on_step = self.observer_factory(self.hand.name, world)
         try:
-            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng)
+            return run_trial(world, grasp_type, plan=plan, config=cfg, seed=seed)
         finally:
             world.on_step = None
 
@@ -189,7 +198,6 @@ class Session:
         self.classifier = classifier
         self.sink = sink
         self.on_event = on_event
-        self.rng = np.random.default_rng(config.seed)
         self.mappings = build_mappings(config.hands)
         self.drivers = {name: HandDriver(m.hand, m, config) for name, m in self.mappings.items()}
         self.events: list[GraspEvent] = []
@@ -200,6 +208,7 @@ class Session:
         self._labels: str | None = None
         self._object_hint: str | None = None
         self._source = ""
+        self._grasps_in_stream = 0
         if sink is not None:
             sink.begin_session(self)
 
@@ -218,6 +227,7 @@ class Session:
                                                        None, angle_units)
         self.completer = HumanPoseCompleter(self.channels)
         self._labels, self._object_hint, self._source = label, object_name, source
+        self._grasps_in_stream = 0
         if self.sink is not None:
             self.sink.begin_stream(self, source)
 
@@ -255,6 +265,7 @@ class Session:
         if chosen == UNKNOWN:
             self.unknown += 1
         object_name = self.config.object or self._object_hint
+        grasp_in_stream, self._grasps_in_stream = self._grasps_in_stream, self._grasps_in_stream + 1
         outcomes, preliminary = [], {}
         for name, driver in self.drivers.items():
             hand = driver.hand
@@ -273,8 +284,12 @@ class Session:
                                             "grasp type unknown and no object given"))
                 continue
             closed = mapped if self.config.closing == "mapped" else None
+            # the trial's seed depends on (session seed, recording, grasp in it, hand) only, so
+            # a hand's results do not change when other hands or recordings join the session
+            seed = session_trial_seed(self.config.seed, recording_key(self._source),
+                                      grasp_in_stream, name)
             try:
-                result = driver.trial(grasp_type, obj, preshape, closed, self.rng)
+                result = driver.trial(grasp_type, obj, preshape, closed, seed)
             except GraspSimError as exc:
                 outcomes.append(HandOutcome(name, grasp_type, obj, None, str(exc)))
                 continue

@@ -209,7 +209,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
                    help="class probability below which the grasp type is 'unknown'")
     p.add_argument("--closing", choices=("type", "mapped"), default="type",
                    help="closing posture: the grasp type's (default) or the glove's mapped one")
-    p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
+    p.add_argument("--seed", type=int, default=0,
+                   help="session seed; each trial's seed derives from it, the recording, the "
+                        "grasp's index in it and the hand (default 0)")
     p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
     p.add_argument("--video", metavar="MP4",
                    help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
@@ -264,6 +266,9 @@ def _register_demo(subparsers) -> None:
     p.add_argument("--recordings", default=None,
                    help="folder of subject folders of recordings (default: recordings/demo, "
                         "subjects the shipped classifiers were not trained on)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="session seed; each trial's seed derives from it, the recording, the "
+                        "grasp's index in it and the hand (default 0)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_demo)
@@ -275,7 +280,7 @@ def _demo(args: argparse.Namespace) -> int:
     report = run_demo(out=Path(args.out), per_type=args.per_type,
                       hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
                       classifier=args.classifier, recordings=args.recordings,
-                      rrd=not args.no_rrd, progress=not args.quiet)
+                      rrd=not args.no_rrd, progress=not args.quiet, seed=args.seed)
     print(report.table())
     print(f"wrote {report.results_path}" + (f" and {report.rrd_path}" if report.rrd_path else ""))
     return 0

@@ -1,8 +1,6 @@
-"""Batch grasp experiments: spec, per-key seeds, executors (local pool, Ray), results, report."""
+"""Batch grasp experiments: spec, per-key seeds, executors (local pool, Ray), results, report.
 
-from graspsim.experiments.seeds import key_seed, trial_seed
-from graspsim.experiments.spec import ExperimentSpec, TrialKey, expand, load_experiment
-from graspsim.experiments.store import read_results
-
-__all__ = ["ExperimentSpec", "TrialKey", "expand", "key_seed", "load_experiment",
-           "read_results", "trial_seed"]
+Modules: ``spec`` (experiment YAML, trial keys), ``seeds`` (per-key seeds), ``store``
+(Parquet results), ``executors`` (local pool, Ray), ``runner`` (run and resume),
+``report`` (report.md, HTML, plots). Nothing is imported here, so ``seeds`` stays light.
+"""
