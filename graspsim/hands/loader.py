@@ -292,7 +292,9 @@ def _finalise(r: _Reader, data: dict, name: str, source: Path, palm: str, all_jo
     if not isinstance(grasps_data, dict):
         raise r.fail("grasps", "expected a mapping grasp type -> {preshape, closed}")
     grasps = {}
-    for g in GRASP_TYPES:
+    for g in GRASP_TYPES:  # a hand may define only some types (a gripper has no hook grip)
+        if g not in grasps_data:
+            continue
         gd = r.get(grasps_data, g, "grasps")
         grasps[g] = GraspPosture(
             _postures(r, r.get(gd, "preshape", f"grasps.{g}"), f"grasps.{g}.preshape", independent),
@@ -302,6 +304,8 @@ def _finalise(r: _Reader, data: dict, name: str, source: Path, palm: str, all_jo
     for g in grasps_data:
         if g not in GRASP_TYPES:
             raise r.fail(f"grasps.{g}", f"unknown grasp type (known: {GRASP_TYPES})")
+    if not grasps:
+        raise r.fail("grasps", f"define at least one grasp type of {', '.join(GRASP_TYPES)}")
     mapping = data.get("mapping") or {}
     if not isinstance(mapping, dict):
         raise r.fail("mapping", "expected a mapping (or {})")

@@ -125,3 +125,23 @@ def test_cli_run_json_and_errors(spec_file, tmp_path, capsys):
     assert out["ran"] == 1 and out["total"] == 1
     assert main(["experiment", "run", str(path), "-o", str(tmp_path / "r"), "--jobs", "0"]) == 2
     assert "--jobs" in capsys.readouterr().err
+
+
+def test_experiment_reports_not_supported_for_a_hand_without_the_type(spec_file, tmp_path):
+    import yaml
+
+    from graspsim.assets import data_dir
+
+    folder = tmp_path / "gripper"
+    folder.mkdir()
+    data = yaml.safe_load((data_dir("models") / "bh3" / "hand.yaml").read_text())
+    data["name"] = "gripper"
+    data["grasps"].pop("hook")
+    (folder / "hand.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    spec = load_experiment(spec_file(hands=[str(folder)], objects=["handle_bar"],
+                                     grasp_types=["hook"], seeds=2))
+    assert list(spec.hands) == ["gripper"]
+    summary = run_experiment(spec, tmp_path / "r", quiet=True)
+    rows = read_results(tmp_path / "r")
+    assert summary.ran == 2 and set(rows["status"]) == {"not_supported"}
+    assert rows["steps"].isna().all()  # nothing was simulated

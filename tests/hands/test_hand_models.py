@@ -29,7 +29,7 @@ def test_hand_loads_with_contract(name):
     if name in EXPECTED_DOF:
         assert len(hand.independent_joints) == EXPECTED_DOF[name]
     assert set(hand.poses) >= {"zero", "open", "closed"}
-    assert set(hand.grasps) == set(GRASP_TYPES)
+    assert hand.grasps and set(hand.grasps) <= set(GRASP_TYPES)
     for g in hand.grasps.values():
         assert set(g.preshape) <= set(hand.independent_joints)
         assert g.closed

@@ -43,7 +43,9 @@ CASES = {
     "missing mesh": (lambda d: _j(d)["link"].__setitem__(
         "collision", [{"type": "mesh", "filename": "nope.stl"}]),
                      "fingers[1].joints[1].link.collision[0].filename"),
-    "missing grasp type": (lambda d: d["grasps"].pop("chuck"), "grasps.chuck"),
+    "no grasp type": (lambda d: d.__setitem__("grasps", {}), "grasps"),
+    "grasp type without closed": (lambda d: d["grasps"]["chuck"].pop("closed"),
+                                  "grasps.chuck.closed"),
     "unknown joint in pose": (lambda d: d["poses"]["open"].__setitem__("index.bogus", 3),
                               "poses.open.index.bogus"),
 }
@@ -147,3 +149,17 @@ def test_stale_urdf_is_rewritten(tmp_path):
     (folder / "hand.urdf").write_text("stale")
     hand = load_hand(folder)
     assert hand.urdf_path.read_text().startswith("<?xml")
+
+
+def test_a_hand_may_define_only_some_grasp_types(tmp_path):
+    """A gripper without a hook grip loads; asking it for a hook names what it has."""
+    from graspsim.errors import UnknownNameError
+    from graspsim.sim.defaults import default_postures
+
+    path, data = _bh3_copy(tmp_path)
+    data["grasps"].pop("hook")
+    _write(path, data)
+    hand = load_hand(path)
+    assert "hook" not in hand.grasps and "power" in hand.grasps
+    with pytest.raises(UnknownNameError, match="grasp type of hand"):
+        default_postures(hand, "hook")
