@@ -1,7 +1,11 @@
-"""Find graspsim's data directories (models, objects, classifiers, recordings).
+"""Find graspsim's data: the shipped directories and the user's search path.
 
-From a source checkout they are the top-level folders next to the package; from an
-installed wheel they live in ``graspsim/data/``. ``GRASPSIM_DATA`` overrides both.
+Shipped data (models, objects, classifiers, recordings): from a source checkout the
+top-level folders next to the package; from an installed wheel ``graspsim/data/``;
+``GRASPSIM_DATA`` overrides both. Names (``load_hand("myhand")``) are looked up on a search
+path, first match wins: each folder of ``GRASPSIM_PATH`` (``os.pathsep``-separated; each
+holds ``models/``, ``objects/``, ...), then ``./models``, ``./objects``, ... of the current
+folder, then the shipped directory. User files never go into the installed package.
 """
 
 from __future__ import annotations
@@ -31,22 +35,52 @@ def data_dir(kind: str) -> Path:
     return candidates[-1]
 
 
+def search_path(kind: str) -> list[tuple[str, Path]]:
+    """Where names of one kind are looked up, in order: (origin, folder) pairs.
+
+    Origins: ``GRASPSIM_PATH``, ``./`` (the current folder) and ``shipped``; a folder that
+    appears twice (a checkout's ``./models`` is the shipped one) is listed once.
+    """
+    shipped = data_dir(kind)
+    entries = [("GRASPSIM_PATH", Path(p) / kind)
+               for p in os.environ.get("GRASPSIM_PATH", "").split(os.pathsep) if p]
+    entries += [("./", Path.cwd() / kind), ("shipped", shipped)]
+    seen, out = set(), []
+    for origin, folder in entries:
+        key = folder.resolve() if folder.exists() else folder.absolute()
+        if key in seen:
+            continue
+        seen.add(key)
+        out.append(("shipped" if key == shipped.resolve() else origin, folder))
+    return out
+
+
+def find_all(kind: str, marker: str) -> dict[str, Path]:
+    """Every name found on the search path -> its ``marker`` file (first match wins)."""
+    found: dict[str, Path] = {}
+    for _, folder in search_path(kind):
+        if not folder.is_dir():
+            continue
+        for p in sorted(folder.iterdir()):
+            if (p / marker).is_file():
+                found.setdefault(p.name, p / marker)
+    return found
+
+
 def list_names(kind: str, marker: str) -> list[str]:
-    """Names of the sub-folders of a data directory that contain ``marker`` (e.g. hand.yaml)."""
-    root = data_dir(kind)
-    if not root.is_dir():
-        return []
-    return sorted(p.name for p in root.iterdir() if (p / marker).is_file())
+    """Names of the folders holding ``marker`` (e.g. hand.yaml) on the kind's search path."""
+    return sorted(find_all(kind, marker))
 
 
 def resolve(kind: str, name_or_path: str | os.PathLike, marker: str) -> Path:
-    """Turn a shipped name or a path (folder or file) into the path of its ``marker`` file."""
+    """Turn a name (looked up on the search path) or a path into the path of its ``marker``."""
     path = Path(name_or_path)
     if path.is_file():
         return path
     if path.is_dir() and (path / marker).is_file():
         return path / marker
-    candidate = data_dir(kind) / str(name_or_path) / marker
-    if candidate.is_file():
-        return candidate
+    for _, folder in search_path(kind):
+        candidate = folder / str(name_or_path) / marker
+        if candidate.is_file():
+            return candidate
     raise UnknownNameError(_ENTRY.get(kind, kind), str(name_or_path), list_names(kind, marker))

@@ -1,3 +1,5 @@
+import os
+
 import pytest
 
 from graspsim import assets
@@ -21,3 +23,65 @@ def test_resolve_unknown_name_lists_known(tmp_path, monkeypatch):
     assert assets.resolve("models", "a", "hand.yaml").name == "hand.yaml"
     with pytest.raises(UnknownNameError, match="known: a"):
         assets.resolve("models", "zzz", "hand.yaml")
+
+
+def _entry(root, kind, name, marker, text="name: x\n"):
+    folder = root / kind / name
+    folder.mkdir(parents=True)
+    (folder / marker).write_text(text)
+    return folder / marker
+
+
+def test_search_path_order_graspsim_path_then_cwd_then_shipped(tmp_path, monkeypatch):
+    first, second, cwd = tmp_path / "first", tmp_path / "second", tmp_path / "work"
+    cwd.mkdir()
+    monkeypatch.chdir(cwd)
+    monkeypatch.setenv("GRASPSIM_PATH", f"{first}{os.pathsep}{second}")
+    in_second = _entry(second, "objects", "can_66", "object.yaml")  # shadows the shipped one
+    in_first = _entry(first, "objects", "mine", "object.yaml")
+    _entry(second, "objects", "mine", "object.yaml")
+    in_cwd = _entry(cwd, "objects", "local", "object.yaml")
+    assert assets.resolve("objects", "mine", "object.yaml") == in_first
+    assert assets.resolve("objects", "can_66", "object.yaml") == in_second
+    assert assets.resolve("objects", "local", "object.yaml") == in_cwd
+    shipped = assets.resolve("objects", "box_70", "object.yaml")
+    assert shipped.parent.parent == assets.data_dir("objects")
+    names = assets.list_names("objects", "object.yaml")
+    assert {"mine", "local", "can_66", "box_70"} <= set(names)
+    origins = [o for o, _ in assets.search_path("objects")]
+    assert origins == ["GRASPSIM_PATH", "GRASPSIM_PATH", "./", "shipped"]
+
+
+def test_paths_command_names_where_each_kind_is_found(tmp_path, monkeypatch, capsys):
+    import json
+
+    from graspsim.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("GRASPSIM_PATH", raising=False)
+    _entry(tmp_path, "models", "myhand", "hand.yaml")
+    assert main(["paths", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"models", "objects", "classifiers"}
+    local, shipped = out["models"]
+    assert local["origin"] == "./" and local["names"] == ["myhand"]
+    assert shipped["origin"] == "shipped" and "bh3" in shipped["names"]
+    assert out["objects"][0]["exists"] is False
+
+
+def test_objects_import_writes_to_the_users_folder(tmp_path, monkeypatch, capsys):
+    import trimesh
+
+    from graspsim.cli import main
+    from graspsim.scene import load_object
+
+    monkeypatch.chdir(tmp_path)
+    mesh = tmp_path / "bead.stl"
+    trimesh.creation.icosphere(2, radius=0.015).export(mesh)
+    before = sorted(p.name for p in assets.data_dir("objects").iterdir())
+    assert main(["objects", "import", str(mesh), "--name", "bead", "--mass", "0.01"]) == 0
+    assert (tmp_path / "objects" / "bead" / "object.yaml").is_file()
+    assert sorted(p.name for p in assets.data_dir("objects").iterdir()) == before
+    assert load_object("bead").source == (tmp_path / "objects" / "bead" / "object.yaml")
+    assert main(["objects", "import", str(mesh), "--name", "bead", "--mass", "0.01"]) == 2
+    assert "--force" in capsys.readouterr().err

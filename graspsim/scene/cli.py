@@ -57,8 +57,9 @@ def _show(args: argparse.Namespace) -> int:
 def _import(args: argparse.Namespace) -> int:
     from graspsim.scene.importer import import_mesh
 
+    out_dir = args.output or Path("objects") / args.name  # a user folder, never the package
     spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
-                              out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
+                              out_dir=out_dir, grasp_types=tuple(args.grasp_type or ()),
                               overwrite=args.force)
     if args.json:
         print(json.dumps({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
@@ -105,8 +106,42 @@ def _build(args: argparse.Namespace) -> int:
     return 1 if args.check and stale else 0
 
 
+#: The kinds ``graspsim paths`` reports, with the file that marks one entry.
+PATH_KINDS = {"models": "hand.yaml", "objects": "object.yaml", "classifiers": "manifest.json"}
+
+
+def _paths(args: argparse.Namespace) -> int:
+    from graspsim.assets import find_all, search_path
+
+    out = {}
+    for kind, marker in PATH_KINDS.items():
+        found = find_all(kind, marker)
+        out[kind] = [{"origin": origin, "folder": str(folder), "exists": folder.is_dir(),
+                      "names": sorted(n for n, p in found.items() if p.parent.parent == folder)}
+                     for origin, folder in search_path(kind)]
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    print("search path: GRASPSIM_PATH folders, then ./models ./objects ./classifiers, then "
+          "shipped (first match wins)")
+    for kind, entries in out.items():
+        print(f"{kind}:")
+        for e in entries:
+            state = ", ".join(e["names"]) if e["names"] else (
+                "(none)" if e["exists"] else "(no such folder)")
+            print(f"  {e['origin']:<14} {e['folder']}\n  {'':<14} {state}")
+    return 0
+
+
 def register(subparsers) -> None:
-    """Add the ``objects`` command and its sub-commands."""
+    """Add the ``objects`` command and its sub-commands, and ``paths``."""
+    p = subparsers.add_parser("paths", help="where hands, objects and classifiers are found",
+                              description="Print the search path of each kind of data "
+                                          "(GRASPSIM_PATH, ./models etc., shipped) and the "
+                                          "names found in each folder.")
+    p.add_argument("--json", action="store_true", help="print JSON only")
+    p.set_defaults(func=_paths)
+
     p = subparsers.add_parser("objects", help="list, import and render graspable objects",
                               description="The object library: objects/<name>/object.yaml.")
     sub = p.add_subparsers(dest="objects_command", metavar="SUBCOMMAND")
@@ -128,7 +163,8 @@ def register(subparsers) -> None:
     q.add_argument("--mass", required=True, type=float, help="mass in kg")
     q.add_argument("--scale", type=float, default=1.0, help="factor to metres (0.001 for mm)")
     q.add_argument("--grasp-type", action="append", help="a grasp type it suits (repeatable)")
-    q.add_argument("-o", "--output", help="output folder (default objects/NAME)")
+    q.add_argument("-o", "--output",
+                   help="output folder (default ./objects/NAME, found by name from this folder)")
     q.add_argument("--force", action="store_true", help="replace an existing object folder")
     q.add_argument("--json", action="store_true", help="print the result as JSON")
     q.set_defaults(func=_import)
