@@ -15,10 +15,10 @@ from pathlib import Path
 
 from graspsim.errors import UnknownNameError
 
-DATA_KINDS = ("models", "objects", "classifiers", "recordings")
+DATA_KINDS = ("models", "objects", "classifiers", "recordings", "experiments")
 #: What one entry of each data directory is called in messages.
 _ENTRY = {"models": "hand", "objects": "object", "classifiers": "classifier",
-          "recordings": "recording"}
+          "recordings": "recording", "experiments": "experiment"}
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
 

@@ -22,7 +22,8 @@ def register(subparsers) -> None:
         description="Runs every trial of SPEC not yet stored in OUT. Each trial's seed depends "
                     "only on its key, so results do not depend on order, workers or backend. "
                     "Re-running the same command after an interruption finishes the rest.")
-    q.add_argument("spec", help="experiment YAML (e.g. experiments/hands.yaml)")
+    q.add_argument("spec", help="experiment YAML, or a shipped one by name (hands = "
+                                "experiments/hands.yaml)")
     q.add_argument("-o", "--output", required=True, metavar="OUT", help="results folder")
     q.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     q.add_argument("--backend", choices=BACKENDS, default="local",

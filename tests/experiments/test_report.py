@@ -90,3 +90,19 @@ def test_rrd_failures_rerun_the_stored_failure(spec_file, tmp_path):
 def test_report_of_a_missing_folder_names_it(tmp_path):
     with pytest.raises(GraspSimError, match="not a results folder"):
         write_report(tmp_path / "nothing", tmp_path / "rep")
+
+
+def test_readme_table_is_the_shipped_reports_table():
+    """The README's hand-comparison table is copied from the produced report, not retyped."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    readme = (root / "README.md").read_text()
+    start = readme.index("<!-- experiment-table")
+    block = readme[start:readme.index("<!-- /experiment-table -->")]
+    table = [line for line in block.splitlines() if line.startswith("|")]
+    report = (root / "docs" / "experiments" / "hands" / "report.md").read_text()
+    section = report[report.index("## Success per hand and grasp type"):]
+    section = section[:section.index("\n## ", 3)]
+    assert table == [line for line in section.splitlines() if line.startswith("|")]
+    assert (root / "docs" / "experiments" / "hands" / "heatmap.png").is_file()

@@ -81,3 +81,9 @@ def test_missing_fields_and_bad_yaml(tmp_path):
     path.write_text("hands: [bh3\nseeds: 2\n")
     with pytest.raises(SpecError, match="line 2"):
         load_experiment(path)
+
+
+def test_shipped_experiment_by_name():
+    assert load_experiment("hands").source == (ROOT / "experiments" / "hands.yaml").resolve()
+    with pytest.raises(SpecError, match="cannot read experiment"):
+        load_experiment("no_such_experiment")
