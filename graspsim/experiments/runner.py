@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -75,6 +76,7 @@ class _Progress:
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
 
+            tqdm.monitor_interval = 0  # no monitor thread: the pool forks its workers later
             self.bar = tqdm(total=total, initial=initial, unit="trial", dynamic_ncols=True,
                             smoothing=0.1, file=sys.stderr)
 
@@ -107,7 +109,7 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend
     def stop(signum, _frame):
         raise Interrupted(signum)
 
-    if handle_signals:
+    if handle_signals and threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             previous[sig] = signal.signal(sig, stop)
     executor = progress = None

@@ -239,6 +239,8 @@ class ResultsStore:
                         f"use --force or choose another output folder")
                 if force:
                     self._clear()
+            for tmp in self.root.glob(".part-*.tmp"):  # a write cut short by a kill
+                tmp.unlink(missing_ok=True)
             _atomic_write(manifest_path, json.dumps(self.manifest, indent=1).encode())
             self._next = 1 + max((int(p.name.split("-")[1]) for p in self.parts()), default=0)
         except BaseException:
