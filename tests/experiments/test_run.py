@@ -145,3 +145,20 @@ def test_experiment_reports_not_supported_for_a_hand_without_the_type(spec_file,
     rows = read_results(tmp_path / "r")
     assert summary.ran == 2 and set(rows["status"]) == {"not_supported"}
     assert rows["steps"].isna().all()  # nothing was simulated
+
+
+def test_friction_scale_reaches_the_object_and_is_undone():
+    from graspsim.hands import load_hand
+    from graspsim.scene import load_object
+    from graspsim.sim.trial import TrialRunner
+
+    hand, obj = load_hand("bh3"), load_object("can_66")
+    ctx = {"experiment": "e", "spec_hash": "h"}
+    rows = {}
+    with TrialRunner() as runner:
+        for scale in (0.05, 1.0):
+            key = TrialKey("bh3", "can_66", "cylindrical", 0, (("friction_scale", scale),))
+            rows[scale] = executors.run_key(runner, hand, obj, key, {}, ctx)
+            assert runner.world(hand, obj).object_friction == obj.friction
+    assert rows[1.0]["status"] == rows[0.05]["status"] == "ok"
+    assert rows[1.0]["success"] and not rows[0.05]["success"]  # a can as slippery as ice
