@@ -138,7 +138,7 @@ def main() -> None:
 
         if not args.skip_hands:
             hands = load_experiment(ROOT / "experiments" / "hands.yaml")
-            seconds, ran = pool_run(hands, tmp, "hands", 2)
+            seconds, ran, _ = pool_run(hands, tmp, "hands", 2)
             out["hands"] = {"trials": ran, "seconds": round(seconds, 1),
                             "trials_per_s": round(ran / seconds, 3)}
             print(f"experiments/hands.yaml --jobs 2: {ran} trials in {seconds:.1f} s, "
