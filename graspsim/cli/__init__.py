@@ -28,6 +28,7 @@ COMMAND_MODULES = (
     "graspsim.cli.demo",
     "graspsim.cli.view",
     "graspsim.cli.pmd",
+    "graspsim.cli.experiment",
 )
 
 

@@ -55,7 +55,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
                    help="class probability below which the grasp type is 'unknown'")
     p.add_argument("--closing", choices=("type", "mapped"), default="type",
                    help="closing posture: the grasp type's (default) or the glove's mapped one")
-    p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
+    p.add_argument("--seed", type=int, default=0,
+                   help="session seed; each trial's seed derives from it, the recording, the "
+                        "grasp's index in it and the hand (default 0)")
     p.add_argument("--mapping", default="direct",
                    help="direct (default) or pmd:M: robot joints projected into the hand's "
                         "M-PMD space (models/<hand>/pmd) and clipped to its 90 %% box")

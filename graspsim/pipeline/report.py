@@ -14,7 +14,7 @@ from graspsim.pipeline.events import GraspEvent, GraspRecognised, HandOutcome, T
 
 #: Columns of results.csv, one row per (grasp, hand).
 RESULT_COLUMNS = ("grasp", "source", "true_type", "recognised", "probability", "chosen",
-                  "hand", "object", "success", "reason", "lift_displacement_mm",
+                  "hand", "object", "seed", "success", "reason", "lift_displacement_mm",
                   "epsilon", "force_closure", "steps", "trial_seconds")
 
 
@@ -102,6 +102,7 @@ def outcome_row(grasp: GraspRecognised | GraspEvent, o: HandOutcome) -> dict:
         "grasp": grasp.index, "source": grasp.source, "true_type": grasp.true_label or "",
         "recognised": grasp.prediction.label, "probability": round(p, 4),
         "chosen": grasp.chosen, "hand": o.hand, "object": o.object or "",
+        "seed": "" if r is None or r.seed is None else r.seed,
         "success": "" if r is None else bool(r.success),
         "reason": o.skipped if r is None else (r.reason or ""),
         "lift_displacement_mm": "" if r is None else round(r.lift_displacement * 1000, 2),

@@ -36,7 +36,16 @@ from graspsim.pipeline.events import (
     StreamStarted,
     TrialDone,
 )
+from graspsim.seeds import session_trial_seed
 from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
+
+
+def recording_key(source: str) -> str:
+    """A recording's name for seeding: its folder and file name (``demo01/hook_01.csv``)."""
+    from pathlib import PurePath
+
+    return "/".join(PurePath(source).parts[-2:]) if source else ""
+
 
 #: Hands a session drives when none are named.
 DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
@@ -129,7 +138,7 @@ class HandDriver:
         return self.world.palm_matrix() @ np.linalg.inv(transform(*self.hand.palm_frame))
 
     def trial(self, grasp_type: str, obj, preshape: dict[str, float],
-              closed: dict[str, float] | None, rng: np.random.Generator):
+              closed: dict[str, float] | None, seed: int):
         """Run the physics trial with a caller-given pre-shape; returns (result, trace)."""
         from graspsim.sim.trace import TraceRecorder
 
@@ -139,7 +148,7 @@ class HandDriver:
         if self.config.trace_every > 0:
             recorder = TraceRecorder(self.runner.world(self.hand, obj), self.config.trace_every,
                                      render_every=self.config.render_every)
-        result = self.runner.run(self.hand, obj, grasp_type, plan=plan, rng=rng,
+        result = self.runner.run(self.hand, obj, grasp_type, plan=plan, seed=seed,
                                  observer=recorder.observer() if recorder else None)
         return result, (recorder.trace() if recorder else None)
 
@@ -169,7 +178,6 @@ class Session:
         self.classifier = classifier
         self.sinks = list(sinks)
         self.on_event = on_event
-        self.rng = np.random.default_rng(config.seed)
         self.mappings = build_mappings(config.hands, config.mapping)
         self.drivers = {name: HandDriver(m.hand, m, config) for name, m in self.mappings.items()}
         self.events: list[GraspEvent] = []
@@ -180,6 +188,7 @@ class Session:
         self._labels: str | None = None
         self._object_hint: str | None = None
         self._source = ""
+        self._grasps_in_stream = 0
         self._objects: dict[str, object] = {}
         self._emit("begin", SessionStarted(tuple(
             HandInfo(name, d.hand, d.base_matrix()) for name, d in self.drivers.items())))
@@ -203,6 +212,7 @@ class Session:
                                                        None, angle_units)
         self.completer = HumanPoseCompleter(self.channels)
         self._labels, self._object_hint, self._source = label, object_name, source
+        self._grasps_in_stream = 0
         self._emit("on_stream", StreamStarted(source, self.rate_hz))
 
     # ------------------------------------------------------------------ per frame
@@ -248,10 +258,15 @@ class Session:
                                      chosen, self._source)
         self._emit("on_grasp", recognised)
         object_name = self.config.object or self._object_hint
+        in_stream, self._grasps_in_stream = self._grasps_in_stream, self._grasps_in_stream + 1
         outcomes, preliminary = [], {}
         for driver in self.drivers.values():
+            # the trial's seed depends on (session seed, recording, grasp in it, hand) only, so
+            # a hand's results do not change when other hands or recordings join the session
+            seed = session_trial_seed(self.config.seed, recording_key(self._source), in_stream,
+                                      driver.hand.name)
             outcome, trace, spec = self._hand_trial(driver, prediction, chosen, object_name,
-                                                    human22, preliminary)
+                                                    human22, preliminary, seed)
             outcomes.append(outcome)
             self._emit("on_trial", TrialDone(recognised, outcome, trace, spec))
         event = GraspEvent(recognised.index, recognised.time, self._labels, prediction, chosen,
@@ -262,7 +277,8 @@ class Session:
         return event
 
     def _hand_trial(self, driver: HandDriver, prediction: GraspPrediction, chosen: str,
-                    object_name: str | None, human22: np.ndarray, preliminary: dict):
+                    object_name: str | None, human22: np.ndarray, preliminary: dict,
+                    seed: int):
         hand, name = driver.hand, driver.hand.name
         mapped = dict(zip(hand.independent_joints,
                           driver.mapping.independent(human22).tolist(), strict=True))
@@ -278,7 +294,7 @@ class Session:
         closed = mapped if self.config.closing == "mapped" else None
         try:
             spec = self._object(obj)
-            result, trace = driver.trial(grasp_type, spec, preshape, closed, self.rng)
+            result, trace = driver.trial(grasp_type, spec, preshape, closed, seed)
         except GraspSimError as exc:
             return HandOutcome(name, grasp_type, obj, None, str(exc)), None, None
         return HandOutcome(name, grasp_type, obj, result), trace, spec
