@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from graspsim.cli.live import LiveViewing, add_live_args
+
 
 def register(subparsers) -> None:
     """Add ``demo`` to the graspsim command."""
@@ -25,16 +27,20 @@ def register(subparsers) -> None:
                         "subjects the shipped classifiers were not trained on)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
     p.add_argument("--quiet", action="store_true", help="no progress output")
+    add_live_args(p)
     p.set_defaults(func=_demo)
 
 
 def _demo(args: argparse.Namespace) -> int:
     from graspsim.pipeline.demo import run_demo
 
-    report = run_demo(out=Path(args.out), per_type=args.per_type,
-                      hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
-                      classifier=args.classifier, recordings=args.recordings,
-                      rrd=not args.no_rrd, progress=not args.quiet)
-    print(report.table())
-    print(f"wrote {report.results_path}" + (f" and {report.rrd_path}" if report.rrd_path else ""))
+    with LiveViewing(args) as live:
+        report = run_demo(out=Path(args.out), per_type=args.per_type,
+                          hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
+                          classifier=args.classifier, recordings=args.recordings,
+                          rrd=not args.no_rrd, progress=not args.quiet, live=live.target,
+                          announce=live.started)
+        print(report.table())
+        print(f"wrote {report.results_path}"
+              + (f" and {report.rrd_path}" if report.rrd_path else ""))
     return 0

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from graspsim.classify.choice import CONFIDENCE_THRESHOLD
+from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.errors import GraspSimError
 
 
@@ -54,6 +55,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--video", metavar="MP4",
                    help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
                         "rerun file goes beside it")
+    add_live_args(p)
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--quiet", action="store_true", help="no progress output")
 
@@ -75,16 +77,23 @@ def _run(args: argparse.Namespace) -> int:
     from graspsim.pipeline.sources import open_source
 
     config = _session_config(args)
-    source = open_source(args.source, column_map=args.column_map,
-                         calibration=args.calibration, baud=args.baud, seed=args.seed,
-                         seconds=args.seconds)
-    report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
-                         progress=not (args.quiet or args.json), results=args.results)
+    with LiveViewing(args) as live:
+        source = open_source(args.source, column_map=args.column_map,
+                             calibration=args.calibration, baud=args.baud, seed=args.seed,
+                             seconds=args.seconds)
+        report = run_sources([source], config, args.classifier, rrd=args.rrd,
+                             video=args.video, progress=not (args.quiet or args.json),
+                             results=args.results, live=live.target, announce=live.started)
+        _print_report(args, report)
+    return 0
+
+
+def _print_report(args: argparse.Namespace, report) -> None:
+    """The report table (or JSON) and the files written."""
     written = [str(p) for p in (report.results_path, report.rrd_path, args.video) if p]
     if args.json:
         print(json.dumps({**report.to_dict(), "wrote": written}))
-    else:
-        print(report.table())
-        if written:
-            print("wrote " + " and ".join(written))
-    return 0
+        return
+    print(report.table())
+    if written:
+        print("wrote " + " and ".join(written))

@@ -6,6 +6,10 @@ flush time; a trial arrives as a sampled trace in its TrialDone event. Every han
 starts at the session time of the recognised grasp, so the viewer shows the hands grasping
 side by side; the session clock then moves on by the longest trial. Timelines: ``step``
 (rows logged) and ``sim_time`` (s).
+
+With a live target (``live``, graspsim.log.live) the same entities and blueprint also stream
+to a viewer: the blueprint is sent when the hands are known, and buffered frames are sent
+every ``live_flush_s`` of wall time, so the viewer trails the glove by about that much.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.spec import HandSpec
+from graspsim.log.live import LiveTarget
 from graspsim.log.rerun_writer import RerunWriter
 from graspsim.log.trial import log_trace
 from graspsim.pipeline.events import (
@@ -33,13 +38,21 @@ FLUSH_FRAMES = 2000
 
 
 class RerunSink:
-    """A pipeline Sink writing one .rrd per run (``every``: trial samples per physics step)."""
+    """A pipeline Sink writing one .rrd per run (``every``: trial samples per physics step).
 
-    def __init__(self, path: str | Path, video: str | Path | None = None, every: int = 6,
-                 probabilities_every: int = 2, video_every: int = 8,
-                 pose_rate_hz: float = 60.0):
-        self.path = Path(path)
-        self.writer = RerunWriter(self.path)
+    ``path`` may be None when ``live`` is given (stream only); ``live_flush_s`` is the
+    longest wall time a glove frame waits in the buffer while streaming.
+    """
+
+    def __init__(self, path: str | Path | None, video: str | Path | None = None,
+                 every: int = 6, probabilities_every: int = 2, video_every: int = 8,
+                 pose_rate_hz: float = 60.0, live: LiveTarget | None = None,
+                 live_flush_s: float = 0.1):
+        self.path = Path(path) if path is not None else None
+        self.writer = RerunWriter(self.path, live=live)
+        self.live = self.writer.live
+        self.live_flush_s = float(live_flush_s)
+        self._last_flush = time.perf_counter()
         self.every, self.probabilities_every = int(every), int(probabilities_every)
         self.video_every = int(video_every)
         self.video = None
@@ -77,6 +90,10 @@ class RerunSink:
             self._base[info.name] = np.asarray(info.base, dtype=float)
             self._follow[info.name] = []
         self.writer.text(f"session: hands {', '.join(h.name for h in event.hands)}")
+        if self.live is not None:  # the viewer gets the layout before the first frame
+            for info in event.hands:
+                self.writer.declare_joint_group(info.name)
+            self.writer.send_blueprint()
 
     def on_stream(self, event: StreamStarted) -> None:
         """A new glove stream (file or device) starts."""
@@ -109,7 +126,9 @@ class RerunSink:
         if event.phase != self._phase:
             writer.text(f"glove phase: {event.phase}", level="DEBUG")
             self._phase = event.phase
-        if len(self._follow_steps) * self._pose_every >= FLUSH_FRAMES:
+        if len(self._follow_steps) * self._pose_every >= FLUSH_FRAMES or (
+                self.live is not None
+                and time.perf_counter() - self._last_flush >= self.live_flush_s):
             self._flush_follow()
 
     def on_grasp(self, event: GraspRecognised) -> None:
@@ -168,7 +187,10 @@ class RerunSink:
         self._grasp = None
 
     def _flush_follow(self) -> None:
+        self._last_flush = time.perf_counter()
         if not self._follow_steps:
+            if self.live is not None:
+                self.writer.flush()  # joint angles and probabilities logged since
             return
         for name, rows in self._follow.items():
             if not rows:

@@ -29,6 +29,7 @@ import rerun.blueprint as rrb
 
 from graspsim.errors import GraspSimError
 from graspsim.log.geometry import urdf_link_meshes
+from graspsim.log.live import LiveStream, LiveTarget, attach_sinks
 from graspsim.model.transforms import matrix_to_quat
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.\-+]")
@@ -70,16 +71,23 @@ class _Group:
 
 
 class RerunWriter:
-    """Writes one .rrd file: static geometry, buffered per-trial columns, text and a blueprint."""
+    """Writes one recording: static geometry, buffered per-trial columns, text and a blueprint.
 
-    def __init__(self, path: str | Path, recording_id: str | None = None,
-                 application_id: str = "graspsim", max_rows: int = 200_000):
-        self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+    The recording goes to the .rrd at ``path`` and/or to a live viewer (``live``, see
+    graspsim.log.live); with both, the file holds exactly what it would hold alone.
+    """
+
+    def __init__(self, path: str | Path | None, recording_id: str | None = None,
+                 application_id: str = "graspsim", max_rows: int = 200_000,
+                 live: LiveTarget | None = None):
+        self.path = Path(path) if path is not None else None
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
         self.recording_id = recording_id
         self.max_rows = int(max_rows)
         self._rec = rr.RecordingStream(application_id, recording_id=recording_id)
-        self._rec.save(str(self.path))
+        #: where the live copy goes (None: file only)
+        self.live: LiveStream | None = attach_sinks(self._rec, self.path, live)
         self._step, self._time = 0, 0.0
         self._transforms: dict[tuple, _Group] = {}  # rows: (K, 4, 4) matrices or (K, 7)
         self._scalars: dict[tuple, _Group] = {}  # rows: (K,)
@@ -87,7 +95,7 @@ class RerunWriter:
         self._rows = 0
         self._scenes: list[str] = []
         self._joint_groups: list[str] = []
-        self._blueprint_sent = False
+        self._blueprint_sent: tuple | None = None  # the scenes and groups it was sent for
         self._closed = False
 
     # ------------------------------------------------------------------ time
@@ -145,6 +153,12 @@ class RerunWriter:
         """Buffer the object pose (position, quaternion xyzw) at the current time."""
         row = np.concatenate([np.asarray(position, float), np.asarray(quaternion, float)])
         self._buffer(self._transforms, ("object", self._scene(scene), ("object",)), row[None])
+
+    def declare_joint_group(self, group: str) -> None:
+        """Give ``group`` its joint-angle view in the blueprint before any angle is logged."""
+        group = entity_part(group)
+        if group not in self._joint_groups:
+            self._joint_groups.append(group)
 
     def joint_angles(self, group: str, names: Sequence[str], values) -> None:
         """Buffer joint angles (rad) of one hand under joints/<group>/<joint>."""
@@ -252,6 +266,9 @@ class RerunWriter:
         self._transforms.clear()
         self._scalars.clear()
         self._rows = 0
+        if self.live is not None and self._blueprint_sent is not None \
+                and self._blueprint_sent != self._layout():
+            self.send_blueprint()  # a viewer watching live sees new views as they appear
 
     def blueprint(self) -> rrb.Blueprint:
         """The layout: a 3D view per scene; joint angles, probabilities and the text log."""
@@ -270,16 +287,19 @@ class RerunWriter:
                              collapse_panels=False)
 
     def send_blueprint(self) -> None:
-        """Send the layout now (close() sends it if it was not sent)."""
+        """Send the layout now (close() sends it again if scenes or groups were added since)."""
         self._rec.send_blueprint(self.blueprint())
-        self._blueprint_sent = True
+        self._blueprint_sent = self._layout()
+
+    def _layout(self) -> tuple:
+        return tuple(self._scenes), tuple(self._joint_groups)
 
     def close(self) -> None:
         """Flush, send the blueprint and disconnect so the file is complete (idempotent)."""
         if self._closed:
             return
         self.flush()
-        if not self._blueprint_sent:
+        if self._blueprint_sent != self._layout():
             self.send_blueprint()
         self._rec.flush()
         self._rec.disconnect()
@@ -300,7 +320,8 @@ class RerunWriter:
 
     def _buffer(self, store: dict[tuple, _Group], key: tuple, row: np.ndarray) -> None:
         if self._closed:
-            raise GraspSimError(f"{self.path}: the rerun recording is already closed")
+            raise GraspSimError(f"{self.path or 'live stream'}: the rerun recording is "
+                                f"already closed")
         group = store.get(key)
         if group is None:
             group = store[key] = _Group(key[2])

@@ -7,12 +7,14 @@ step and time; it never sees the world the trial ran in.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.spec import HandSpec
+from graspsim.log.live import LiveStream, LiveTarget
 from graspsim.log.rerun_writer import RerunWriter
 from graspsim.model.transforms import matrix_to_quat, transform
 from graspsim.sim.trace import TrialTrace
@@ -57,10 +59,17 @@ def log_trace(writer: RerunWriter, scene: str, hand: HandSpec, trace: TrialTrace
     return end
 
 
-def write_trial_rrd(path: str | Path, hand: HandSpec, trace: TrialTrace, result,
-                    object_spec=None) -> Path:
-    """A new .rrd at ``path`` holding one trial (``graspsim trial --rrd``)."""
-    with RerunWriter(path) as writer:
+def write_trial_rrd(path: str | Path | None, hand: HandSpec, trace: TrialTrace, result,
+                    object_spec=None, live: LiveTarget | None = None,
+                    announce: Callable[[LiveStream], None] | None = None) -> Path | None:
+    """A new .rrd at ``path`` holding one trial (``graspsim trial --rrd``), and/or the same
+    recording streamed to the ``live`` viewer (``announce`` gets the started stream)."""
+    with RerunWriter(path, live=live) as writer:
+        if writer.live is not None and announce is not None:
+            announce(writer.live)
         writer.add_hand(hand.name, hand.urdf_path)
+        if writer.live is not None:  # the viewer gets its layout first
+            writer.declare_joint_group(hand.name)
+            writer.send_blueprint()
         log_trace(writer, hand.name, hand, trace, result, 0, 0.0, object_spec)
-    return Path(path)
+    return Path(path) if path is not None else None

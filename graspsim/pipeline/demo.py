@@ -7,6 +7,7 @@ recording.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from graspsim import assets
@@ -42,12 +43,17 @@ def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Pat
 
 def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "bh3", "sah"),
              classifier: str = "default", recordings: str | Path | None = None,
-             rrd: bool = True, progress: bool = True) -> Report:
-    """Replay shipped recordings through the pipeline; write results.csv and demo.rrd."""
+             rrd: bool = True, progress: bool = True, live=None,
+             announce: Callable[[object], None] | None = None) -> Report:
+    """Replay shipped recordings through the pipeline; write results.csv and demo.rrd.
+
+    ``live`` (a graspsim.log.live.LiveTarget) also streams the recording to a viewer.
+    """
     files = demo_recordings(per_type, recordings)
     out.mkdir(parents=True, exist_ok=True)
     rrd_path = out / "demo.rrd" if rrd else None
     config = SessionConfig(hands=hands)
     sources = (replay_source(f) for f in files)
     return run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
-                       total=len(files), results=out / "results.csv")
+                       total=len(files), results=out / "results.csv", live=live,
+                       announce=announce)

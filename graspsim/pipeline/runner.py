@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import replace
 from pathlib import Path
 
@@ -35,30 +35,37 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def _open_logger(rrd: str | Path | None, video: str | Path | None = None):
-    """The rerun sink: a rerun file (beside the video when only a video is asked for)."""
-    if not rrd and not video:
+def _open_logger(rrd: str | Path | None, video: str | Path | None = None, live=None):
+    """The rerun sink: a rerun file (beside the video when only a video is asked for) and/or
+    a live viewer (``live``: a graspsim.log.live.LiveTarget)."""
+    if not rrd and not video and live is None:
         return None
     from graspsim.log.rerun_sink import RerunSink
 
-    return RerunSink(Path(rrd) if rrd else Path(video).with_suffix(".rrd"), video=video)
+    path = Path(rrd) if rrd else Path(video).with_suffix(".rrd") if video else None
+    return RerunSink(path, video=video, live=live)
 
 
 def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "default",
                 rrd: str | Path | None = None, video: str | Path | None = None,
                 progress: bool = True, total: int | None = None,
-                results: str | Path | None = None) -> Report:
+                results: str | Path | None = None, live=None,
+                announce: Callable[[object], None] | None = None) -> Report:
     """Run one session over several sources (each a SessionSource) and report.
 
     With ``results``, every trial's row is appended to that CSV as it happens; the rerun
     file is finished even when a source fails half-way, so nothing produced is lost.
+    ``live`` (a graspsim.log.live.LiveTarget) also streams the recording to a viewer;
+    ``announce`` receives the started graspsim.log.live.LiveStream before the first frame.
     """
     from graspsim.classify.store import load_model
 
     model = load_model(classifier)
     report = Report(config.hands)
     start = time.perf_counter()
-    logger = _open_logger(rrd, video)
+    logger = _open_logger(rrd, video, live)
+    if logger is not None and logger.live is not None and announce is not None:
+        announce(logger.live)
     sinks = []
     if logger is not None:
         sinks.append(logger)
