@@ -101,14 +101,68 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _posture(hand, args: argparse.Namespace):
+    """The joint vector and its label for --pose, or --grasp with --stage."""
+    from graspsim.errors import UnknownNameError
+    from graspsim.types import GRASP_TYPES
+
+    if args.grasp is None:
+        if args.stage is not None:
+            raise SpecError(hand.name, "--stage", "goes with --grasp TYPE")
+        pose = args.pose or "zero"
+        return hand.posture(pose), f"pose {pose}"
+    if args.pose is not None:
+        raise SpecError(hand.name, "--pose", "give --pose or --grasp, not both")
+    if args.grasp not in hand.grasps:
+        known = [t for t in GRASP_TYPES if t in hand.grasps] or list(hand.grasps)
+        raise UnknownNameError(f"grasp type of {hand.name}", args.grasp, known)
+    stage = args.stage or "closed"
+    g = hand.grasps[args.grasp]
+    q = hand.expand(g.preshape if stage == "preshape" else g.closed)
+    return q, f"{args.grasp.replace('_', ' ')}, {stage.replace('preshape', 'pre-shape')}"
+
+
+def _title(hand, label: str) -> str:
+    info = hand.summary()
+    return f"{hand.name} | {label} | {info['dof']} DOF ({info['joints']} joints)"
+
+
 def _render(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
+    from graspsim.sim.render import hand_picture, panel, sheet, write_png
 
-    hand = load_hand(args.hand)
-    q = hand.posture(args.pose)
-    path = _inspect().render_hand(hand, q, Path(args.output), args.width, args.height)
+    if args.width < 160 or args.height < 160:
+        raise SpecError(args.output, "--width/--height", "at least 160 pixels each")
+    names = [n.strip() for n in (args.compare or "").split(",") if n.strip()]
+    if args.compare is not None and (args.hand or len(names) < 2):
+        raise SpecError(args.compare, "--compare", "name two or more hands, e.g. bh3,sah,human "
+                                                   "(and no hand before it)")
+    if not names:
+        if not args.hand:
+            raise SpecError("hands render", "hand", "name a hand (or --compare A,B,...)")
+        names = [args.hand]
+    hands = [load_hand(n) for n in names]
+    postures = [_posture(h, args) for h in hands]
+    pictures = [hand_picture(h, q) for h, (q, _) in zip(hands, postures, strict=True)]
+    if len(hands) == 1:
+        image = panel(pictures[0], args.width, args.height, _title(hands[0], postures[0][1]))
+    else:  # one scale for the sheet, so sizes compare: the largest hand fills its panel
+        common = min(_fit_scale(p, args.width, args.height) for p in pictures)
+        panels = [panel(p, args.width, args.height, _title(h, label), px_per_m=common)
+                  for p, h, (_, label) in zip(pictures, hands, postures, strict=True)]
+        posture = postures[0][1].split(", ")[0] if args.grasp else postures[0][1]
+        image = sheet(panels, f"{', '.join(names)}: {posture}"
+                              + (f" ({args.stage or 'closed'})" if args.grasp else "")
+                              + " - same scale")
+    path = write_png(args.output, image)
     print(f"wrote {path}")
     return 0
+
+
+def _fit_scale(picture, width: int, height: int) -> float:
+    """Pixels per metre at which ``picture`` just fills a panel of that size."""
+    h, w = picture.rgb.shape[:2]
+    return picture.px_per_m * min((width - 16) / w, (height - 64) / h)
 
 
 def register(subparsers) -> None:
@@ -140,9 +194,17 @@ def register(subparsers) -> None:
     c.add_argument("--json", action="store_true", help="print JSON only")
     c.set_defaults(func=_check)
 
-    r = sub.add_parser("render", help="render a named pose to a PNG (tiny renderer)")
-    r.add_argument("hand")
-    r.add_argument("--pose", default="zero", help="zero, open, closed or another named pose")
+    r = sub.add_parser("render", help="render a pose or a grasp posture to a PNG (tiny renderer)",
+                       description="A picture centred and framed on the hand, with a title "
+                                   "(hand, posture, DOF) and a scale bar.")
+    r.add_argument("hand", nargs="?", help="hand name in models/ or a path")
+    r.add_argument("--pose", default=None,
+                   help="zero (default), open, closed or another named pose")
+    r.add_argument("--grasp", help="a grasp type: render its pre-shape or closed posture")
+    r.add_argument("--stage", choices=("preshape", "closed"),
+                   help="with --grasp: which posture (default closed)")
+    r.add_argument("--compare", metavar="A,B,...",
+                   help="several hands side by side on one sheet, at one scale")
     r.add_argument("-o", "--output", default="hand.png")
     r.add_argument("--width", type=int, default=640)
     r.add_argument("--height", type=int, default=480)

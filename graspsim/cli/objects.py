@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 from graspsim.errors import SpecError
 
@@ -71,17 +70,15 @@ def _import(args: argparse.Namespace) -> int:
 
 
 def _render(args: argparse.Namespace) -> int:
-    import cv2
-
     from graspsim.scene.spec import load_object
-    from graspsim.sim.render import render_urdf_on_table
+    from graspsim.sim.render import object_picture, panel, write_png
 
+    if args.width < 160 or args.height < 160:
+        raise SpecError(args.output, "--width/--height", "at least 160 pixels each")
     spec = load_object(args.name)
-    xyz, quat = spec.rest_pose
-    rgb = render_urdf_on_table(spec.urdf_path, xyz, quat, max(spec.size), args.width, args.height)
-    out = Path(args.output)
-    if not cv2.imwrite(str(out), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
-        raise SpecError(out, None, "cannot write the image (use a .png path in an existing folder)")
+    size = " x ".join(f"{v * 1000:.0f}" for v in spec.size)
+    title = f"{spec.name} | {spec.shape_type} | {size} mm | {spec.mass:g} kg"
+    out = write_png(args.output, panel(object_picture(spec), args.width, args.height, title))
     print(f"wrote {out}")
     return 0
 

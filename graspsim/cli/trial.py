@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.types import GRASP_TYPES
 
 
@@ -25,6 +26,9 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
     p.add_argument("--rrd", metavar="PATH",
                    help="write the trial to a rerun recording (open with graspsim view PATH)")
+    p.add_argument("--png", metavar="PATH",
+                   help="write a picture of the grasp at the end of the squeeze")
+    add_live_args(p)
     p.set_defaults(func=_trial)
 
 
@@ -35,30 +39,46 @@ def _trial(args: argparse.Namespace) -> int:
         raise UnknownNameError("grasp type", args.grasp, GRASP_TYPES)
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
-    from graspsim.sim.trial import TrialConfig, TrialRunner
 
     hand, obj = load_hand(args.hand), load_object(args.object)
+    with LiveViewing(args) as live:
+        return _trial_with(args, hand, obj, live)
+
+
+def _trial_with(args: argparse.Namespace, hand, obj, live: LiveViewing) -> int:
+    from graspsim.sim.trial import TrialConfig, TrialRunner
+
     with TrialRunner(config=TrialConfig(accel=args.accel)) as runner:
         recorder = None
-        if args.rrd:
+        if args.rrd or args.png or live.target is not None:
             from graspsim.sim.trace import TraceRecorder
 
             recorder = TraceRecorder(runner.world(hand, obj))
         result = runner.run(hand, obj, args.grasp, seed=args.seed,
                             observer=recorder.observer() if recorder else None)
-    if recorder is not None:
+    wrote = [str(p) for p in (args.rrd, args.png) if p]
+    if args.png:
+        from graspsim.sim.render import panel, trial_picture, write_png
+
+        verdict = "held" if result.success else f"failed: {result.reason}"
+        title = (f"{hand.name} | {args.grasp.replace('_', ' ')} on {obj.name} | end of "
+                 f"squeeze | {verdict}")
+        write_png(args.png, panel(trial_picture(hand, obj, recorder.trace(), result), 800, 640,
+                                  title))
+    if recorder is not None and (args.rrd or live.target is not None):
         from graspsim.log.trial import write_trial_rrd
 
-        write_trial_rrd(args.rrd, hand, recorder.trace(), result, obj)
+        write_trial_rrd(args.rrd, hand, recorder.trace(), result, obj, live=live.target,
+                        announce=live.started)
     if args.json:
         out = result.to_dict()
-        if args.rrd:
-            out["wrote"] = [str(args.rrd)]
+        if wrote:
+            out["wrote"] = wrote
         print(json.dumps(out))
         return 0
     print(format_result(result))
-    if args.rrd:
-        print(f"wrote {args.rrd}")
+    if wrote:
+        print(f"wrote {' and '.join(wrote)}")
     return 0
 
 

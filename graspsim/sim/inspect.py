@@ -1,8 +1,7 @@
-"""Load a hand in PyBullet to check it (DOF, limits, masses, self-collisions) and render it."""
+"""Load a hand in PyBullet to check it (DOF, limits, masses, self-collisions); pictures of it
+are in graspsim.sim.render."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 
@@ -123,38 +122,3 @@ def check_hand(hand: HandSpec) -> dict:
             "masses": {k: round(v, 5) for k, v in masses.items()},
             "self_collisions": collisions,
         }
-
-
-def render_hand(hand: HandSpec, q: np.ndarray, path: Path, width: int = 640,
-                height: int = 480) -> Path:
-    """Render the hand at joint angles q with the tiny renderer to a PNG framing the hand."""
-    import cv2
-
-    from graspsim.hands.kinematics import HandKinematics
-
-    poses = HandKinematics(hand).link_poses(q)
-    pts = np.array([p[:3, 3] for p in poses.values()])
-    lo, hi = pts.min(axis=0) - 0.03, pts.max(axis=0) + 0.03
-    centre = (lo + hi) / 2.0
-    radius = float(np.linalg.norm(hi - lo)) / 2.0
-    with LoadedHand(hand) as loaded:
-        loaded.set_joints(q)
-        ax = np.asarray(hand.approach_axis)
-        view_dir = ax + np.array([0.0, 0.0, 0.0])
-        up = np.array([0.0, 0.0, 1.0]) if abs(ax[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        side = np.cross(up, view_dir)
-        eye = centre + 2.2 * radius * (0.8 * view_dir + 0.45 * side / max(
-            np.linalg.norm(side), 1e-9) + 0.35 * up)
-        view = pybullet.computeViewMatrix(eye.tolist(), centre.tolist(), up.tolist(),
-                                          physicsClientId=loaded.client)
-        proj = pybullet.computeProjectionMatrixFOV(45, width / height, 0.01, 10 * radius + 1,
-                                                   physicsClientId=loaded.client)
-        _, _, rgba, _, _ = pybullet.getCameraImage(
-            width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER,
-            lightDirection=(eye - centre).tolist(), physicsClientId=loaded.client)
-    img = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), cv2.cvtColor(img, cv2.COLOR_RGBA2BGR)):
-        raise SimulationError(f"could not write {path}")
-    return path
