@@ -47,7 +47,7 @@ class RerunSink:
     def __init__(self, path: str | Path | None, video: str | Path | None = None,
                  every: int = 6, probabilities_every: int = 2, video_every: int = 8,
                  pose_rate_hz: float = 60.0, live: LiveTarget | None = None,
-                 live_flush_s: float = 0.1):
+                 live_flush_s: float = 0.25):
         self.path = Path(path) if path is not None else None
         self.writer = RerunWriter(self.path, live=live)
         self.live = self.writer.live
