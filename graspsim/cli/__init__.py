@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "graspsim.cli.hands",
     "graspsim.cli.objects",
     "graspsim.cli.trial",
+    "graspsim.cli.plan",
     "graspsim.cli.glove",
     "graspsim.cli.classify",
     "graspsim.cli.map",

@@ -16,9 +16,15 @@ def register(subparsers) -> None:
                     "hold 0.5 s, then push the object with m*a along +-x, +-y, +-z (gravity off; "
                     "hook grips: lift-and-hold only). Success: the object moves < 2 cm and "
                     "turns < 15 deg relative to the palm in every direction.")
-    p.add_argument("--hand", required=True, help="hand name from models/ or a hand.yaml path")
-    p.add_argument("--object", required=True, help="object name from objects/ or a path")
-    p.add_argument("--grasp", required=True, help=f"grasp type: {', '.join(GRASP_TYPES)}")
+    p.add_argument("--hand", help="hand name from models/ or a hand.yaml path")
+    p.add_argument("--object", help="object name from objects/ or a path")
+    p.add_argument("--grasp", help=f"grasp type: {', '.join(GRASP_TYPES)}")
+    p.add_argument("--plan", metavar="FILE",
+                   help="a plan file from `graspsim plan` (gives hand, object and grasp unless "
+                        "named); without it the shipped plan is used when there is one, else "
+                        "the rule-based plan")
+    p.add_argument("--rule", action="store_true",
+                   help="use the rule-based plan even when a shipped plan exists")
     p.add_argument("--seed", type=int, default=0, help="seed of the pose jitter (default 0)")
     p.add_argument("--accel", type=float, default=9.81,
                    help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp)")
@@ -29,22 +35,41 @@ def register(subparsers) -> None:
 
 
 def _trial(args: argparse.Namespace) -> int:
-    from graspsim.errors import UnknownNameError
-
-    if args.grasp not in GRASP_TYPES:
-        raise UnknownNameError("grasp type", args.grasp, GRASP_TYPES)
+    from graspsim.errors import GraspSimError, UnknownNameError
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.trial import TrialConfig, TrialRunner
 
+    record = None
+    if args.plan:
+        from graspsim.sim.plan_file import load_plan
+
+        record = load_plan(args.plan)
+        args.hand = args.hand or record.hand
+        args.object = args.object or record.object
+        args.grasp = args.grasp or record.grasp_type
+    for name in ("hand", "object", "grasp"):
+        if not getattr(args, name):
+            raise GraspSimError(f"trial: --{name} is required (or give --plan FILE)")
+    if args.grasp not in GRASP_TYPES:
+        raise UnknownNameError("grasp type", args.grasp, GRASP_TYPES)
     hand, obj = load_hand(args.hand), load_object(args.object)
-    with TrialRunner(config=TrialConfig(accel=args.accel)) as runner:
+    plan = None
+    if record is not None:
+        from graspsim.sim.plan_file import load_plan
+
+        record = load_plan(args.plan, hand)
+        if record.grasp_type != args.grasp:
+            raise GraspSimError(f"{args.plan}: a {record.grasp_type} plan, not {args.grasp}")
+        plan = record.to_plan(obj.rest_pose)
+    with TrialRunner(config=TrialConfig(accel=args.accel),
+                     use_library=not args.rule) as runner:
         recorder = None
         if args.rrd:
             from graspsim.sim.trace import TraceRecorder
 
             recorder = TraceRecorder(runner.world(hand, obj))
-        result = runner.run(hand, obj, args.grasp, seed=args.seed,
+        result = runner.run(hand, obj, args.grasp, seed=args.seed, plan=plan,
                             observer=recorder.observer() if recorder else None)
     if recorder is not None:
         from graspsim.log.trial import write_trial_rrd

@@ -59,6 +59,24 @@ def close_until_stall(world: World, closed, effort_scale: float = 1.0, max_steps
     return taken, touched
 
 
+def sweep_targets(world: World, preshape, closed, duration: float, effort_scale: float = 1.0,
+                  batch: int = 8) -> int:
+    """Move the joint targets along the straight line pre-shape -> closed over ``duration`` s.
+
+    All fingers advance the same fraction of their way at once, so fingers planned to touch
+    at the same fraction arrive together. Returns the steps taken.
+    """
+    q0, q1 = world.full_posture(preshape), world.full_posture(closed)
+    steps = max(1, int(round(duration / world.settings.timestep)))
+    done = 0
+    while done < steps:
+        n = min(batch, steps - done)
+        done += n
+        world.set_joint_targets(q0 + (q1 - q0) * (done / steps), effort_scale=effort_scale)
+        world.step(n)
+    return steps
+
+
 def squeeze_targets(world: World, preshape, closed, amount: float) -> np.ndarray:
     """Targets moved ``amount`` rad further in, from the current posture, along the closing way.
 

@@ -8,9 +8,9 @@ motion is measured relative to the palm.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from graspsim.sim.results import DIRECTIONS, DirectionResult
+from graspsim.sim.symmetry import NO_SYMMETRY, Symmetry, counted_rotation
 from graspsim.sim.verdict import within_limits
 from graspsim.sim.world import Snapshot, World
 
@@ -23,10 +23,14 @@ def relative_pose(world: World) -> np.ndarray:
     return np.linalg.inv(world.palm_matrix()) @ world.object_matrix()
 
 
-def motion_between(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:
-    """Displacement (m) and rotation (degrees) between two palm-from-object transforms."""
+def motion_between(before: np.ndarray, after: np.ndarray,
+                   symmetry: Symmetry = NO_SYMMETRY) -> tuple[float, float]:
+    """Displacement (m) and rotation (degrees) between two palm-from-object transforms.
+
+    The rotation leaves out any turn about the object's axis of symmetry (sim/symmetry.py).
+    """
     shift = float(np.linalg.norm(after[:3, 3] - before[:3, 3]))
-    turn = Rotation.from_matrix(before[:3, :3].T @ after[:3, :3]).magnitude()
+    turn = counted_rotation(before[:3, :3].T @ after[:3, :3], symmetry)
     return shift, float(np.degrees(turn))
 
 
@@ -50,12 +54,16 @@ def push(world: World, held: Snapshot, name: str, accel: float,
 
 def disturbance_test(world: World, held: Snapshot, accel: float, steps: int,
                      max_displacement: float, max_rotation: float,
-                     directions: tuple[str, ...] = DIRECTIONS) -> dict[str, DirectionResult]:
-    """Push the held object along each direction; returns the motion per direction."""
+                     directions: tuple[str, ...] = DIRECTIONS,
+                     symmetry: Symmetry = NO_SYMMETRY) -> dict[str, DirectionResult]:
+    """Push the held object along each direction; returns the motion per direction.
+
+    Rotation about the object's axis of ``symmetry`` is not counted (sim/symmetry.py).
+    """
     results = {}
     try:
         for name in directions:
-            shift, turn = motion_between(*push(world, held, name, accel, steps))
+            shift, turn = motion_between(*push(world, held, name, accel, steps), symmetry)
             held_here = within_limits(shift, turn, max_displacement, max_rotation)
             results[name] = DirectionResult(shift, turn, held_here)
     finally:

@@ -82,6 +82,13 @@ class GraspPlan:
     palm_orientation: np.ndarray  # quaternion xyzw
     approach: np.ndarray  # unit world direction the palm moves in during the approach
     standoff: float  # m the approach starts back from palm_position
+    #: s over which the joint targets sweep from the pre-shape to ``closed`` in step, so that
+    #: every finger reaches the object at about the same time (searched plans); 0: targets
+    #: jump to ``closed`` at once and each finger closes at its own speed (rule plans)
+    sweep_time: float = 0.0
+    #: after the close: ``position`` (targets pushed past the stall at full torque, the rule
+    #: plans were tuned with it) or ``force`` (sim/grip.py: torque-capped at the grip force)
+    grip: str = "position"
 
     def start_position(self) -> np.ndarray:
         """Palm position where the approach starts."""

@@ -17,11 +17,15 @@ from scipy.spatial.transform import Rotation
 from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
+from graspsim.sim.grip import regulated_squeeze
 from graspsim.sim.planner import GraspPlan, plan_grasp
 from graspsim.sim.results import PhaseStats, Quality, TrialResult
+from graspsim.sim.symmetry import NO_SYMMETRY, symmetry_of
 from graspsim.sim.verdict import disturbance_verdict, lift_verdict
 from graspsim.sim.world import PhysicsSettings, World
 from graspsim.types import GRASP_TYPES
+
+GRIP_MODES = ("plan", "force", "position")
 
 
 @dataclass(frozen=True)
@@ -46,6 +50,19 @@ class TrialConfig:
     jitter_xy: float = 0.002  # m, uniform object position jitter (seeded)
     jitter_yaw_deg: float = 2.0  # uniform object yaw jitter (seeded)
     check_every: int = 8  # steps between contact/stall checks
+    #: ``plan``: what the plan says (GraspPlan.grip); ``force``: after the stall each touching
+    #: finger is torque-capped at the grip force friction needs for m*(g + accel) times
+    #: ``grip_safety`` (sim/grip.py); ``position``: targets ``squeeze`` rad past the stall at
+    #: the full (scaled) motor torque, as before issue 12
+    grip: str = "plan"
+    grip_safety: float = 2.0
+    #: rad the force-limited targets sit past the stalled posture. 0: an impedance hold, the
+    #: fingers keep the contact posture and yield above the grip-force torque (measured on
+    #: searched SAH chuck plans of pen_cap: 0 holds, 0.05-0.1 rad throws the cap out, the
+    #: capped torque includes the fingers' gravity share and pushes unbalanced)
+    grip_overshoot: float = 0.0
+    #: rotation about an object's axis of symmetry does not count (sim/symmetry.py)
+    symmetric_rotation: bool = True
 
 
 def _phase(world: World, start_steps: int, start_time: float) -> PhaseStats:
@@ -85,6 +102,9 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
     if grasp_type not in GRASP_TYPES:
         raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
     cfg = config or TrialConfig()
+    if cfg.grip not in GRIP_MODES:
+        raise UnknownNameError("grip control", cfg.grip, GRIP_MODES)
+    symmetry = symmetry_of(world.object) if cfg.symmetric_rotation else NO_SYMMETRY
     rng = rng if rng is not None else np.random.default_rng(seed)
     dt = world.settings.timestep
     phases: dict[str, PhaseStats] = {}
@@ -134,14 +154,23 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         phases["approach"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
+        if plan.sweep_time > 0:
+            control.sweep_targets(world, plan.preshape, plan.closed, plan.sweep_time,
+                                  cfg.effort_scale, batch=cfg.check_every)
         _, touched = control.close_until_stall(world, plan.closed, cfg.effort_scale,
                                   max_steps=int(round(cfg.close_max_time / dt)),
                                   batch=cfg.check_every, stall_velocity=cfg.stall_velocity)
         phases["close"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
-        control.squeeze(world, plan.preshape, plan.closed, cfg.squeeze, cfg.squeeze_steps,
-                        cfg.effort_scale)
+        grip = plan.grip if cfg.grip == "plan" else cfg.grip
+        if grip == "force":
+            regulated_squeeze(world, plan.preshape, plan.closed, cfg.grip_overshoot,
+                              cfg.squeeze_steps,
+                              cfg.accel, cfg.grip_safety, cfg.effort_scale)
+        else:
+            control.squeeze(world, plan.preshape, plan.closed, cfg.squeeze, cfg.squeeze_steps,
+                            cfg.effort_scale)
         contacts, state["per_link"], state["force"] = _contact_summary(world)
         state["quality"] = _quality(world, contacts, world.object_friction[0])
         phases["squeeze"] = _phase(world, s0, t0)
@@ -157,7 +186,7 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
 
         s0, t0 = world.steps, time.perf_counter()
         control.hold_palm(world, int(round(cfg.hold_time / dt)))
-        state["lift"] = motion_between(grasped, relative_pose(world))
+        state["lift"] = motion_between(grasped, relative_pose(world), symmetry)
         phases["hold"] = _phase(world, s0, t0)
         lift_d, lift_r = state["lift"]
         reason = lift_verdict(lift_d, lift_r, world.has_contact(), cfg.max_displacement,
@@ -172,7 +201,7 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
         try:
             state["directions"] = disturbance_test(
                 world, held, cfg.accel, int(round(cfg.disturbance_time / dt)),
-                cfg.max_displacement, cfg.max_rotation_deg)
+                cfg.max_displacement, cfg.max_rotation_deg, symmetry=symmetry)
         finally:
             world.forget(held)
         phases["disturbance"] = _phase(world, s0, t0)
@@ -187,9 +216,12 @@ class TrialRunner:
     """Keeps one World per (hand, object) and runs trials in it."""
 
     def __init__(self, settings: PhysicsSettings | None = None,
-                 config: TrialConfig | None = None):
+                 config: TrialConfig | None = None, use_library: bool = True):
         self.settings = settings
         self.config = config or TrialConfig()
+        #: take a (hand, object, type)'s shipped plan (models/<hand>/plans/) when there is one
+        self.use_library = use_library
+        self._library_plans: dict[tuple[str, str, str], GraspPlan | None] = {}
         self._worlds: dict[tuple[str, str], World] = {}
         self._plans: dict[tuple[str, str], dict[str, GraspPlan]] = {}  # default plans per world
 
@@ -205,10 +237,23 @@ class TrialRunner:
         return self._worlds[key]
 
     def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
-        """The default plan of this hand, object and grasp type (from the reset world)."""
+        """The plan this runner uses: the shipped one when present, else the rule's."""
+        found = self._library(hand, obj, grasp_type)
+        if found is not None:
+            return found
         world = self.world(hand, obj)
         world.reset()
         return plan_grasp(world, grasp_type)
+
+    def _library(self, hand, obj, grasp_type: str) -> GraspPlan | None:
+        if not self.use_library:
+            return None
+        from graspsim.sim.plan_file import library_plan
+
+        key = (str(hand.source), str(obj.source), grasp_type)
+        if key not in self._library_plans:
+            self._library_plans[key] = library_plan(hand, obj, grasp_type)
+        return self._library_plans[key]
 
     def run(self, hand, obj, grasp_type: str, seed: int | None = None,
             plan: GraspPlan | None = None, rng: np.random.Generator | None = None,
@@ -216,6 +261,8 @@ class TrialRunner:
         """One trial; ``observer`` watches every step; overrides replace TrialConfig fields."""
         cfg = replace(self.config, **overrides) if overrides else self.config
         world = self.world(hand, obj)
+        if plan is None:
+            plan = self._library(hand, obj, grasp_type)
         world.on_step = observer
         try:
             return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed,

@@ -47,6 +47,11 @@ class PhysicsSettings:
     #: armature). Gram-light phalanges with 1e-8 kg m^2 leave the solver unable to pass motor
     #: torque through contacts to a 100x heavier object (fingers then press with < 1 N).
     min_link_inertia: float = 1e-4
+    #: m: torsional (soft-finger) friction of the fingertip links (pads); pybullet combines it
+    #: as s_pad * mu_obj + s_obj * mu_pad (tests/sim/test_grip.py measures the limit it gives).
+    #: 0.003: a 5 mm pad under uniform pressure has gamma = 2/3 * mu * a = 2.7 mm at mu 0.8.
+    #: On every link it tipped human/can_66 power grasps (7/10 instead of 10/10): pads only.
+    hand_spinning_friction: float = 0.003
 
 
 @dataclass(frozen=True)
@@ -172,6 +177,8 @@ class World:
                 if min(inertia) < floor:
                     self._call(pybullet.changeDynamics, body, link,
                                localInertiaDiagonal=[max(v, floor) for v in inertia])
+        if self.settings.hand_spinning_friction > 0:
+            self.set_link_contact(spinning_friction=self.settings.hand_spinning_friction)
         self._joint_targets = np.zeros(len(self.joint_names))
         self._joint_forces = self._effort.copy()
         pose = palm_pose or (np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
@@ -426,6 +433,43 @@ class World:
     def hand_table_contact(self) -> bool:
         """True when the hand touches the table."""
         return bool(self._call(pybullet.getContactPoints, self.hand_id, self.table_id))
+
+    def joint_axes(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """World origin and unit axis of every joint in joint_names (URDF joint frames)."""
+        links = [self._link_index[self.hand.joint(n).child] for n in self.joint_names]
+        states = self._call(pybullet.getLinkStates, self.hand_id, links,
+                            computeForwardKinematics=1)
+        out = {}
+        for name, jid, state in zip(self.joint_names, self.joint_ids, states, strict=True):
+            axis = np.asarray(self._call(pybullet.getJointInfo, self.hand_id, jid)[13], float)
+            rot = np.reshape(pybullet.getMatrixFromQuaternion(state[5]), (3, 3))
+            out[name] = (np.asarray(state[4], float), rot @ axis)
+        return out
+
+    def link_coms(self, links: list[int]) -> list[np.ndarray]:
+        """World centre-of-mass positions of hand links (pybullet link indices)."""
+        states = self._call(pybullet.getLinkStates, self.hand_id, links,
+                            computeForwardKinematics=1)
+        return [np.asarray(s[0], float) for s in states]
+
+    def link_masses(self, links: list[int]) -> list[float]:
+        """Masses (kg) of hand links (pybullet link indices)."""
+        return [float(self._call(pybullet.getDynamicsInfo, self.hand_id, i)[0]) for i in links]
+
+    def set_link_contact(self, spinning_friction: float | None = None,
+                         stiffness: float | None = None, damping: float | None = None) -> None:
+        """Set the spinning (torsional) friction and contact stiffness/damping of the finger pads.
+
+        The pads are each finger's tip link (the link that holds a precision grasp).
+        """
+        kwargs = {}
+        if spinning_friction is not None:
+            kwargs["spinningFriction"] = float(spinning_friction)
+        if stiffness is not None and damping is not None:
+            kwargs.update(contactStiffness=float(stiffness), contactDamping=float(damping))
+        for link in self._tip_links:
+            if kwargs:
+                self._call(pybullet.changeDynamics, self.hand_id, link, **kwargs)
 
     def object_mass(self) -> float:
         """The object's mass as simulated (kg)."""

@@ -58,19 +58,29 @@ def test_disturbance_test_reports_a_free_object_as_lost_in_every_direction(free_
 
 
 def test_a_grasp_that_survives_the_lift_is_lost_under_a_ten_g_push():
-    """BH3 cylindrical on can_66 holds at 1 g (test_trial) but the can turns out of the
-    open side of the grasp under 10 g (BODex's 10 m g), seeds 0-9."""
-    reasons, lifts = [], []
+    """BH3 cylindrical on can_66 holds at 1 g (test_trial) but under 10 g (BODex's 10 m g) the
+    can is pushed 17-23 mm toward the open side of the grasp, seeds 0-9, turning about its own
+    axis as it goes. Counting that turn (no symmetry rule), >= 9 of 10 are lost under -x; with
+    the symmetry rule (issue 12) only the displacement decides: 3 of 10 pass 20 mm."""
+    counted, symmetric, lifts = [], [], []
     with World() as world:
         world.add_hand(load_hand("bh3"))
         world.add_object(load_object("can_66"))
         for seed in range(10):
-            result = run_trial(world, "cylindrical", seed=seed, config=TrialConfig(accel=98.1))
-            reasons.append(result.reason)
-            lifts.append(result.lift_displacement)
-            if result.reason == "lost_under_-x":
-                minus, plus = result.directions["-x"], result.directions["+x"]
+            raw = run_trial(world, "cylindrical", seed=seed,
+                            config=TrialConfig(accel=98.1, symmetric_rotation=False))
+            counted.append(raw.reason)
+            lifts.append(raw.lift_displacement)
+            if raw.reason == "lost_under_-x":
+                minus, plus = raw.directions["-x"], raw.directions["+x"]
                 assert not minus.held and (minus.rotation >= 15 or minus.displacement >= 0.02)
                 assert plus.held  # the other side of the same grasp withstands it
+            result = run_trial(world, "cylindrical", seed=seed, config=TrialConfig(accel=98.1))
+            symmetric.append(result.reason)
+            minus = result.directions["-x"]
+            assert minus.displacement > 0.015  # pushed well out in every seed
+            assert (result.reason == "lost_under_-x") == (minus.displacement >= 0.02)
+            assert minus.rotation <= raw.directions["-x"].rotation + 1e-6
     assert max(lifts) < 0.02  # the lift alone would have passed
-    assert reasons.count("lost_under_-x") >= 9, reasons
+    assert counted.count("lost_under_-x") >= 9, counted
+    assert 2 <= symmetric.count("lost_under_-x") < counted.count("lost_under_-x"), symmetric

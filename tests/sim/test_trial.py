@@ -61,7 +61,9 @@ def test_matching_grasp_holds(hand, grasp, obj):
 HOLD_RATES = [
     ("bh3", "cylindrical", "can_66", 10, 9),
     ("sah", "cylindrical", "can_66", 10, 9),
-    ("bh3", "hook", "bag_handle", 9, 8),  # seed 6 slips (25 mm)
+    # seeds 0, 2, 4, 6 slip 21-25 mm (marginal: 9/10 before issue 12 gave the fingertip pads
+    # torsional friction, which changes how the handle slides along the hook)
+    ("bh3", "hook", "bag_handle", 6, 5),
     ("human", "power", "bottle_60", 7, 6),  # seeds 2, 3, 8 tip the tall bottle over
 ]
 

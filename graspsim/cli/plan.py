@@ -1,0 +1,108 @@
+"""``graspsim plan``: search a grasp per (hand, object, type) and verify it in physics."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from graspsim.types import GRASP_TYPES
+
+
+def register(subparsers) -> None:
+    """Add the ``plan`` sub-command."""
+    p = subparsers.add_parser(
+        "plan", help="plan grasps: kinematic search (auto-grasp + epsilon), physics verification",
+        description="Stage 1 searches the palm pose (approach tilt, roll, sideways shift, "
+                    "stand-off cast until touch) and synergy amplitudes around the grasp "
+                    "type's rule with the cross-entropy method, closing each finger until it "
+                    "touches and scoring the contacts by epsilon; stage 2 runs the best "
+                    "candidates through the trial protocol on jittered seeds. Writes one "
+                    "JSON plan file per case.")
+    p.add_argument("--hand", help="hand name or hand.yaml path")
+    p.add_argument("--object", help="object name or object.yaml path")
+    p.add_argument("--grasp", help=f"grasp type ({', '.join(GRASP_TYPES)}); default: every "
+                                   "type the object suits and the hand has")
+    p.add_argument("--budget", type=int, default=480, help="stage-1 candidates (default 480)")
+    p.add_argument("--top-k", type=int, default=4, help="stage-2 candidates (default 4)")
+    p.add_argument("--seeds", type=int, default=4, help="stage-2 seeds each (default 4)")
+    p.add_argument("--seed", type=int, default=0, help="search seed (default 0)")
+    p.add_argument("--out", metavar="PATH",
+                   help="plan file (one case) or folder (several); default: print only")
+    p.add_argument("--library", action="store_true",
+                   help="plan every shipped hand x object x suited type into each hand's "
+                        "models/<hand>/plans/ folder")
+    p.add_argument("--force", action="store_true", help="overwrite existing plan files")
+    p.add_argument("--json", action="store_true", help="print JSON only")
+    p.set_defaults(func=_plan)
+
+
+def _cases(args) -> list[tuple[str, str, str]]:
+    from graspsim.errors import GraspSimError, UnknownNameError
+    from graspsim.hands import load_hand
+    from graspsim.scene import load_object
+    from graspsim.sim.library import library_cases
+
+    if args.library:
+        return library_cases()
+    if not args.hand or not args.object:
+        raise GraspSimError("plan: --hand and --object are required (or --library)")
+    if args.grasp and args.grasp not in GRASP_TYPES:
+        raise UnknownNameError("grasp type", args.grasp, GRASP_TYPES)
+    hand, obj = load_hand(args.hand), load_object(args.object)
+    types = [args.grasp] if args.grasp else [g for g in obj.grasp_types if g in hand.grasps]
+    for g in types:
+        if g not in hand.grasps:
+            raise UnknownNameError(f"grasp type of hand {hand.name}", g, list(hand.grasps))
+    return [(args.hand, args.object, g) for g in types]
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from graspsim.errors import GraspSimError
+    from graspsim.hands import load_hand
+    from graspsim.scene import load_object
+    from graspsim.sim.library import plan_case
+    from graspsim.sim.plan_file import plan_path, save_plan
+    from graspsim.sim.search import SearchConfig
+
+    cases = _cases(args)
+    cfg = SearchConfig(budget=args.budget, top_k=args.top_k, seeds=args.seeds)
+    targets = []
+    for h, o, g in cases:
+        hand, obj = load_hand(h), load_object(o)
+        if args.library:
+            target = plan_path(hand, obj.name, g)
+        elif args.out and len(cases) == 1 and Path(args.out).suffix == ".json":
+            target = Path(args.out)
+        elif args.out:
+            target = Path(args.out) / f"{obj.name}__{g}.json"
+        else:
+            target = None
+        if target is not None and target.exists() and not args.force:
+            raise GraspSimError(f"{target}: exists (use --force to overwrite)")
+        targets.append((hand, obj, g, target))
+    out = []
+    for hand, obj, g, target in targets:
+        record, stats = plan_case(hand, obj, g, cfg, seed=args.seed)
+        if target is not None:
+            save_plan(record, target, force=args.force)
+        entry = {"hand": hand.name, "object": obj.name, "grasp_type": g,
+                 "success": record.success, "seeds": record.seeds, "epsilon": record.epsilon,
+                 "touching": list(record.touching),
+                 "candidates_per_s": round(stats["candidates_per_s"], 1),
+                 "seconds": round(stats["stage1_s"] + stats["stage2_s"], 2),
+                 "wrote": str(target) if target else None}
+        out.append(entry)
+        if not args.json:
+            print(f"{hand.name:6} {obj.name:12} {g:14} stage2 {record.success * record.seeds:.0f}"
+                  f"/{record.seeds}  eps {record.epsilon:7.4f}  touching "
+                  f"{','.join(record.touching) or '-':24} {entry['candidates_per_s']:6.1f} cand/s"
+                  f"  {entry['seconds']:5.1f} s" + (f"  -> {target}" if target else ""),
+                  flush=True)
+            if target is None and len(targets) == 1:
+                json.dump(record.to_dict(), sys.stdout, indent=1, sort_keys=True)
+                print()
+    if args.json:
+        print(json.dumps(out))
+    return 0

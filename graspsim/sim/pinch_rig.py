@@ -1,0 +1,122 @@
+"""A two-pad pinch rig that measures what a soft-finger contact holds (no hand, no table).
+
+Pad A is a fixed sphere; pad B is a sphere on a prismatic slider pressed toward A by a
+velocity motor whose force is capped at ``normal_force``, so at rest the plate between them
+is squeezed by exactly that force. Gravity is off. A torque about the pinch axis (or a
+tangential force across it) is ramped on the plate until it slips: the load at slip onset is
+compared with the soft-finger limit ``2 * gamma * N`` (two contacts, torsional coefficient
+``gamma`` in metres) or the Coulomb limit ``2 * mu * N``.
+
+pybullet combines two bodies' coefficients as ``mu = mu_a * mu_b`` (lateral) and
+``gamma = s_a * mu_b + s_b * mu_a`` (spinning): ``combined_spinning`` states it and the rig's
+tests check it against the motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from graspsim.sim.bullet import connect_direct, pybullet
+
+
+def combined_lateral(mu_a: float, mu_b: float) -> float:
+    """pybullet's combined lateral friction coefficient of two bodies."""
+    return mu_a * mu_b
+
+
+def combined_spinning(s_a: float, mu_a: float, s_b: float, mu_b: float) -> float:
+    """pybullet's combined torsional friction (m) of two bodies (spinning s, lateral mu)."""
+    return s_a * mu_b + s_b * mu_a
+
+
+@dataclass(frozen=True)
+class PinchRig:
+    """Pad and plate properties of one rig (SI units)."""
+
+    normal_force: float = 5.0
+    pad_radius: float = 0.008
+    pad_friction: float = 1.0
+    pad_spinning: float = 0.0025
+    plate_friction: float = 0.8
+    plate_spinning: float = 0.0
+    plate_size: tuple[float, float, float] = (0.004, 0.04, 0.04)  # thin along the pinch axis x
+    plate_mass: float = 0.03
+    timestep: float = 1.0 / 240.0
+    solver_iterations: int = 50
+
+    def slip_load(self, load: str, rate: float, max_time: float = 4.0,
+                  slip_speed: float | None = None) -> float:
+        """Ramp a ``torque`` (N m/s) about the pinch axis or a ``force`` (N/s) across it.
+
+        Returns the load at which the plate starts to move (angular speed above 0.5 rad/s,
+        or linear speed above 0.02 m/s); ``inf`` if it never slips within ``max_time``.
+        """
+        if load not in ("torque", "force"):
+            raise ValueError(f"load must be 'torque' or 'force', got {load!r}")
+        cid = connect_direct()
+        try:
+            return self._run(cid, load, rate, max_time, slip_speed)
+        finally:
+            pybullet.disconnect(physicsClientId=cid)
+
+    def _run(self, cid: int, load: str, rate: float, max_time: float,
+             slip_speed: float | None) -> float:
+        p = pybullet
+        kw = {"physicsClientId": cid}
+        p.setPhysicsEngineParameter(fixedTimeStep=self.timestep,
+                                    numSolverIterations=self.solver_iterations, **kw)
+        p.setGravity(0, 0, 0, **kw)
+        half = self.plate_size[0] / 2.0
+        r = self.pad_radius
+        sphere = p.createCollisionShape(p.GEOM_SPHERE, radius=r, **kw)
+        pad_a = p.createMultiBody(0, sphere, basePosition=[-half - r, 0, 0], **kw)
+        box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in self.plate_size],
+                                     **kw)
+        plate = p.createMultiBody(self.plate_mass, box, basePosition=[0, 0, 0], **kw)
+        slider = p.createMultiBody(
+            0, -1, basePosition=[half + r + 0.01, 0, 0],
+            linkMasses=[0.05], linkCollisionShapeIndices=[sphere],
+            linkVisualShapeIndices=[-1], linkPositions=[[0, 0, 0]],
+            linkOrientations=[[0, 0, 0, 1]], linkInertialFramePositions=[[0, 0, 0]],
+            linkInertialFrameOrientations=[[0, 0, 0, 1]], linkParentIndices=[0],
+            linkJointTypes=[p.JOINT_PRISMATIC], linkJointAxis=[[-1, 0, 0]], **kw)
+        for body, link in ((pad_a, -1), (slider, 0)):
+            p.changeDynamics(body, link, lateralFriction=self.pad_friction,
+                             spinningFriction=self.pad_spinning, **kw)
+        p.changeDynamics(plate, -1, lateralFriction=self.plate_friction,
+                         spinningFriction=self.plate_spinning, linearDamping=0,
+                         angularDamping=0, **kw)
+        p.setJointMotorControl2(slider, 0, p.VELOCITY_CONTROL, targetVelocity=0.05,
+                                force=self.normal_force, **kw)
+        for _ in range(240):  # press and settle
+            p.stepSimulation(**kw)
+        p.resetBaseVelocity(plate, [0, 0, 0], [0, 0, 0], **kw)
+        spin = 0.5 if slip_speed is None else slip_speed
+        slide = 0.02 if slip_speed is None else slip_speed
+        steps = int(round(max_time / self.timestep))
+        for k in range(1, steps + 1):
+            value = rate * k * self.timestep
+            pos = p.getBasePositionAndOrientation(plate, **kw)[0]
+            if load == "torque":
+                p.applyExternalTorque(plate, -1, [value, 0, 0], p.WORLD_FRAME, **kw)
+            else:
+                p.applyExternalForce(plate, -1, [0, value, 0], pos, p.WORLD_FRAME, **kw)
+            p.stepSimulation(**kw)
+            lin, ang = p.getBaseVelocity(plate, **kw)
+            if load == "torque" and abs(ang[0]) > spin:
+                return value
+            if load == "force" and float(np.linalg.norm(lin)) > slide:
+                return value
+        return float("inf")
+
+    def torsion_limit(self) -> float:
+        """Soft-finger limit (N m): two contacts of combined torsional friction times N."""
+        gamma = combined_spinning(self.pad_spinning, self.pad_friction, self.plate_spinning,
+                                  self.plate_friction)
+        return 2.0 * gamma * self.normal_force
+
+    def tangential_limit(self) -> float:
+        """Coulomb limit (N) of the two contacts against a tangential load."""
+        return 2.0 * combined_lateral(self.pad_friction, self.plate_friction) * self.normal_force
