@@ -130,11 +130,18 @@ class HandDriver:
 
     def trial(self, grasp_type: str, obj, preshape: dict[str, float],
               closed: dict[str, float] | None, rng: np.random.Generator):
-        """Run the physics trial with a caller-given pre-shape; returns (result, trace)."""
+        """Run the physics trial; returns (result, trace).
+
+        A shipped plan of (hand, object, type) (models/<hand>/plans/, issue 12) is used whole:
+        its palm pose was searched for its own pre-shape. Without one, the rule-based plan
+        takes the caller-given (glove-mapped) pre-shape and closed posture.
+        """
         from graspsim.sim.trace import TraceRecorder
 
-        plan = self.runner.plan(self.hand, obj, grasp_type)
-        plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
+        plan = self.runner.library_plan(self.hand, obj, grasp_type)
+        if plan is None:
+            plan = self.runner.plan(self.hand, obj, grasp_type)
+            plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
         recorder = None
         if self.config.trace_every > 0:
             recorder = TraceRecorder(self.runner.world(self.hand, obj), self.config.trace_every,

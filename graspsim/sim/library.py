@@ -7,6 +7,8 @@ object is suited to and the hand has postures for.
 
 from __future__ import annotations
 
+import numpy as np
+
 from graspsim.sim.plan_file import PlanRecord, record_from_plan
 from graspsim.sim.search import SearchConfig, search_grasp
 from graspsim.sim.world import World
@@ -31,9 +33,11 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
             world.close()
     info = {"seed": seed, "budget": cfg.budget, "top_k": cfg.top_k,
             "stage1_s": round(stats["stage1_s"], 3), "stage2_s": round(stats["stage2_s"], 3),
-            "candidates": [round(c.success, 3) for c in top]}
+            "candidates": [round(c.success, 3) for c in top],
+            "source": "rule" if bool(np.isnan(best.x).all()) else "search"}
+    score = round(best.score, 6) if np.isfinite(best.score) else -100.0  # -100: the rule's plan
     record = record_from_plan(best.plan, hand.name, obj.name, grasp_type, obj.rest_pose,
-                              stage1_score=round(best.score, 6), epsilon=round(best.epsilon, 6),
+                              stage1_score=score, epsilon=round(best.epsilon, 6),
                               touching=best.touching, success=best.success, seeds=cfg.seeds,
                               search=info)
     return record, stats

@@ -113,7 +113,10 @@ def _posture(path, data, key) -> dict[str, float]:
     value = data.get(key)
     if not isinstance(value, dict) or not value:
         raise SpecError(path, key, "expected a mapping joint name -> radians")
-    return {str(k): _number(path, value, k) for k in value}
+    out = {}
+    for k, v in value.items():
+        out[str(k)] = _number(path, {f"{key}.{k}": v}, f"{key}.{k}")
+    return out
 
 
 def _text(path, data, key) -> str:

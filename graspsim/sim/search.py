@@ -60,6 +60,7 @@ class SearchConfig:
     torsion: float = 0.0034  # m, soft-finger coefficient used in the epsilon (sim/world.py)
     standoff: float = 0.05  # m the physics approach starts back
     sweep_time: float = 0.5  # s the physics close sweeps the targets (GraspPlan.sweep_time)
+    include_rule: bool = True  # verify the rule-based plan (sim/planner.py) in stage 2 as well
 
 
 @dataclass
@@ -329,6 +330,9 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
         top.append(c)
         if len(top) == cfg.top_k:
             break
+    if cfg.include_rule:  # the rule's own plan competes too: a plan is never worse than it
+        top.append(Candidate(np.full(scorer.dims, np.nan), -np.inf, -1.0, (),
+                             scorer.prior))
     if not top:
         raise SimulationError(f"no collision-free candidate for {world.hand.name} "
                               f"{grasp_type} on {world.object.name}")

@@ -238,14 +238,15 @@ class TrialRunner:
 
     def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
         """The plan this runner uses: the shipped one when present, else the rule's."""
-        found = self._library(hand, obj, grasp_type)
+        found = self.library_plan(hand, obj, grasp_type)
         if found is not None:
             return found
         world = self.world(hand, obj)
         world.reset()
         return plan_grasp(world, grasp_type)
 
-    def _library(self, hand, obj, grasp_type: str) -> GraspPlan | None:
+    def library_plan(self, hand, obj, grasp_type: str) -> GraspPlan | None:
+        """The shipped plan of (hand, object, type) when there is one (and use_library)."""
         if not self.use_library:
             return None
         from graspsim.sim.plan_file import library_plan
@@ -262,7 +263,7 @@ class TrialRunner:
         cfg = replace(self.config, **overrides) if overrides else self.config
         world = self.world(hand, obj)
         if plan is None:
-            plan = self._library(hand, obj, grasp_type)
+            plan = self.library_plan(hand, obj, grasp_type)
         world.on_step = observer
         try:
             return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed,

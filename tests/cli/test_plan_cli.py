@@ -1,0 +1,29 @@
+"""``graspsim plan``: writes a valid plan file, refuses to overwrite it, bad names exit 2."""
+
+import json
+
+from graspsim.cli import main
+from graspsim.hands import load_hand
+from graspsim.sim.plan_file import load_plan
+
+SMALL = ["--budget", "12", "--top-k", "1", "--seeds", "1"]
+
+
+def test_plan_writes_a_file_and_refuses_to_overwrite(tmp_path, capsys):
+    out = tmp_path / "cap.json"
+    args = ["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "chuck", *SMALL,
+            "--out", str(out), "--json"]
+    assert main(args) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed[0]["wrote"] == str(out) and printed[0]["seeds"] == 1
+    record = load_plan(out, load_hand("sah"))
+    assert record.object == "pen_cap" and record.search["budget"] == 12
+    before = out.read_text()
+    assert main(args) == 2  # exists, no --force
+    assert "exists" in capsys.readouterr().err and out.read_text() == before
+
+
+def test_plan_rejects_unknown_grasp_and_missing_hand(capsys):
+    assert main(["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "fist"]) == 2
+    assert main(["plan", "--object", "pen_cap"]) == 2
+    assert "fist" in capsys.readouterr().err
