@@ -123,7 +123,7 @@ def table(title, counts):
     return out
 
 
-def part_library(figures):
+def part_library(figures, hands=HANDS):
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.library import library_cases
@@ -131,7 +131,7 @@ def part_library(figures):
 
     planned, rule = defaultdict(lambda: [0, 0]), defaultdict(lambda: [0, 0])
     walls = []
-    for h, o, g in library_cases():
+    for h, o, g in library_cases(hands):
         hand, obj = load_hand(h), load_object(o)
         path = plan_path(hand, o, g)
         rec = load_plan(path, hand) if path.exists() else None
@@ -216,8 +216,7 @@ def part_curve(figures):
     from graspsim.sim.library import plan_case
     from graspsim.sim.search import SearchConfig
 
-    cases = (("sah", "pen_cap", "chuck"), ("sah", "sphere_25", "chuck"),
-             ("human", "key_plate", "lateral_pinch"), ("bh3", "card", "lateral_pinch"))
+    cases = (("sah", "pen_cap", "chuck"), ("sah", "card", "lateral_pinch"))
     curve = {}
     print("\nbudget -> success (10 held-out seeds per case, summed over "
           f"{len(cases)} cases; stage 2: top 4 x 4 seeds)")
@@ -250,7 +249,7 @@ def main(argv=None) -> int:
     if args.part in ("all", "speed"):
         part_speed(figures)
     if args.part in ("all", "library"):
-        part_library(figures)
+        part_library(figures, tuple(args.hands.split(",")))
     if args.part in ("all", "heldout"):
         part_heldout(figures, args.budget, args.seeds, args.top_k,
                      tuple(args.hands.split(",")))
