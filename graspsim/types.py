@@ -16,6 +16,15 @@ GRASP_TYPES: tuple[str, ...] = ("hook", "power", "cylindrical", "lateral_pinch",
 #: Label used when a classifier is not confident enough.
 UNKNOWN = "unknown"
 
+#: Class names that mean "the hand is not grasping" (a still hand, an idle class): a
+#: classifier may learn them like any class, and the pipeline treats them as no grasp.
+NON_GRASP_CLASSES: tuple[str, ...] = ("rest", "none", "no_grasp", "nograsp", "idle", "still")
+
+
+def is_non_grasp(label: str) -> bool:
+    """True when a predicted class name means "no grasp" (see :data:`NON_GRASP_CLASSES`)."""
+    return str(label).strip().lower() in NON_GRASP_CLASSES
+
 #: CyberGlove-22 sensors in byte order (facts.md section 1). The human hand model uses the
 #: same strings as its joint names, so glove channels map one-to-one onto human joints.
 CYBERGLOVE22_CHANNELS: tuple[str, ...] = (

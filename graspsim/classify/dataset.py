@@ -22,8 +22,13 @@ from graspsim.classify.features import (
     feature_vector,
     recording_angles,
 )
-from graspsim.classify.segmentation import find_segments, segment_by_phases
-from graspsim.errors import RecordingError, SpecError
+from graspsim.classify.segmentation import (
+    find_segments,
+    segment_by_phases,
+    steady_segment,
+    whole_segment,
+)
+from graspsim.errors import GraspSimError, RecordingError, SpecError
 from graspsim.glove.calibration import Calibration
 from graspsim.glove.loading import find_calibration
 from graspsim.glove.rate import sample_rate
@@ -44,6 +49,7 @@ class Dataset:
     file_sha256: dict
     units: str
     spec: FeatureSpec
+    notes: tuple[SegmentNote, ...] = ()
 
     def sha256(self) -> str:
         """Hash of the training data: each file's content hash with its labels, in order."""
@@ -133,27 +139,82 @@ def _frame_labels(rec: Recording) -> list[str]:
     return sorted({lab for lab in rec.labels if lab.strip().lower() not in NON_GRASP_LABELS})
 
 
+ON_UNSEGMENTED = ("error", "skip", "steady")
+
+
+@dataclass(frozen=True)
+class SegmentNote:
+    """What segmentation did with one file: ``action`` is phases, velocity, steady, whole or
+    skipped; ``detail`` says why (for the per-file report)."""
+
+    source: str
+    action: str
+    detail: str = ""
+
+
 def one_grasp_segment(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpec):
     """The grasp of a one-grasp recording: from phases, else the most displaced velocity hold."""
+    seg, _action, _detail = segment_one(rec, values, units, spec, "error")
+    return seg
+
+
+def segment_one(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpec,
+                on_unsegmented: str = "error", typical_peak: float | None = None):
+    """(segment or None, action, detail) for a one-grasp recording under a policy.
+
+    ``spec.segmentation`` picks the mode (phases, velocity, auto, steady, whole). When the
+    velocity segmenter finds no rest -> motion -> hold, ``on_unsegmented`` decides: ``error``
+    raises, ``skip`` returns ``(None, "skipped", why)``, ``steady`` falls back to the steadiest
+    window. ``typical_peak`` (raw values without thresholds) is the set's typical excursion,
+    so a still file is not segmented against its own noise.
+    """
+    if on_unsegmented not in ON_UNSEGMENTED:
+        raise GraspSimError(f"unknown --on-unsegmented {on_unsegmented!r} "
+                            f"(known: {', '.join(ON_UNSEGMENTED)})")
     rate = sample_rate(rec)
+    if len(values) == 0:
+        raise RecordingError(f"{rec.source}: no frames")
+    if spec.segmentation == "steady":
+        seg = steady_segment(values, rate, spec)
+        return seg, "steady", _steady_detail(rec, seg)
+    if spec.segmentation == "whole":
+        return whole_segment(values), "whole", f"{len(values)} frames"
     use_phases = spec.segmentation == "phases" or (
         spec.segmentation == "auto" and rec.phases is not None and "hold" in rec.phases
     )
     if use_phases:
         if rec.phases is None:
             raise RecordingError(f"{rec.source}: no phase column (segmentation: phases)")
-        return segment_by_phases(rec.phases, rate, spec, rec.source)
+        return segment_by_phases(rec.phases, rate, spec, rec.source), "phases", ""
     if units not in ("rad", "deg") and (spec.quiet_speed is None or spec.min_displacement is None):
-        # raw values, no thresholds given: scale them by this file's own largest excursion
-        n0 = max(1, int(round(spec.rest_s * rate)))
-        d = values - values[:n0].mean(axis=0)
-        peak = float(np.sqrt(np.mean(d * d, axis=1)).max()) or 1.0
+        # raw values, no thresholds given: scale them by the set's (else this file's) excursion
+        peak = typical_peak or _peak(values, rate, spec) or 1.0
         spec = replace(spec, quiet_speed=spec.quiet_speed or peak,
                        min_displacement=spec.min_displacement or 0.3 * peak)
     segs = find_segments(values, rate, spec, units)
-    if not segs:
-        raise RecordingError(f"{rec.source}: no grasp found (rest -> motion -> hold) in the stream")
-    return max(segs, key=lambda s: _displacement(values, s))
+    if segs:
+        return max(segs, key=lambda s: _displacement(values, s)), "velocity", ""
+    why = "no grasp found (rest -> motion -> hold)"
+    if on_unsegmented == "skip":
+        return None, "skipped", why
+    if on_unsegmented == "steady":
+        seg = steady_segment(values, rate, spec)
+        return seg, "steady", f"{why}; {_steady_detail(rec, seg)}"
+    raise RecordingError(f"{rec.source}: {why} in the stream (--on-unsegmented skip|steady, or "
+                         "segmentation: steady|whole in the feature spec, for still files)")
+
+
+def _peak(values: np.ndarray, rate: float, spec: FeatureSpec) -> float:
+    """Largest RMS distance of any frame from the mean of the file's first ``rest_s``."""
+    n0 = max(1, int(round(spec.rest_s * rate)))
+    d = values - values[:n0].mean(axis=0)
+    return float(np.sqrt(np.mean(d * d, axis=1)).max())
+
+
+def _steady_detail(rec: Recording, seg) -> str:
+    t = np.asarray(rec.times)
+    t0, t1 = float(t[seg.hold_start]), float(t[seg.key])
+    return f"steadiest window {t0:.2f}-{t1:.2f} s"
 
 
 def _displacement(values: np.ndarray, seg) -> float:
@@ -166,14 +227,28 @@ def load_dataset(
     spec: FeatureSpec | None = None,
     column_map=None,
     labels_file=None,
+    on_unsegmented: str = "error",
 ) -> Dataset:
-    """Read every recording under ``paths`` into a labelled feature set."""
+    """Read every recording under ``paths`` into a labelled feature set.
+
+    ``on_unsegmented`` (error | skip | steady) is the policy for files where the velocity
+    segmenter finds no grasp; ``Dataset.notes`` says what was done with each file.
+    """
 
     spec = spec or FeatureSpec()
+    if on_unsegmented not in ON_UNSEGMENTED:
+        raise GraspSimError(f"unknown --on-unsegmented {on_unsegmented!r} "
+                            f"(known: {', '.join(ON_UNSEGMENTED)})")
+    if spec.reference == "rest" and (
+        spec.segmentation in ("steady", "whole") or on_unsegmented == "steady"
+    ):
+        raise SpecError("feature spec", "reference", "a steady or whole-file segment has no "
+                        "rest posture: use reference: absolute with segmentation "
+                        f"{spec.segmentation!r} / --on-unsegmented {on_unsegmented}")
     table = read_label_file(labels_file) if labels_file else None
     table_dir = Path(labels_file).parent if labels_file else Path(".")
     calibrations: dict[Path, object] = {}
-    X, y, groups, sources, hashes, units_seen = [], [], [], [], {}, set()
+    loaded, units_seen = [], set()
     for f, root in list_recordings(paths, exclude=[labels_file] if labels_file else ()):
         rec = read_recording(f, column_map=column_map)
         cal = None
@@ -184,25 +259,49 @@ def load_dataset(
                     calibrations[cal_path] = Calibration.load(cal_path)
                 cal = calibrations[cal_path]
         values, units = recording_angles(rec, spec, cal)
+        if len(values) == 0:
+            raise RecordingError(f"{f}: no frames")
         units_seen.add(units)
         label, from_folder = _file_label(rec, f, root, table, table_dir)
+        loaded.append((f, rec, values, units, label, from_folder))
+    if len(units_seen) > 1:
+        raise RecordingError(f"mixed units across recordings: {sorted(units_seen)} "
+                             "(calibrate all or none)")
+    if (units_seen == {"raw"} and (spec.quiet_speed is None or spec.min_displacement is None)
+            and len(loaded) > 1 and spec.segmentation in ("auto", "velocity")):
+        # raw values, no thresholds: scale them by the set's median excursion (a still file's
+        # own excursion is its noise), and keep them in the spec the model will store
+        peak = float(np.median([_peak(v, sample_rate(r), spec) for _f, r, v, *_ in loaded]))
+        if peak > 0:
+            spec = replace(spec, quiet_speed=spec.quiet_speed or peak,
+                           min_displacement=spec.min_displacement or 0.3 * peak)
+    X, y, groups, sources, hashes, notes = [], [], [], [], {}, []
+    for f, rec, values, units, label, from_folder in loaded:
         subject = rec.meta.get("subject")
         if subject is None:
             folder = f.parent.parent if from_folder else f.parent
             subject = folder.name
-        seg = one_grasp_segment(rec, values, units, spec)
+        seg, action, detail = segment_one(rec, values, units, spec, on_unsegmented)
+        notes.append(SegmentNote(str(f), action, detail))
+        if seg is None:
+            continue
         X.append(feature_vector(values, seg, spec))
         y.append(label)
         groups.append(str(subject))
         sources.append(str(f))
         hashes[str(f)] = hashlib.sha256(f.read_bytes()).hexdigest()
-    if len(units_seen) > 1:
-        raise RecordingError(f"mixed units across recordings: {sorted(units_seen)} "
-                             "(calibrate all or none)")
+    if not X:
+        raise RecordingError(f"no grasp found in any of {len(loaded)} recording(s) "
+                             f"(all skipped; try --on-unsegmented steady)")
     return Dataset(
         np.array(X), np.array(y), np.array(groups), tuple(sources), hashes,
-        units_seen.pop(), spec,
+        units_seen.pop(), spec, tuple(notes),
     )
+
+
+def segmentation_counts(notes) -> dict[str, int]:
+    """How many files each segmentation action handled, e.g. {"velocity": 410, "steady": 80}."""
+    return dict(sorted(Counter(n.action for n in notes).items()))
 
 
 def _file_label(rec, f: Path, root: Path, table, table_dir) -> tuple[str, bool]:

@@ -18,7 +18,7 @@ from graspsim.types import FINGER15_CHANNELS, Recording
 
 REDUCTIONS = ("keyframe", "window_mean")
 REFERENCES = ("rest", "absolute")
-SEGMENTATIONS = ("auto", "phases", "velocity")
+SEGMENTATIONS = ("auto", "phases", "velocity", "steady", "whole")
 
 
 @dataclass(frozen=True)
@@ -32,12 +32,16 @@ class FeatureSpec:
     settle_s: float = 0.3  # key frame = hold onset + settle_s (clamped inside the hold)
     window_s: float = 0.2  # window length of "window_mean"
     rest_s: float = 0.5  # length of rest averaged into the reference posture
-    segmentation: str = "auto"  # "phases" column, joint "velocity", or "auto" (phases if present)
+    # "phases" column, joint "velocity", "auto" (phases if present, else velocity), "steady"
+    # (the steadiest steady_s window of the file: still or already-closed files) or "whole"
+    # (every frame of the file is the hold)
+    segmentation: str = "auto"
     smooth_s: float = 0.1  # velocity segmentation: moving-average length
     lag_s: float = 0.2  # velocity segmentation: speed = displacement over this lag
     min_quiet_s: float = 0.2  # velocity segmentation: quiet this long to count as still
     quiet_speed: float | None = None  # RMS speed (units/s) under which the hand is still
     min_displacement: float | None = None  # RMS distance from rest that makes a hold
+    steady_s: float = 0.5  # "steady" segmentation (and the steady fallback): window length
 
     def __post_init__(self):
         src = "feature spec"
@@ -57,9 +61,11 @@ class FeatureSpec:
                 raise SpecError(src, name, f"expected one of {allowed}, got {got!r}")
         if not isinstance(self.calibrate, bool):
             raise SpecError(src, "calibrate", "expected true or false")
-        for name in ("settle_s", "window_s", "rest_s", "smooth_s", "lag_s", "min_quiet_s"):
+        for name in ("settle_s", "window_s", "rest_s", "smooth_s", "lag_s", "min_quiet_s",
+                     "steady_s"):
             value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
+            if (isinstance(value, bool) or not isinstance(value, (int, float))
+                    or not (math.isfinite(value) and value > 0)):
                 raise SpecError(src, name, f"expected a positive number, got {value!r}")
         for name in ("quiet_speed", "min_displacement"):
             value = getattr(self, name)
@@ -123,5 +129,8 @@ def feature_vector(values: np.ndarray, segment, spec: FeatureSpec) -> np.ndarray
         start = max(segment.hold_start, key - segment.window_frames + 1)
         x = values[start : key + 1].mean(axis=0)
     if spec.reference == "rest":
+        if segment.rest_end <= segment.rest_start:
+            raise RecordingError("this segment has no rest posture (a still or already-closed "
+                                 "file): use reference: absolute in the feature spec")
         x = x - values[segment.rest_start : segment.rest_end].mean(axis=0)
     return x

@@ -181,3 +181,40 @@ def find_segments(values: np.ndarray, rate_hz: float, spec: FeatureSpec, units: 
         if s is not None:
             found.append(s)
     return found
+
+
+def steady_segment(values: np.ndarray, rate_hz: float, spec: FeatureSpec) -> GraspSegment:
+    """The steadiest ``spec.steady_s`` window of a file, as the hold of a still or closed hand.
+
+    For files with no rest -> motion -> hold: a still hand (a "rest" class) or a recording that
+    starts mid-grasp. Speed is the RMS frame-to-frame change after a 3-frame running median (so
+    single-sample dropouts do not count); the window with the lowest mean speed wins (the
+    earliest on ties). The segment has no rest window (``rest_start == rest_end``): features
+    must use ``reference: absolute``.
+    """
+    v = np.asarray(values, dtype=np.float64)
+    n_frames = len(v)
+    if n_frames == 0:
+        raise RecordingError("no frames to segment")
+    n = min(frames(spec.steady_s, rate_hz), n_frames)
+    if n_frames >= 3:
+        med = np.median(np.stack([v[:-2], v[1:-1], v[2:]]), axis=0)
+        smooth = np.concatenate([v[:1], med, v[-1:]])
+    else:
+        smooth = v
+    step = np.sqrt(np.mean(np.diff(smooth, axis=0) ** 2, axis=1)) if n_frames > 1 else np.zeros(0)
+    if n <= 1 or len(step) < n - 1:
+        start = 0
+    else:
+        c = np.concatenate([[0.0], np.cumsum(step)])
+        cost = c[n - 1 :] - c[: len(c) - n + 1]  # sum of the n-1 steps inside each window
+        start = int(np.argmin(cost))
+    return GraspSegment(start, start, start, start + n - 1, n, start + n)
+
+
+def whole_segment(values: np.ndarray) -> GraspSegment:
+    """Every frame of the file as the hold (key frame: the last frame; window: all frames)."""
+    n = len(values)
+    if n == 0:
+        raise RecordingError("no frames to segment")
+    return GraspSegment(0, 0, 0, n - 1, n, n)

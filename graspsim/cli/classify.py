@@ -37,6 +37,31 @@ def _add_data_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--labels", metavar="FILE", help="sidecar CSV of 'file,label' rows")
     p.add_argument("--features", metavar="JSON", help="feature spec JSON (default: 15 finger "
                    "sensors at the hold key frame minus rest, calibrated when possible)")
+    _add_unsegmented_arg(p)
+
+
+def _add_unsegmented_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--on-unsegmented", choices=("error", "skip", "steady"), default="error",
+                   help="a file where no rest -> motion -> hold is found (a still hand, a file "
+                   "that starts mid-grasp): stop with an error (default), skip it, or use its "
+                   "steadiest window (needs reference: absolute); each such file is reported")
+
+
+def _report_segmentation(notes, to_json: bool = False) -> dict:
+    """Print what segmentation did per unusual file and the counts on stderr (with --json
+    too: stdout stays JSON only); return the same as a JSON summary."""
+    from graspsim.classify.dataset import segmentation_counts
+
+    counts = segmentation_counts(notes)
+    unusual = [n for n in notes if n.action in ("steady", "skipped")]
+    for n in unusual:
+        print(f"{n.action}: {n.source}: {n.detail}", file=sys.stderr)
+    if unusual or len(counts) > 1:
+        print("segmentation: " + ", ".join(f"{v} {k}" for k, v in counts.items())
+              + f" of {len(notes)} file(s)", file=sys.stderr)
+    return {"counts": counts,
+            "files": [{"file": n.source, "action": n.action, "detail": n.detail}
+                      for n in unusual]}
 
 
 def _spec_from(args):
@@ -66,7 +91,8 @@ def _hyper(args) -> dict:
 def _load(args, spec):
     from graspsim.classify.dataset import load_dataset
 
-    return load_dataset(args.data, spec, column_map=args.column_map, labels_file=args.labels)
+    return load_dataset(args.data, spec, column_map=args.column_map, labels_file=args.labels,
+                        on_unsegmented=args.on_unsegmented)
 
 
 def _layout_of(paths, column_map) -> str:
@@ -88,7 +114,8 @@ def cmd_train(args) -> int:
         torch_module()  # before reading the data: one line naming the mlp extra
     spec = _spec_from(args)
     data = _load(args, spec)
-    spec = with_thresholds(spec, data)
+    seg_report = _report_segmentation(data.notes, args.json)
+    spec = with_thresholds(data.spec, data)
     hyper = _hyper(args)
     model = make_estimator(args.model, args.seed, hyper).fit(data.X, data.y)
     metrics = {"train_accuracy": float(np.mean(model.predict(data.X) == data.y))}
@@ -108,6 +135,7 @@ def cmd_train(args) -> int:
     if "cv" in metrics:
         summary["cv_accuracy"] = metrics["cv"]["accuracy"]
         summary["cv_protocol"] = metrics["cv"]["protocol"]
+    summary["segmentation"] = seg_report
     if args.json:
         print(json.dumps(summary))
     else:
@@ -133,6 +161,7 @@ def cmd_eval(args) -> int:
     else:
         spec, model_type, hyper = _spec_from(args), args.model_type, _hyper(args)
     data = _load(args, spec)
+    seg_report = _report_segmentation(data.notes, args.json)
     rng = np.random.default_rng(args.seed)
     if args.protocol == "none":
         if not args.model:
@@ -153,7 +182,8 @@ def cmd_eval(args) -> int:
         plot_confusion(res, args.plot, f"{model_type} {args.protocol}: "
                        f"{100 * res.accuracy:.1f} %")
     if args.json:
-        print(json.dumps({**res.to_json(), **({"wrote": [str(args.plot)]} if args.plot else {})}))
+        print(json.dumps({**res.to_json(), "segmentation": seg_report,
+                          **({"wrote": [str(args.plot)]} if args.plot else {})}))
     else:
         print(f"{model_type} on {len(data.y)} grasps, {len(set(data.groups))} subject(s)")
         print(res.table())
@@ -164,7 +194,7 @@ def cmd_eval(args) -> int:
 
 def cmd_predict(args) -> int:
     """``graspsim classify predict``: the grasp type(s) in one recording."""
-    from graspsim.classify.dataset import one_grasp_segment, read_recording
+    from graspsim.classify.dataset import read_recording, segment_one
     from graspsim.classify.features import feature_vector, recording_angles
     from graspsim.classify.online import OnlineGraspClassifier
     from graspsim.classify.store import load_model
@@ -186,15 +216,18 @@ def cmd_predict(args) -> int:
                 results.append(pred)
     else:
         values, units = recording_angles(rec, stored.spec, cal)
-        seg = one_grasp_segment(rec, values, units, stored.spec)
-        x = feature_vector(values, seg, stored.spec)
-        p = stored.classifier.predict_proba(x[None, :])[0]
-        from graspsim.types import GraspPrediction
+        seg, action, detail = segment_one(rec, values, units, stored.spec, args.on_unsegmented)
+        if action in ("steady", "skipped"):
+            print(f"{action}: {rec.source}: {detail}", file=sys.stderr)
+        if seg is not None:
+            x = feature_vector(values, seg, stored.spec)
+            p = stored.classifier.predict_proba(x[None, :])[0]
+            from graspsim.types import GraspPrediction
 
-        classes = stored.classes
-        results.append(GraspPrediction(classes[int(np.argmax(p))],
-                                       {c: float(v) for c, v in zip(classes, p, strict=True)},
-                                       float(rec.times[seg.key])))
+            classes = stored.classes
+            results.append(GraspPrediction(classes[int(np.argmax(p))],
+                                           {c: float(v) for c, v in zip(classes, p, strict=True)},
+                                           float(rec.times[seg.key])))
     if args.json:
         print(json.dumps([{"label": r.label, "time": r.time, "probabilities": r.probabilities}
                           for r in results]))
@@ -251,6 +284,7 @@ def register(subparsers) -> None:
     r.add_argument("--column-map", metavar="MAP")
     r.add_argument("--stream", action="store_true",
                    help="treat the file as a continuous stream (online, every grasp)")
+    _add_unsegmented_arg(r)
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_predict)
 

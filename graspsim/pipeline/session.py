@@ -36,7 +36,7 @@ from graspsim.pipeline.events import (
     StreamStarted,
     TrialDone,
 )
-from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction
+from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction, is_non_grasp
 
 #: Hands a session drives when none are named.
 DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
@@ -176,6 +176,7 @@ class Session:
         self.frames = 0
         self.dropped = 0
         self.unknown = 0
+        self.no_grasp = 0  # holds the classifier called a non-grasp class ("rest"): no trial
         self.online = None
         self._labels: str | None = None
         self._object_hint: str | None = None
@@ -229,6 +230,9 @@ class Session:
                 frame, human22, targets, None if current is None else current.probabilities,
                 self.online.segmenter.state, synergy))
         if prediction is None:
+            return None
+        if is_non_grasp(prediction.label):
+            self.no_grasp += 1  # a still hand or an idle class: nothing to try
             return None
         return self._grasp(prediction, human22, frame.time)
 

@@ -48,7 +48,7 @@ def test_train_eval_predict_from_the_command_line(folder_data, tmp_path, capsys)
                  "--protocol", "kfold", "--folds", "3", "--json",
                  "--plot", str(tmp_path / "cm.png")]) == 0
     res = json.loads(capsys.readouterr().out)
-    assert set(res) == {"accuracy", "per_class", "confusion", "wrote"}
+    assert set(res) == {"accuracy", "per_class", "confusion", "segmentation", "wrote"}
     assert res["wrote"] == [str(tmp_path / "cm.png")]  # output files are named in the JSON
     assert res["accuracy"] > 0.9 and (tmp_path / "cm.png").stat().st_size > 1000
     assert np.sum(res["confusion"]["matrix"]) == 24

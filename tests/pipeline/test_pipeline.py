@@ -188,3 +188,15 @@ def test_physics_following_moves_the_hand_by_its_motors(model):
         driver.world.step(120)  # motors are velocity-limited: give them half a second
         settled = np.abs(driver.joint_positions() - driver.targets).max()
     assert settled < 0.05 and settled < lag
+
+
+def test_a_non_grasp_class_runs_no_trial(model):
+    src = replay_source(RECORDINGS / "s02" / "cylindrical_03.csv")
+    with Session(SessionConfig(hands=("bh3",)), model) as session:
+        session.begin(src.channels, src.rate_hz, src.calibration, src.units, src.label,
+                      src.object, src.name)
+        # the same classifier, with its "cylindrical" class named as a still hand ("rest")
+        session.online._classes = ["rest" if c == "cylindrical" else c
+                                   for c in session.online._classes]
+        events = session.run(src.frames)
+    assert events == [] and session.no_grasp == 1
