@@ -141,6 +141,10 @@ MUTATIONS: tuple[Mutation, ...] = (
       "start = int(np.argmin(cost))", "start = int(np.argmax(cost))",
       ("tests/classify/test_unsegmented.py",),
       "the steady segmentation takes the busiest window, not the steadiest"),
+    M("repair-no-seam-merge", "graspsim/scene/repair.py",
+      "merged.merge_vertices(merge_tex=True, merge_norm=True)",
+      "merged.remove_unreferenced_vertices()",
+      ("tests/scene/test_mesh_repair.py",), "texture seams are left open"),
     # -- classifiers -------------------------------------------------------------------------
     M("gmm-priors-ignored", "graspsim/classify/gmm.py",
       "return self.class_log_likelihood(X) + self.class_log_prior_",

@@ -2,6 +2,8 @@
 
 ``graspsim objects import`` calls :func:`import_mesh`. The checks catch the usual problems
 of meshes found online: holes (not watertight), millimetre units, degenerate triangles.
+Scanned meshes are repaired first (:mod:`graspsim.scene.repair`: texture seams merged, small
+holes filled); only meshes that stay open are refused.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import yaml
 from graspsim.assets import data_dir
 from graspsim.errors import SpecError
 from graspsim.model.geometry import load_mesh_file, write_obj
+from graspsim.scene.repair import MAX_HOLE_EDGES, MAX_HOLE_FRACTION, repair_mesh
 from graspsim.scene.spec import CONCAVE_RATIO, MARKER, ObjectSpec, load_object
 from graspsim.types import GRASP_TYPES
 
@@ -79,10 +82,19 @@ def check_mesh(path: str | Path, scale: float = 1.0) -> MeshCheck:
         mesh.update_faces(~degenerate)
         mesh.remove_unreferenced_vertices()
         notes.append(f"removed {int(degenerate.sum())} degenerate faces")
-    if not mesh.is_watertight:
-        open_edges = len(trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1))
-        raise SpecError(path, "faces", f"mesh is not watertight ({open_edges} open edges); "
-                        "close its holes before import (mass properties need a closed surface)")
+    if not mesh.is_watertight or not mesh.is_winding_consistent:
+        mesh, report = repair_mesh(mesh)
+        notes.extend(report.notes())
+        if report.open_edges:
+            biggest = max((h.perimeter for h in report.holes), default=0.0)
+            holes = (f" in {len(report.holes)} hole(s), the largest {100 * biggest:.3g} cm "
+                     "around" if report.holes else "")
+            raise SpecError(path, "faces", f"mesh is not watertight after repair "
+                            f"({report.open_edges} open edges{holes}); holes up to "
+                            f"{MAX_HOLE_EDGES} edges or {100 * MAX_HOLE_FRACTION:g} % of the "
+                            "mesh's size around are filled, close bigger ones in a mesh "
+                            "editor (e.g. MeshLab: Close Holes) before import (mass "
+                            "properties need a closed surface)")
     if not mesh.is_winding_consistent:
         raise SpecError(path, "faces", "inconsistent face winding (inside and outside mixed)")
     if mesh.volume < 0:

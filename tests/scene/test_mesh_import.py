@@ -77,14 +77,17 @@ def test_millimetre_mesh_needs_scale(tmp_path, capsys):
 
 
 def test_mesh_with_a_hole_is_rejected(tmp_path, capsys):
-    box = trimesh.creation.box((0.05, 0.05, 0.05))
-    box.update_faces(np.arange(len(box.faces)) != 0)
+    # an open cup: a cylinder without its top cap (a hole as wide as the mesh, never guessed)
+    cup = trimesh.creation.cylinder(radius=0.03, height=0.08, sections=24)
+    top = cup.triangles_center[:, 2] > 0.0399
+    cup.update_faces(~top)
     path = tmp_path / "open.obj"
-    box.export(path)
+    cup.export(path)
     code, out, err = run_cli(capsys, "objects", "import", path, "--name", "open", "--mass", 0.1,
                              "-o", tmp_path / "open")
     assert code == 2 and out == "" and err.count("\n") == 1
-    assert "not watertight" in err and "open.obj" in err
+    assert "not watertight after repair (24 open edges in 1 hole(s)" in err and "open.obj" in err
+    assert "MeshLab" in err
     assert not (tmp_path / "open").exists()
 
 
