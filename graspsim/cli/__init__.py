@@ -31,9 +31,17 @@ COMMAND_MODULES = (
 )
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr (exit code 2)."""
+
+    def error(self, message: str):
+        """Print ``PROG: error: MESSAGE`` and exit 2 (no usage block)."""
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Build the argument parser with every available sub-command."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="graspsim",
         description=(
             "Glove-driven grasp planning for robot hands in PyBullet: hands and objects as "
@@ -57,14 +65,19 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from graspsim.safety import interrupt_signals, signal_name
+
     try:
-        result = args.func(args)
-        sys.stdout.flush()
+        with interrupt_signals():  # SIGTERM and SIGHUP end as cleanly as Ctrl-C
+            result = args.func(args)
+            sys.stdout.flush()
     except GraspSimError as exc:
         print(f"graspsim: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("graspsim: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        kept = getattr(exc, "kept", "")
+        print(f"graspsim: interrupted ({signal_name(exc)})" + (f"; {kept}" if kept else ""),
+              file=sys.stderr)
         return 130
     except BrokenPipeError:  # ``graspsim ... | head`` closed our stdout: quietly stop
         _silence_stdout()

@@ -103,7 +103,16 @@ def _layout_of(paths, column_map) -> str:
 
 
 def cmd_train(args) -> int:
-    """``graspsim classify train``: fit a classifier on recordings and save it."""
+    """``graspsim classify train``: fit a classifier on recordings and save it (refuses a
+    folder that already holds one unless --force; one writer at a time)."""
+    from graspsim.safety import claim_output
+
+    with claim_output(args.output, force=args.force, folder=True,
+                      outputs=("manifest.json", "params.npz", "mlp.pt")):
+        return _train(args)
+
+
+def _train(args) -> int:
     from graspsim.classify.dataset import with_thresholds
     from graspsim.classify.evaluate import evaluate, splits_for
     from graspsim.classify.store import save_model
@@ -254,6 +263,7 @@ def register(subparsers) -> None:
     _add_data_args(t)
     t.add_argument("--model", choices=MODEL_TYPES, required=True)
     t.add_argument("-o", "--output", required=True, metavar="DIR")
+    t.add_argument("--force", action="store_true", help="replace a classifier already in DIR")
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--name", help="model name in the manifest (default: folder name)")
     t.add_argument("--cv", choices=("auto", "loso", "kfold", "none"), default="auto",

@@ -24,17 +24,22 @@ def register(subparsers) -> None:
                    help="folder of subject folders of recordings (default: recordings/demo, "
                         "subjects the shipped classifiers were not trained on)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
+    p.add_argument("--force", action="store_true",
+                   help="replace results.csv / demo.rrd already in the output folder")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_demo)
 
 
 def _demo(args: argparse.Namespace) -> int:
     from graspsim.pipeline.demo import run_demo
+    from graspsim.safety import claim_output
 
-    report = run_demo(out=Path(args.out), per_type=args.per_type,
-                      hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
-                      classifier=args.classifier, recordings=args.recordings,
-                      rrd=not args.no_rrd, progress=not args.quiet)
+    with claim_output(args.out, force=args.force, folder=True,
+                      outputs=("results.csv", "demo.rrd")):
+        report = run_demo(out=Path(args.out), per_type=args.per_type,
+                          hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
+                          classifier=args.classifier, recordings=args.recordings,
+                          rrd=not args.no_rrd, progress=not args.quiet)
     print(report.table())
     print(f"wrote {report.results_path}" + (f" and {report.rrd_path}" if report.rrd_path else ""))
     return 0

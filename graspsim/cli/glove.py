@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from graspsim.cli._numbers import positive_float, positive_int
+
 
 def register(subparsers) -> None:
     """Add the ``glove`` command group."""
@@ -35,13 +37,16 @@ def register(subparsers) -> None:
                        description="Record from a serial glove (or emulator) to graspsim CSV.")
     r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
     g = r.add_mutually_exclusive_group(required=True)
-    g.add_argument("--frames", type=int)
-    g.add_argument("--seconds", type=float)
+    g.add_argument("--frames", type=positive_int)
+    g.add_argument("--seconds", type=positive_float)
     r.add_argument("-o", "--output", required=True)
-    r.add_argument("--baud", type=int, default=115200)
-    r.add_argument("--rate", type=float, default=None, help="set the glove sample rate (Hz)")
+    r.add_argument("--force", action="store_true", help="replace an existing output file")
+    r.add_argument("--baud", type=positive_int, default=115200)
+    r.add_argument("--rate", type=positive_float, default=None,
+                   help="set the glove sample rate (Hz)")
     r.add_argument("--mode", choices=("stream", "poll"), default="stream")
-    r.add_argument("--timeout", type=float, default=2.0, help="seconds without data = error")
+    r.add_argument("--timeout", type=positive_float, default=2.0,
+                   help="seconds without data = error")
     r.add_argument("--calibration", help="calibration YAML: write radians instead of raw")
     r.add_argument("--json", action="store_true", help="print a JSON summary")
     r.set_defaults(func=_record)
@@ -155,9 +160,11 @@ def _emulate(args: argparse.Namespace) -> int:
 
 def _record(args: argparse.Namespace) -> int:
     from graspsim.glove.record import record
+    from graspsim.safety import claim_output
 
-    info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
-                  args.mode, args.timeout, args.calibration)
+    with claim_output(args.output, force=args.force):
+        info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
+                      args.mode, args.timeout, args.calibration)
     if args.json:
         print(json.dumps(info))
     else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 
 from graspsim.classify.choice import CONFIDENCE_THRESHOLD
@@ -29,7 +30,8 @@ def register(subparsers) -> None:
     p.add_argument("--seconds", type=float, default=None,
                    help="stop a live source after this long (default: until it ends)")
     p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
-    p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV")
+    p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV "
+                   "(created with its header; an existing results file gets the new rows)")
     p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
                    help="how hands follow the glove between grasps: joints set to the mapped "
                         "posture (default) or driven by their motors with physics steps")
@@ -51,6 +53,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
                    help="direct (default) or pmd:M: robot joints projected into the hand's "
                         "M-PMD space (models/<hand>/pmd) and clipped to its 90 %% box")
     p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
+    p.add_argument("--force", action="store_true", help="replace an existing --rrd file")
     p.add_argument("--video", metavar="MP4",
                    help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
                         "rerun file goes beside it")
@@ -78,8 +81,16 @@ def _run(args: argparse.Namespace) -> int:
     source = open_source(args.source, column_map=args.column_map,
                          calibration=args.calibration, baud=args.baud, seed=args.seed,
                          seconds=args.seconds)
-    report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
-                         progress=not (args.quiet or args.json), results=args.results)
+    from graspsim.safety import claim_output
+
+    with contextlib.ExitStack() as outputs:
+        if args.results:
+            outputs.enter_context(claim_output(args.results, append=True))
+        if args.rrd:
+            outputs.enter_context(claim_output(args.rrd, force=args.force))
+        report = run_sources([source], config, args.classifier, rrd=args.rrd, video=args.video,
+                             progress=not (args.quiet or args.json), results=args.results,
+                             append_results=True)
     written = [str(p) for p in (report.results_path, report.rrd_path, args.video) if p]
     if args.json:
         print(json.dumps({**report.to_dict(), "wrote": written}))

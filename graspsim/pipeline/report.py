@@ -10,6 +10,7 @@ import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from graspsim.errors import GraspSimError
 from graspsim.pipeline.events import GraspEvent, GraspRecognised, HandOutcome, TrialDone
 
 #: Columns of results.csv, one row per (grasp, hand).
@@ -120,13 +121,23 @@ def event_rows(e: GraspEvent) -> list[dict]:
 class ResultsWriter:
     """A sink writing results.csv as trials happen (flushed per row, so a crash keeps them)."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, append: bool = False):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "w", newline="")  # noqa: SIM115 - closed in close()
+        header = ",".join(RESULT_COLUMNS)
+        keep = append and self.path.is_file() and self.path.stat().st_size > 0
+        if keep:
+            with open(self.path, newline="", errors="replace") as fh:
+                first = fh.readline().strip()
+            if first != header:
+                raise GraspSimError(f"{self.path}: cannot append, its header is not a "
+                                    "graspsim results header (choose another --results file)")
+        self._fh = open(self.path, "a" if keep else "w", newline="")  # noqa: SIM115
         self._writer = csv.DictWriter(self._fh, fieldnames=RESULT_COLUMNS)
-        self._writer.writeheader()
+        if not keep:
+            self._writer.writeheader()
         self._fh.flush()
+        self.rows = 0
 
     def write(self, event: GraspEvent) -> None:
         """Append one grasp's rows."""
@@ -150,6 +161,7 @@ class ResultsWriter:
         """Append one hand's row."""
         self._writer.writerow(outcome_row(event.grasp, event.outcome))
         self._fh.flush()
+        self.rows += 1
 
     def end(self, event=None) -> None:
         """Close the file."""

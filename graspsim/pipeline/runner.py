@@ -47,11 +47,13 @@ def _open_logger(rrd: str | Path | None, video: str | Path | None = None):
 def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "default",
                 rrd: str | Path | None = None, video: str | Path | None = None,
                 progress: bool = True, total: int | None = None,
-                results: str | Path | None = None) -> Report:
+                results: str | Path | None = None, append_results: bool = False) -> Report:
     """Run one session over several sources (each a SessionSource) and report.
 
-    With ``results``, every trial's row is appended to that CSV as it happens; the rerun
-    file is finished even when a source fails half-way, so nothing produced is lost.
+    With ``results``, every trial's row is appended to that CSV as it happens (to the rows
+    already there with ``append_results``); the rerun file is finished even when a source
+    fails half-way or the run is interrupted (Ctrl-C, SIGTERM, SIGHUP: re-raised as
+    :class:`~graspsim.safety.Interrupted` saying what was kept), so nothing produced is lost.
     """
     from graspsim.classify.store import load_model
 
@@ -66,16 +68,19 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
                          render_every=logger.video_every if video else 0)
     sources = list(sources) if total is None else sources
     bar = Progress(total if total is not None else len(sources), progress)
-    writer = ResultsWriter(results) if results else None
+    writer = ResultsWriter(results, append=append_results) if results else None
     if writer is not None:
         sinks.append(writer)
     session = Session(config, model, sinks=sinks)
+    interrupted = None
     try:
         for source in sources:
             events = session.run_source(source)
             last = events[-1] if events else None
             bar.step(f"{Path(source.name).name}: " + (
                 f"{last.prediction.label}" if last else "no grasp found"))
+    except KeyboardInterrupt as exc:  # Ctrl-C, SIGTERM, SIGHUP: close everything, then say so
+        interrupted = exc
     finally:
         report.events = list(session.events)
         report.frames, report.dropped = session.frames, session.dropped
@@ -87,4 +92,15 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
     report.seconds = time.perf_counter() - start
     if logger is not None:
         report.rrd_path = logger.path
+    if interrupted is not None:
+        from graspsim.safety import with_kept
+
+        kept = []
+        if writer is not None:
+            kept.append(f"kept {len(report.events)} grasp(s) ({writer.rows} row(s)) in "
+                        f"{writer.path}")
+        if logger is not None:
+            kept.append(f"{logger.path} finalised")
+        raise with_kept(interrupted, "; ".join(kept) or "nothing was being written") \
+            from interrupted
     return report

@@ -1,0 +1,184 @@
+"""Never lose or corrupt data: overwrite refusal, one writer per output, real signals."""
+
+from __future__ import annotations
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from graspsim.cli import main
+from graspsim.glove.recording_io import read_recording
+from graspsim.pipeline.report import RESULT_COLUMNS, ResultsWriter
+from graspsim.safety import OutputError, claim_output
+
+GRASPSIM = [sys.executable, "-m", "graspsim"]
+RERUN = Path(sys.executable).parent / "rerun"
+
+
+def _wait_for(predicate, proc: subprocess.Popen, what: str, limit_s: float = 240.0) -> None:
+    """Poll until ``predicate()``; fail (not hang) if the process ends first or never gets there."""
+    deadline = time.monotonic() + limit_s
+    while not predicate():
+        if proc.poll() is not None:
+            raise AssertionError(f"process ended (rc {proc.returncode}) before {what}: "
+                                 f"{proc.stderr.read()}")
+        if time.monotonic() > deadline:
+            proc.kill()
+            raise AssertionError(f"never reached: {what}")
+        time.sleep(0.05)
+
+
+def _rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+# ------------------------------------------------------------------ overwrite and locks
+def test_existing_file_refused_unless_forced(tmp_path):
+    out = tmp_path / "r.csv"
+    out.write_text("precious\n")
+    with pytest.raises(OutputError, match=r"r\.csv: already exists \(use --force"):
+        with claim_output(out):
+            pass
+    assert out.read_text() == "precious\n"
+    with claim_output(out, force=True) as p:
+        p.write_text("new\n")
+    assert out.read_text() == "new\n" and not (tmp_path / "r.csv.lock").exists()
+
+
+def test_bad_output_paths(tmp_path):
+    with pytest.raises(OutputError, match="is a folder"):
+        with claim_output(tmp_path):
+            pass
+    with pytest.raises(OutputError, match="does not exist"):
+        with claim_output(tmp_path / "missing" / "x.csv"):
+            pass
+    with pytest.raises(OutputError, match="is a file"):
+        (tmp_path / "f").write_text("")
+        with claim_output(tmp_path / "f", folder=True):
+            pass
+
+
+def test_a_second_writer_fails_at_once(tmp_path):
+    out = tmp_path / "demo"
+    with claim_output(out, folder=True, outputs=("results.csv",)):
+        with pytest.raises(OutputError, match=r"another graspsim \(pid \d+\) is writing it"):
+            with claim_output(out, folder=True, force=True):
+                pass
+    with claim_output(out, folder=True, outputs=("results.csv",)):  # free again
+        pass
+
+
+def test_folder_outputs_refused_unless_forced(tmp_path, capsys):
+    out = tmp_path / "model"
+    out.mkdir()
+    (out / "manifest.json").write_text("{}")
+    code = main(["classify", "train", "--data", str(tmp_path), "--model", "gmm", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "manifest.json: already exists" in err
+    assert (out / "manifest.json").read_text() == "{}"
+
+
+def test_results_append_with_the_header_once(tmp_path):
+    path = tmp_path / "results.csv"
+    for _ in range(2):
+        with ResultsWriter(path, append=True) as w:
+            assert w.rows == 0
+    text = path.read_text()
+    assert text.count(RESULT_COLUMNS[0]) == 1 and len(text.splitlines()) == 1
+    with ResultsWriter(path, append=True) as w:
+        w._writer.writerow({c: "x" for c in RESULT_COLUMNS})
+    assert len(_rows(path)) == 1
+    other = tmp_path / "other.csv"
+    other.write_text("a,b\n1,2\n")
+    with pytest.raises(Exception, match="cannot append"):
+        ResultsWriter(other, append=True)
+    assert other.read_text() == "a,b\n1,2\n"
+
+
+def test_cli_numbers_refused_in_one_line(capsys):
+    for argv in (["glove", "record", "--port", "x", "--frames", "0", "-o", "x.csv"],
+                 ["glove", "record", "--port", "x", "--frames", "-5", "-o", "x.csv"],
+                 ["glove", "record", "--port", "x", "--seconds", "nan", "-o", "x.csv"],
+                 ["glove", "record", "--port", "x", "--seconds", "-1", "-o", "x.csv"],
+                 ["glove", "record", "--port", "x", "--frames", "5", "--timeout", "-1",
+                  "-o", "x.csv"],
+                 ["glove", "record", "--port", "x", "--frames", "5", "--rate", "nan",
+                  "-o", "x.csv"]):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and err.count("\n") == 1, (argv, err)
+        assert "error: argument" in err and "Traceback" not in err
+
+
+# ------------------------------------------------------------------ real signals
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
+def test_demo_killed_keeps_results_and_a_valid_rrd(tmp_path, sig):
+    out = tmp_path / "demo"
+    proc = subprocess.Popen([*GRASPSIM, "demo", "--out", str(out), "--hands", "bh3",
+                             "--per-type", "3", "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for(lambda: len(_rows(out / "results.csv")) >= 1, proc, "a first results row")
+        # a second writer on the same folder fails at once, and says why
+        second = subprocess.run([*GRASPSIM, "demo", "--out", str(out), "--force", "--quiet"],
+                                capture_output=True, text=True, timeout=120)
+        assert second.returncode == 2 and "is writing it" in second.stderr
+        assert second.stderr.count("\n") == 1
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    name = signal.Signals(sig).name
+    rows = _rows(out / "results.csv")
+    assert f"interrupted ({name}); kept " in err and f"({len(rows)} row(s))" in err
+    assert "demo.rrd finalised" in err and "Traceback" not in err
+    assert all(r["hand"] == "bh3" for r in rows) and b"\0" not in (out / "results.csv").read_bytes()
+    verify = subprocess.run([str(RERUN), "rrd", "verify", str(out / "demo.rrd")],
+                            capture_output=True, text=True, timeout=120)
+    assert verify.returncode == 0, verify.stderr
+    assert not (out / ".graspsim.lock").exists()
+
+
+def test_record_killed_keeps_every_frame(tmp_path):
+    emu = subprocess.Popen([*GRASPSIM, "glove", "emulate", "--rate", "100", "--sensors", "18",
+                            "--seed", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        port = emu.stdout.readline().strip()
+        out = tmp_path / "take1.csv"
+        rec = subprocess.Popen([*GRASPSIM, "glove", "record", "--port", port, "--seconds", "600",
+                                "-o", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+        def rows() -> int:  # data rows on disk now (after the comment lines and the header)
+            if not out.exists():
+                return 0
+            text = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
+            return max(0, len(text) - 1)
+
+        _wait_for(lambda: rows() > 25, rec, "25 recorded frames")
+        before = rows()  # every one of them was on disk before the signal (flushed per frame)
+        rec.send_signal(signal.SIGTERM)
+        _, err = rec.communicate(timeout=60)
+        assert rec.returncode == 130, err
+        recording = read_recording(out)
+        assert f"interrupted (SIGTERM); kept {len(recording)} frames in {out}" in err
+        assert len(recording) >= before > 25
+        # the take is never overwritten by a second record
+        again = subprocess.run([*GRASPSIM, "glove", "record", "--port", port, "--frames", "5",
+                                "-o", str(out)], capture_output=True, text=True, timeout=60)
+        assert again.returncode == 2 and "already exists (use --force" in again.stderr
+        assert len(read_recording(out)) == len(recording)
+    finally:
+        emu.terminate()
+        emu.wait(timeout=10)
