@@ -13,7 +13,8 @@ import numpy as np
 from graspsim.errors import RecordingError, SpecError
 from graspsim.glove.angles import to_radians
 from graspsim.glove.layouts import UNITS, Layout, get_layout
-from graspsim.glove.rate import rate_from_times
+from graspsim.glove.rate import check_monotonic, rate_from_times
+from graspsim.glove.textio import not_utf8
 from graspsim.model.fields import read_yaml_mapping
 from graspsim.types import Recording
 
@@ -46,6 +47,41 @@ class ColumnMap:
     meta: dict | None = None
 
 
+def _flag(path, data: dict, key: str, default: bool) -> bool:
+    value = data.get(key, default)
+    if not isinstance(value, bool):
+        raise SpecError(path, key, f"expected true or false, got {value!r}")
+    return value
+
+
+def _count(path, where: str, value, minimum: int):
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise SpecError(path, where, f"expected a whole number >= {minimum}, got {value!r}")
+    return value
+
+
+def _rate(path, where: str, value):
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and value > 0):
+        raise SpecError(path, where, f"expected a number > 0 (Hz), got {value!r}")
+    return float(value)
+
+
+def _column(path, where: str, value, header: bool):
+    if isinstance(value, bool) or not isinstance(value, (int, str)) or (
+            isinstance(value, str) and not value.strip()):
+        raise SpecError(path, where, f"expected a column index (or a header name), got "
+                        f"{value!r}")
+    if isinstance(value, int) and value < 0:
+        raise SpecError(path, where, f"column indices count from 0, got {value}")
+    if isinstance(value, str) and not header:
+        raise SpecError(path, where, f"column {value!r} must be an index (or a name when "
+                        "header: true)")
+    return value
+
+
 def _as_list(value) -> list:
     if value is None:
         return []
@@ -70,6 +106,9 @@ def load_column_map(path: str | os.PathLike) -> ColumnMap:
         names = data["channel_names"]
         if not isinstance(names, list) or not names:
             raise SpecError(path, "channel_names", "expected a list of channel names")
+        dup = sorted({str(n) for n in names if [str(m) for m in names].count(str(n)) > 1})
+        if dup:
+            raise SpecError(path, "channel_names", f"duplicate channel name {dup[0]!r}")
         layout = Layout(path.stem, tuple(str(n) for n in names))
     else:
         try:
@@ -87,7 +126,9 @@ def load_column_map(path: str | os.PathLike) -> ColumnMap:
         raise SpecError(path, "units", f"expected one of {UNITS} or a number, got {units!r}")
     if not isinstance(scale, (int, float)) or not math.isfinite(scale):
         raise SpecError(path, "scale", "expected a number")
-    time = data.get("time", {}) or {}
+    time = data.get("time")
+    if time is None:
+        time = {}
     if isinstance(time, (int, str)):
         time = {"column": time}
     if not isinstance(time, dict):
@@ -100,28 +141,48 @@ def load_column_map(path: str | os.PathLike) -> ColumnMap:
     if len(tcols) > 1 and not time.get("format"):
         raise SpecError(path, "time.format", "several time columns need a strptime format")
     ignore = tuple(_as_list(data.get("ignore")))
-    used = set(channels) | set(tcols)
-    clash = used & set(ignore)
-    if clash:
-        raise SpecError(path, "ignore", f"column {sorted(map(str, clash))[0]} is also used")
-    header = bool(data.get("header", False))
-    for field, cols in (("channels", channels), ("time", tcols)):
+    header = _flag(path, data, "header", False)
+    for field, cols in (("channels", channels), ("time", tcols), ("ignore", list(ignore))):
+        for i, c in enumerate(cols):
+            _column(path, f"{field}[{i}]", c, header)
+    label_col, phase_col = data.get("label"), data.get("phase")
+    for field, col in (("label", label_col), ("phase", phase_col)):
+        if col is not None:
+            _column(path, field, col, header)
+    seen: dict = {}
+    for field, cols in (("channels", channels), ("time", tcols),
+                        ("label", [label_col] if label_col is not None else []),
+                        ("phase", [phase_col] if phase_col is not None else [])):
         for c in cols:
-            if not isinstance(c, int) and not (header and isinstance(c, str)):
-                raise SpecError(path, field, f"column {c!r} must be an index (or a name when "
-                                "header: true)")
+            if c in seen:
+                raise SpecError(path, field, f"column {c!r} is used twice (also in "
+                                f"{seen[c]})")
+            seen[c] = field
+    clash = [c for c in ignore if c in seen]
+    if clash:
+        raise SpecError(path, "ignore", f"column {clash[0]} is also used")
+    comments = _as_list(data.get("comment", "#"))
+    if not all(isinstance(c, str) and c for c in comments):
+        raise SpecError(path, "comment", f"expected a comment prefix string (or a list), got "
+                        f"{data.get('comment')!r}")
+    skip = _count(path, "skip_lines", data.get("skip_lines", 0), 0)
+    n_columns = data.get("n_columns")
+    if n_columns is not None:
+        _count(path, "n_columns", n_columns, 1)
+    fmt = time.get("format")
+    if fmt is not None and not (isinstance(fmt, str) and fmt):
+        raise SpecError(path, "time.format", f"expected a strptime format string, got {fmt!r}")
+    rate = _rate(path, "time.rate_hz", rate)
+    ticks = _rate(path, "time.ticks_hz", time.get("ticks_hz"))
     meta = data.get("meta") or {}
     if not isinstance(meta, dict):
         raise SpecError(path, "meta", "expected a mapping")
     return ColumnMap(
-        source=str(path), delimiter=delim, header=header,
-        comments=tuple(_as_list(data.get("comment", "#"))),
-        skip_lines=int(data.get("skip_lines", 0)),
-        time_columns=tuple(tcols), time_format=time.get("format"),
-        ticks_hz=float(time["ticks_hz"]) if time.get("ticks_hz") else None,
-        rate_hz=float(rate) if rate else None, layout=layout, channel_columns=tuple(channels),
-        units=units, scale=float(scale), ignore=ignore, label_column=data.get("label"),
-        phase_column=data.get("phase"), n_columns=data.get("n_columns"), meta=meta)
+        source=str(path), delimiter=delim, header=header, comments=tuple(comments),
+        skip_lines=skip, time_columns=tuple(tcols), time_format=fmt, ticks_hz=ticks,
+        rate_hz=rate, layout=layout, channel_columns=tuple(channels),
+        units=units, scale=float(scale), ignore=ignore, label_column=label_col,
+        phase_column=phase_col, n_columns=n_columns, meta=meta)
 
 
 def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = False) -> Recording:
@@ -136,14 +197,21 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
     phases: list[str] = []
     skipped: list[int] = []
     idx = None
-    try:
-        fh = open(path, newline="")
+    line_numbers: list[int] = []
+    try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
+        fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise RecordingError(f"{path}: cannot open: {exc}") from exc
     with fh:
         for lineno, line in enumerate(fh, start=1):
             if lineno <= cmap.skip_lines:
                 continue
+            bad = not_utf8(line)
+            if bad is not None:
+                if lenient and not (cmap.header and names is None):
+                    skipped.append(lineno)
+                    continue
+                raise RecordingError(f"{path}:{lineno}: not UTF-8 text (byte 0x{bad:02x})")
             text = line.strip()
             if not text or text.startswith(cmap.comments):
                 continue
@@ -151,6 +219,10 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
             if cmap.header and names is None:
                 names = parts
                 n_cols = len(names)
+                dup = sorted({n for n in names if names.count(n) > 1})
+                if dup:
+                    raise RecordingError(f"{path}:{lineno}: duplicate column {dup[0]!r} in the "
+                                         "header")
                 continue
             if n_cols is None:
                 n_cols = len(parts)
@@ -170,6 +242,7 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
                 raise RecordingError(f"{path}:{lineno}: malformed line: {exc}") from None
             times_raw.append(t)
             rows.append(vals)
+            line_numbers.append(lineno)
             if idx["label"] is not None:
                 labels.append(parts[idx["label"]])
             if idx["phase"] is not None:
@@ -177,6 +250,7 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
     if not rows:
         raise RecordingError(f"{path}: no data lines found (column map {cmap.source})")
     times = np.asarray(times_raw, dtype=float)
+    check_monotonic(times, line_numbers, path)
     if cmap.time_format or cmap.ticks_hz:
         times = times - times[0]
     values = np.asarray(rows, dtype=float) * cmap.scale

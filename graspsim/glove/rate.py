@@ -23,3 +23,20 @@ def sample_rate(rec: Recording) -> float:
     if rate is None:
         raise RecordingError(f"{rec.source}: cannot tell the frame rate (no increasing times)")
     return rate
+
+
+def check_monotonic(times, line_numbers, source) -> None:
+    """Refuse timestamps that go backwards, naming the file and the line.
+
+    Repeated timestamps are accepted: a fast glove written with 0.1 ms resolution repeats
+    them honestly (the frames are still in order).
+    """
+    t = np.asarray(times, dtype=float)
+    if len(t) < 2:
+        return
+    bad = np.flatnonzero(np.diff(t) < 0)
+    if len(bad):
+        i = int(bad[0]) + 1
+        raise RecordingError(
+            f"{source}:{line_numbers[i]}: time goes backwards ({t[i - 1]:g} then {t[i]:g} s; "
+            f"{len(bad)} such frame(s)); timestamps must not decrease")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import TextIO
 
@@ -18,6 +19,8 @@ import yaml
 
 from graspsim.errors import RecordingError
 from graspsim.glove.layouts import UNITS, layout_name_for
+from graspsim.glove.rate import check_monotonic
+from graspsim.glove.textio import not_utf8
 from graspsim.types import Recording
 
 FORMAT_TAG = "graspsim-recording 1"
@@ -169,8 +172,9 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
     labels: list[str] = []
     phases: list[str] = []
     skipped: list[int] = []
-    try:
-        fh = open(path, newline="")
+    line_numbers: list[int] = []
+    try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
+        fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise RecordingError(f"{path}: cannot open: {exc}") from exc
     with fh:
@@ -178,6 +182,13 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
             line = line.rstrip("\r\n")
             if not line.strip():
                 continue
+            bad = not_utf8(line)
+            if bad is not None:
+                if lenient and columns is not None:
+                    skipped.append(lineno)
+                    continue
+                hint = "; --lenient skips such rows, not the header" if lenient else ""
+                raise RecordingError(f"{path}:{lineno}: not UTF-8 text (byte 0x{bad:02x}{hint})")
             if line.startswith("#"):
                 if columns is None and ":" in line:
                     key, _, value = line[1:].partition(":")
@@ -190,15 +201,20 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                     raise RecordingError(
                         f"{path}:{lineno}: expected a header row starting with 'time', "
                         f"got {line[:60]!r} (is this a third-party file? use a column map)")
-                n_extra = sum(c in OPTIONAL_COLUMNS for c in columns)
+                dup = sorted({c for c in columns if columns.count(c) > 1})
+                if dup:
+                    raise RecordingError(f"{path}:{lineno}: duplicate column {dup[0]!r} in the "
+                                         "header")
                 has_label, has_phase = "label" in columns, "phase" in columns
-                n_ch = len(columns) - 1 - n_extra
+                ch_idx = [i for i, c in enumerate(columns) if i > 0 and c not in OPTIONAL_COLUMNS]
+                label_idx = columns.index("label") if has_label else None
+                phase_idx = columns.index("phase") if has_phase else None
                 continue
             try:
                 if len(parts) != len(columns):
                     raise ValueError(f"expected {len(columns)} columns, got {len(parts)}")
                 t = float(parts[0])
-                vals = [float(x) for x in parts[1:1 + n_ch]]
+                vals = [float(parts[i]) for i in ch_idx]
                 if not np.all(np.isfinite(vals)) or not np.isfinite(t):
                     raise ValueError("non-finite value")
             except ValueError as exc:
@@ -208,13 +224,16 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 raise RecordingError(f"{path}:{lineno}: malformed row: {exc}") from None
             times.append(t)
             rows.append(vals)
-            extra = parts[1 + n_ch:]
+            line_numbers.append(lineno)
             if has_label:
-                labels.append(extra[columns[1 + n_ch:].index("label")].strip())
+                labels.append(parts[label_idx].strip())
             if has_phase:
-                phases.append(extra[columns[1 + n_ch:].index("phase")].strip())
+                phases.append(parts[phase_idx].strip())
     if columns is None:
         raise RecordingError(f"{path}: no header row 'time,<channels...>' found")
+    if not rows:
+        raise RecordingError(f"{path}: no data rows (only a header)")
+    check_monotonic(times, line_numbers, path)
     channels = tuple(c for c in columns[1:] if c not in OPTIONAL_COLUMNS)
     units = str(header.get("units", "raw"))
     if units not in UNITS:
@@ -257,8 +276,16 @@ def _read_npz(path: Path) -> Recording:
             channels = tuple(str(c) for c in data["channels"])
             labels = tuple(str(x) for x in data["labels"]) if "labels" in data else None
             phases = tuple(str(x) for x in data["phases"]) if "phases" in data else None
-    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
-        raise RecordingError(f"{path}: not a graspsim .npz recording: {exc}") from exc
+    except (OSError, ValueError, KeyError, json.JSONDecodeError, zipfile.BadZipFile,
+            EOFError) as exc:
+        raise RecordingError(f"{path}: not a graspsim .npz recording: {exc}") from None
+    if not isinstance(header, dict):
+        raise RecordingError(f"{path}: not a graspsim .npz recording: 'header' is not a JSON "
+                             "object")
+    if not (np.all(np.isfinite(values)) and np.all(np.isfinite(times))):
+        bad = np.flatnonzero(~(np.isfinite(times) & np.all(np.isfinite(values), axis=1)))
+        raise RecordingError(f"{path}: frame {int(bad[0])}: non-finite value (NaN or inf) in "
+                             f"{len(bad)} frame(s)")
     if values.ndim != 2 or values.shape != (times.shape[0], len(channels)):
         raise RecordingError(f"{path}: values shape {values.shape} does not match times/channels")
     return Recording(times=times, values=values, channels=channels,

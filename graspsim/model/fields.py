@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from pathlib import Path
 
 import yaml
@@ -16,15 +17,44 @@ import yaml
 from graspsim.errors import SpecError
 
 
+class NumberLoader(yaml.SafeLoader):
+    """yaml's safe loader, reading ``1e6`` and ``1e-9`` as numbers (YAML 1.2), not strings."""
+
+
+_FLOAT = "tag:yaml.org,2002:float"
+NumberLoader.yaml_implicit_resolvers = {
+    first: [r for r in resolvers if r[0] != _FLOAT]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+NumberLoader.add_implicit_resolver(_FLOAT, re.compile(r"""^(?:
+     [-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+\.[0-9_]*
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", re.X), list("-+0123456789."))
+
+
+def load_yaml_text(text: str):
+    """``yaml.safe_load`` with YAML 1.2 numbers (``1e6`` is a float)."""
+    return yaml.load(text, Loader=NumberLoader)  # noqa: S506 - a SafeLoader subclass
+
+
 def read_yaml_mapping(path: str | os.PathLike, what: str = "file") -> dict:
     """Parse a YAML file whose top level must be a mapping; SpecError names file and line."""
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as exc:
         raise SpecError(path, None, f"cannot read {what}: {exc.strerror or exc}") from None
     try:
-        data = yaml.safe_load(text)
+        text = raw.decode("utf-8-sig")  # a BOM (Excel, Notepad) is fine
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise SpecError(path, f"line {line}, byte {exc.start}",
+                        f"not UTF-8 text (byte 0x{raw[exc.start]:02x})") from None
+    try:
+        data = load_yaml_text(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else None
