@@ -151,8 +151,21 @@ def save_model(
         "files": files, "training_data": training_data, "metrics": metrics or {},
         "versions": library_versions(),
     }
+    manifest["model_sha256"] = model_digest(json.loads(json.dumps(manifest)))
     (directory / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     return directory
+
+
+#: Manifest fields that decide what the model predicts: covered by ``model_sha256``.
+DIGESTED = ("model_type", "classes", "feature_spec", "n_features", "layout", "hyperparameters",
+            "files")
+
+
+def model_digest(manifest: dict) -> str:
+    """SHA-256 of the manifest fields that decide predictions (class names, feature spec,
+    hyperparameters, parameter-file hashes), so renaming a class or editing the spec shows."""
+    core = {k: manifest.get(k) for k in DIGESTED}
+    return hashlib.sha256(json.dumps(core, sort_keys=True).encode()).hexdigest()
 
 
 # -- loading -------------------------------------------------------------------------------
@@ -198,6 +211,15 @@ def read_manifest(path: Path) -> dict:
                     f"{spec.n_features} channels")
     manifest["_spec"] = spec
     return manifest
+
+
+def _check_digest(path: Path, manifest: dict) -> None:
+    digest = manifest.get("model_sha256")
+    if not isinstance(digest, str):
+        raise _fail(path, "model_sha256", "missing (retrain the classifier with this graspsim)")
+    if digest != model_digest(manifest):
+        raise _fail(path, "model_sha256", "does not match the manifest's classes, feature spec, "
+                    "hyperparameters or files (edited after training?)")
 
 
 def _check_file(directory: Path, manifest: dict, fname: str, mpath: Path) -> Path:
@@ -257,6 +279,14 @@ def load_model(name_or_path: str | os.PathLike) -> StoredModel:
         clf = _rebuild_gmm(arrays, manifest, classes, fpath, mpath)
     else:
         clf = _rebuild_mlp(directory, arrays, manifest, classes, mpath)
+    mean, scale = arrays["scaler_mean"], arrays["scaler_scale"]
+    probe = np.vstack([mean, mean + scale, mean + 1.0])  # the centre, 1 sd, 1 unit away
+    with np.errstate(all="ignore"):
+        p = np.asarray(clf.predict_proba(probe), dtype=float)
+    if not np.all(np.isfinite(p)):
+        raise _fail(fpath, None, "the model gives NaN probabilities for ordinary features "
+                    "(degenerate scaler or parameters)")
+    _check_digest(mpath, manifest)  # last, so a specific problem above is named first
     return StoredModel(clf, spec, manifest, directory)
 
 
@@ -352,7 +382,9 @@ def _rebuild_mlp(directory: Path, arrays, manifest, classes, mpath: Path):
     try:
         state = torch.load(wpath, map_location="cpu", weights_only=True)
     except Exception as exc:  # weights_only refuses anything but tensors and containers
-        raise _fail(wpath, None, f"not a plain tensor state_dict ({exc})") from None
+        # torch's own message is several lines of advice about weights_only=False: never shown
+        raise _fail(wpath, None, "not a plain tensor state_dict (refused by torch's "
+                    f"weights_only loader: {type(exc).__name__})") from None
     expected = net.state_dict()
     if not isinstance(state, dict) or set(state) != set(expected):
         raise _fail(wpath, None, f"tensors {sorted(state) if isinstance(state, dict) else state!r}"
