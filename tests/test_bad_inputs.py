@@ -212,3 +212,37 @@ def test_bad_record_numbers_are_one_line(flag, value, capsys, tmp_path_factory):
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
     assert f"argument {flag}" in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("argv", [
+    ["trial", "--hand", "bh3", "--object", "can_66", "--grasp", "power", "--seed", "-1"],
+    *[["trial", "--hand", "bh3", "--object", "can_66", "--grasp", "power", "--accel", v]
+      for v in ("0", "-5", "nan")],
+    ["run", "--source", "synthetic", "--seconds", "nan"],
+    ["run", "--source", "synthetic", "--seconds", "0"],
+    ["run", "--source", "synthetic", "--threshold", "2"],
+    ["glove", "emulate", "--corrupt", "2"],
+    ["glove", "emulate", "--drop", "-1"],
+    ["glove", "emulate", "--rate", "-5"],
+    ["demo", "--per-type", "0"],
+])
+def test_bad_command_numbers_are_one_line(argv, capsys):
+    code, out, err = _run(capsys, argv)
+    assert code == 2 and out == "" and err.count("\n") == 1 and "error: argument" in err, err
+
+
+def test_a_hand_named_twice_is_refused(capsys):
+    code, _, err = _run(capsys, ["run", "--source", "synthetic", "--hands", "bh3,bh3", "--seconds", "1"])
+    assert code == 2 and "'bh3' is named twice" in err and err.count("\n") == 1
+
+
+def test_json_never_holds_nan():
+    import json
+
+    import numpy as np
+
+    from graspsim.model.text import json_text
+
+    text = json_text({"a": float("nan"), "b": [np.float64("inf"), 1.5], "c": -float("inf")})
+    assert json.loads(text) == {"a": None, "b": [None, 1.5], "c": None}
+    assert "NaN" not in text and "Infinity" not in text

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import GraspSimError, SpecError
+from graspsim.model.text import json_text
 
 MODEL_TYPES = ("gmm", "mlp")
 
@@ -146,7 +147,7 @@ def _train(args) -> int:
         summary["cv_protocol"] = metrics["cv"]["protocol"]
     summary["segmentation"] = seg_report
     if args.json:
-        print(json.dumps(summary))
+        print(json_text(summary))
     else:
         print(f"trained {args.model} on {summary['n_samples']} grasps of "
               f"{len(model.classes_)} classes -> {out}")
@@ -191,7 +192,7 @@ def cmd_eval(args) -> int:
         plot_confusion(res, args.plot, f"{model_type} {args.protocol}: "
                        f"{100 * res.accuracy:.1f} %")
     if args.json:
-        print(json.dumps({**res.to_json(), "segmentation": seg_report,
+        print(json_text({**res.to_json(), "segmentation": seg_report,
                           **({"wrote": [str(args.plot)]} if args.plot else {})}))
     else:
         print(f"{model_type} on {len(data.y)} grasps, {len(set(data.groups))} subject(s)")
@@ -238,7 +239,7 @@ def cmd_predict(args) -> int:
                                            {c: float(v) for c, v in zip(classes, p, strict=True)},
                                            float(rec.times[seg.key])))
     if args.json:
-        print(json.dumps([{"label": r.label, "time": r.time, "probabilities": r.probabilities}
+        print(json_text([{"label": r.label, "time": r.time, "probabilities": r.probabilities}
                           for r in results]))
     else:
         if not results:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from graspsim.cli._numbers import positive_int
+
 
 def register(subparsers) -> None:
     """Add ``demo`` to the graspsim command."""
@@ -16,7 +18,7 @@ def register(subparsers) -> None:
             "robot hand on a matching object, tests the grasp in physics, prints a summary "
             "table and writes DIR/demo.rrd and DIR/results.csv. No hardware, no network."))
     p.add_argument("--out", default="demo-out", help="output folder (default: demo-out)")
-    p.add_argument("--per-type", type=int, default=3,
+    p.add_argument("--per-type", type=positive_int, default=3,
                    help="recordings replayed per grasp type (default: 3)")
     p.add_argument("--hands", default="human,bh3,sah", help="hands (default: human,bh3,sah)")
     p.add_argument("--classifier", default="default", help="classifier name or folder")

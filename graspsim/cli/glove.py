@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
-from graspsim.cli._numbers import positive_float, positive_int
+from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
+from graspsim.model.text import json_text
 
 
 def register(subparsers) -> None:
@@ -23,14 +23,17 @@ def register(subparsers) -> None:
                        "Ctrl-C, t). Prints the device path as the first line on stdout.")
     e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
     e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
-    e.add_argument("--rate", type=float, default=100.0, help="stream rate in Hz (default 100)")
+    e.add_argument("--rate", type=positive_float, default=100.0,
+                   help="stream rate in Hz (default 100)")
     e.add_argument("--status", action="store_true", help="send the status byte")
-    e.add_argument("--corrupt", type=float, default=0.0, help="probability a record is corrupted")
-    e.add_argument("--drop", type=float, default=0.0, help="probability a record is dropped")
-    e.add_argument("--stall-after", type=float, default=None, metavar="S",
+    e.add_argument("--corrupt", type=fraction, default=0.0,
+                   help="probability a record is corrupted")
+    e.add_argument("--drop", type=fraction, default=0.0, help="probability a record is dropped")
+    e.add_argument("--stall-after", type=positive_float, default=None, metavar="S",
                    help="stop sending data after S seconds of streaming")
-    e.add_argument("--seed", type=int, default=0)
-    e.add_argument("--duration", type=float, default=None, help="exit after this many seconds")
+    e.add_argument("--seed", type=nonnegative_int, default=0)
+    e.add_argument("--duration", type=positive_float, default=None,
+                   help="exit after this many seconds")
     e.set_defaults(func=_emulate)
 
     r = sub.add_parser("record", help="record frames from a glove to a file",
@@ -72,10 +75,10 @@ def register(subparsers) -> None:
     s = sub.add_parser("synth", help="write a synthetic recording set",
                        description="Synthetic subjects x grasp types x trials, plus a "
                        "calibration recording and fitted calibration per subject.")
-    s.add_argument("--subjects", type=int, default=8)
-    s.add_argument("--trials", type=int, default=10)
-    s.add_argument("--seed", type=int, default=2004)
-    s.add_argument("--rate", type=float, default=50.0)
+    s.add_argument("--subjects", type=positive_int, default=8)
+    s.add_argument("--trials", type=positive_int, default=10)
+    s.add_argument("--seed", type=nonnegative_int, default=2004)
+    s.add_argument("--rate", type=positive_float, default=50.0)
     s.add_argument("--prefix", default="s",
                    help="subject name prefix (default s: s01, s02, ...)")
     s.add_argument("-o", "--output", required=True)
@@ -89,7 +92,7 @@ def _replay(args: argparse.Namespace) -> int:
     rec = read_recording(args.file, column_map=args.column_map, lenient=args.lenient)
     summary = summarize(rec)
     if args.json:
-        print(json.dumps(summary))
+        print(json_text(summary))
     else:
         for key, value in summary.items():
             print(f"{key}: {value}")
@@ -104,7 +107,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     cal = Calibration.fit(rec)
     cal.save(args.output)
     info = {"output": args.output, "channels": len(cal.channels), **cal.meta}
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {args.output}: {len(cal.channels)} channels, poses {', '.join(cal.meta['poses'])}"
           f", rms residual {cal.meta['rms_residual_deg']:.2f} deg")
     return 0
@@ -115,7 +118,7 @@ def _synth(args: argparse.Namespace) -> int:
 
     info = write_synthetic_set(args.output, args.subjects, args.trials, args.seed, args.rate,
                                args.prefix)
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {info['files']} files for {info['subjects']} subjects to {args.output}")
     return 0
 
@@ -166,7 +169,7 @@ def _record(args: argparse.Namespace) -> int:
         info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
                       args.mode, args.timeout, args.calibration)
     if args.json:
-        print(json.dumps(info))
+        print(json_text(info))
     else:
         print(f"recorded {info['frames']} frames ({info['sensors']} sensors) to {args.output}; "
               f"dropped {info['dropped']}, resyncs {info['resyncs']}")

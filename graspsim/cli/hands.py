@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from graspsim.errors import SpecError
+from graspsim.model.text import json_text
 
 
 def _inspect():
@@ -20,7 +21,7 @@ def _list(args: argparse.Namespace) -> int:
 
     rows = [load_hand(n).summary() for n in list_hands()]
     if args.json:
-        print(json.dumps(rows))
+        print(json_text(rows))
         return 0
     print(f"{'name':<12} {'dof':>4} {'joints':>7}  fingers")
     for r in rows:
@@ -88,7 +89,7 @@ def _check(args: argparse.Namespace) -> int:
     hand = load_hand(args.hand)
     report = _inspect().check_hand(hand)
     if args.json:
-        print(json.dumps(report))
+        print(json_text(report))
         return 0
     print(f"{report['name']}: {report['dof']} independent DOF, {report['joints']} joints "
           f"({report['bullet_joints']} in PyBullet), fingers {', '.join(report['fingers'])}")

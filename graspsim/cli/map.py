@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
+
+from graspsim.model.text import json_text
 
 #: ``graspsim map tune …`` is parsed as this hidden command (see graspsim.cli.main), since an
 #: argparse sub-command would swallow the recording path of plain ``graspsim map``.
@@ -93,7 +94,7 @@ def _map(args: argparse.Namespace) -> int:
     if args.trajectory:
         out["wrote"] = [str(args.trajectory)]
     if args.json:
-        print(json.dumps(out))
+        print(json_text(out))
         return 0
     print(f"{out['hand']}: {out['frames']} frames mapped from {len(args.recording)} recording(s)")
     print(f"{'joint':<24}{'min deg':>9}{'max deg':>9}")
@@ -124,7 +125,7 @@ def _map_tune(args: argparse.Namespace) -> int:
     if args.output:
         Path(args.output).write_text(text)
     if args.json:
-        print(json.dumps({"before_m": before.mean_distance, "after_m": after.mean_distance,
+        print(json_text({"before_m": before.mean_distance, "after_m": after.mean_distance,
                           "mapping": section["mapping"],
                           **({"wrote": [str(args.output)]} if args.output else {})}))
         return 0

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from graspsim.errors import SpecError
+from graspsim.model.text import json_text
 
 
 def _summary(spec) -> dict:
@@ -29,7 +29,7 @@ def _list(args: argparse.Namespace) -> int:
     rows = [_summary(load_object(n)) for n in list_objects()]
     if args.json:
         keys = ("name", "grasp_types", "mass", "size")
-        print(json.dumps([{k: r[k] for k in keys} for r in rows]))
+        print(json_text([{k: r[k] for k in keys} for r in rows]))
         return 0
     print(f"{'name':<12} {'shape':<9} {'size (mm)':<18} {'mass (kg)':>9}  grasp types")
     for r in rows:
@@ -47,7 +47,7 @@ def _show(args: argparse.Namespace) -> int:
             "rest_pose": {"xyz": list(spec.rest_pose[0]), "quat_xyzw": list(spec.rest_pose[1])},
             "source": str(spec.source), "description": spec.description}
     if args.json:
-        print(json.dumps(info))
+        print(json_text(info))
     else:
         for key, value in info.items():
             print(f"{key:<12} {value}")
@@ -62,7 +62,7 @@ def _import(args: argparse.Namespace) -> int:
                               out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
                               overwrite=args.force, decompose=convex_decomposition)
     if args.json:
-        print(json.dumps({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
+        print(json_text({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
     else:
         print(f"wrote {spec.folder} ({'; '.join(notes)})")
         print(f"  mass {spec.mass:g} kg, size {' x '.join(f'{v:.4g}' for v in spec.size)} m, "

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
+from graspsim.model.text import json_text
 
 
 def _params(args: argparse.Namespace):
@@ -49,7 +49,7 @@ def _synth(args: argparse.Namespace) -> int:
         raise GraspSimError(f"{out}: exists and is not empty; use --force to overwrite")
     info = write_pmd_session(out, args.subjects, args.seed, _params(args), args.rate,
                              args.prefix, args.enslaving)
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {info['files']} group recordings ({info['samples']} samples) for "
           f"{info['subjects']} subjects to {out}")
     return 0
@@ -67,7 +67,7 @@ def _record(args: argparse.Namespace) -> int:
         interactive = sys.stdin.isatty() and not args.no_wait
         info = serial_session(args.port, args.output, params, groups, args.calibration,
                               args.baud, args.rate, interactive, out, args.force)
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {len(info['groups'])} group recordings ({info['samples']} samples) to "
           f"{info['output']}")
     return 0
@@ -86,7 +86,7 @@ def _fit(args: argparse.Namespace) -> int:
     info = {"output": args.output, "hand": basis.hand, "samples": basis.sample_count,
             "samples_read": basis.samples_read, "explained_3": round(float(ex[:3].sum()), 4),
             "out_of_limits": basis.out_of_limits}
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {args.output}: {basis.hand} PMD basis from {basis.sample_count} of "
           f"{basis.samples_read} samples (in limits); 3 PMDs hold {100 * ex[:3].sum():.2f} % "
           "of the variance")
@@ -100,7 +100,7 @@ def _report(args: argparse.Namespace) -> int:
     basis = load_basis(args.basis)
     info = write_report(basis, args.output, heldout=args.heldout, force=args.force,
                         max_heldout=args.max_heldout)
-    print(json.dumps(info) if args.json else f"wrote {info['markdown']} and "
+    print(json_text(info) if args.json else f"wrote {info['markdown']} and "
           f"{len(info['figures'])} figures")
     return 0
 

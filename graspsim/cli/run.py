@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 
 from graspsim.classify.choice import CONFIDENCE_THRESHOLD
+from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
 from graspsim.errors import GraspSimError
+from graspsim.model.text import json_text
 
 
 def register(subparsers) -> None:
@@ -27,9 +28,9 @@ def register(subparsers) -> None:
     p.add_argument("--calibration", metavar="YAML",
                    help="calibration (default: calibration.yaml beside a replayed file; "
                         "the emulated/synthetic glove's own calibration otherwise)")
-    p.add_argument("--seconds", type=float, default=None,
+    p.add_argument("--seconds", type=positive_float, default=None,
                    help="stop a live source after this long (default: until it ends)")
-    p.add_argument("--baud", type=int, default=115200, help="serial baud rate")
+    p.add_argument("--baud", type=positive_int, default=115200, help="serial baud rate")
     p.add_argument("--results", metavar="CSV", help="append each grasp's results to this CSV "
                    "(created with its header; an existing results file gets the new rows)")
     p.add_argument("--follow", choices=("kinematic", "physics"), default="kinematic",
@@ -44,11 +45,11 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", help="object for every trial (default: the recording's, else "
                                     "the library object suited to the recognised type)")
     p.add_argument("--classifier", default="default", help="classifier name or folder")
-    p.add_argument("--threshold", type=float, default=CONFIDENCE_THRESHOLD,
+    p.add_argument("--threshold", type=fraction, default=CONFIDENCE_THRESHOLD,
                    help="class probability below which the grasp type is 'unknown'")
     p.add_argument("--closing", choices=("type", "mapped"), default="type",
                    help="closing posture: the grasp type's (default) or the glove's mapped one")
-    p.add_argument("--seed", type=int, default=0, help="seed of the trials' jitter")
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the trials' jitter")
     p.add_argument("--mapping", default="direct",
                    help="direct (default) or pmd:M: robot joints projected into the hand's "
                         "M-PMD space (models/<hand>/pmd) and clipped to its 90 %% box")
@@ -67,6 +68,9 @@ def _session_config(args):
     hands = tuple(h.strip() for h in args.hands.split(",") if h.strip())
     if not hands:
         raise GraspSimError("--hands: name at least one hand")
+    dup = sorted({h for h in hands if hands.count(h) > 1})
+    if dup:
+        raise GraspSimError(f"--hands: {dup[0]!r} is named twice")
     return SessionConfig(hands=hands, object=args.object, threshold=args.threshold,
                          closing=args.closing, seed=args.seed,
                          follow=getattr(args, "follow", "kinematic"),
@@ -93,7 +97,7 @@ def _run(args: argparse.Namespace) -> int:
                              append_results=True)
     written = [str(p) for p in (report.results_path, report.rrd_path, args.video) if p]
     if args.json:
-        print(json.dumps({**report.to_dict(), "wrote": written}))
+        print(json_text({**report.to_dict(), "wrote": written}))
     else:
         print(report.table())
         if written:

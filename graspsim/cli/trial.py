@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
+from graspsim.cli._numbers import nonnegative_int, positive_float
+from graspsim.model.text import json_text
 from graspsim.types import GRASP_TYPES
 
 
@@ -19,8 +20,9 @@ def register(subparsers) -> None:
     p.add_argument("--hand", required=True, help="hand name from models/ or a hand.yaml path")
     p.add_argument("--object", required=True, help="object name from objects/ or a path")
     p.add_argument("--grasp", required=True, help=f"grasp type: {', '.join(GRASP_TYPES)}")
-    p.add_argument("--seed", type=int, default=0, help="seed of the pose jitter (default 0)")
-    p.add_argument("--accel", type=float, default=9.81,
+    p.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of the pose jitter (default 0)")
+    p.add_argument("--accel", type=positive_float, default=9.81,
                    help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp)")
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
     p.add_argument("--rrd", metavar="PATH",
@@ -54,7 +56,7 @@ def _trial(args: argparse.Namespace) -> int:
         out = result.to_dict()
         if args.rrd:
             out["wrote"] = [str(args.rrd)]
-        print(json.dumps(out))
+        print(json_text(out))
         return 0
     print(format_result(result))
     if args.rrd:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import math
 from collections.abc import Iterable
 
 
@@ -17,3 +19,19 @@ def fmt(x: float, digits: int = 10) -> str:
 def vec(values: Iterable[float], digits: int = 10) -> str:
     """Space-separated fixed float text of a vector."""
     return " ".join(fmt(v, digits) for v in values)
+
+
+def finite_for_json(obj):
+    """``obj`` with every NaN or infinity (float or numpy) replaced by None, recursively."""
+    if isinstance(obj, float) or type(obj).__name__ in ("float32", "float64", "float16"):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: finite_for_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite_for_json(v) for v in obj]
+    return obj
+
+
+def json_text(obj, **kwargs) -> str:
+    """``json.dumps`` that never writes NaN or Infinity (invalid JSON): they become null."""
+    return json.dumps(finite_for_json(obj), allow_nan=False, **kwargs)
