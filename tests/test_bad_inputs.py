@@ -232,7 +232,8 @@ def test_bad_command_numbers_are_one_line(argv, capsys):
 
 
 def test_a_hand_named_twice_is_refused(capsys):
-    code, _, err = _run(capsys, ["run", "--source", "synthetic", "--hands", "bh3,bh3", "--seconds", "1"])
+    code, _, err = _run(capsys, ["run", "--source", "synthetic", "--hands", "bh3,bh3",
+                                 "--seconds", "1"])
     assert code == 2 and "'bh3' is named twice" in err and err.count("\n") == 1
 
 
