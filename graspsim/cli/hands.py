@@ -87,6 +87,10 @@ def _check(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
 
     hand = load_hand(args.hand)
+    if hand.mapping:  # the glove mapping too: an unknown glove channel is named here
+        from graspsim.mapping.joints import compile_mapping
+
+        compile_mapping(hand)
     report = _inspect().check_hand(hand)
     if args.json:
         print(json_text(report))

@@ -80,6 +80,14 @@ def finalise_spec(r: FieldReader, data: dict, name: str, source: Path, palm: str
     if not isinstance(poses_data, dict):
         raise r.fail("poses", "expected a mapping of named postures")
     poses = {k: _postures(r, v, f"poses.{k}", independent) for k, v in poses_data.items()}
+    limits = {j.name: (j.lower, j.upper) for j in all_joints if j.type != "fixed"}
+    for pose, values in poses.items():
+        for joint, value in values.items():
+            lo, hi = limits[joint]
+            if not lo - 1e-9 <= value <= hi + 1e-9:
+                s = r.angle_scale
+                raise r.fail(f"poses.{pose}.{joint}", f"{value / s:g} is outside the joint's "
+                             f"limits [{lo / s:g}, {hi / s:g}]")
     poses.setdefault("zero", {})
     for p in REQUIRED_POSES:
         if p not in poses:

@@ -25,6 +25,9 @@ def _joints_of(model: UrdfModel) -> tuple[str, list[JointSpec], dict[str, Coupli
 def spec_from_external_urdf(r: FieldReader, data: dict, name: str, path: Path) -> HandSpec:
     """A HandSpec for a hand.yaml that points at an existing URDF (``urdf: hand.urdf``)."""
     urdf_path = (path.parent / r.name(data["urdf"], "urdf")).resolve()
+    if not urdf_path.is_relative_to(path.parent.resolve()):
+        raise r.fail("urdf", f"{data['urdf']!r} leaves the hand's folder (keep the URDF and "
+                     "its meshes inside it)")
     if not urdf_path.is_file():
         raise r.fail("urdf", f"URDF file not found: {urdf_path}")
     root, joints, couplings = _joints_of(read_urdf(urdf_path))

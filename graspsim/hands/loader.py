@@ -54,6 +54,9 @@ def _geometry(r: FieldReader, data, where: str, folder: Path) -> Geometry:
     if gtype == "mesh":
         filename = r.name(r.get(data, "filename", where), f"{where}.filename")
         path = (folder / filename).resolve()
+        if not path.is_relative_to(folder.resolve()):
+            raise r.fail(f"{where}.filename", f"{filename!r} leaves the hand's folder (keep "
+                         "meshes inside it)")
         if not path.is_file():
             raise r.fail(f"{where}.filename", f"mesh file not found: {path}")
         kw.update(filename=filename, mesh_path=path)
@@ -154,6 +157,14 @@ def _dfs_order(r: FieldReader, palm: str, joints: list[JointSpec], wheres: list[
     return order
 
 
+#: Top-level keys of a hand.yaml (generated hands and external-URDF hands).
+HAND_KEYS = frozenset({
+    "name", "description", "assumptions", "units", "color", "palm", "joints", "fingers",
+    "poses", "grasps", "mapping", "human", "palm_frame", "approach_axis", "synergies",
+    "urdf", "palm_link", "couplings",
+})
+
+
 def parse_spec(path: Path, data: dict | None = None) -> HandSpec:
     """Validate a hand.yaml (already read or not) into a HandSpec; no files are written."""
     path = Path(path).resolve()
@@ -163,6 +174,9 @@ def parse_spec(path: Path, data: dict | None = None) -> HandSpec:
     if units not in ("rad", "deg"):
         raise SpecError(path, "units", f"expected 'rad' or 'deg', got {units!r}")
     r = FieldReader(path, math.pi / 180.0 if units == "deg" else 1.0)
+    unknown = sorted(set(data) - HAND_KEYS)
+    if unknown:
+        raise r.fail(unknown[0], f"unknown top-level key (known: {', '.join(sorted(HAND_KEYS))})")
     name = r.name(data.get("name", folder.name), "name")
     if "urdf" in data:
         return spec_from_external_urdf(r, data, name, path)
