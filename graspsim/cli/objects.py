@@ -70,8 +70,13 @@ def _import(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Fewer changed pixels than this (vs the empty table) means the object did not render.
+VISIBLE_FRACTION = 0.002
+
+
 def _render(args: argparse.Namespace) -> int:
     import cv2
+    import numpy as np
 
     from graspsim.scene.spec import load_object
     from graspsim.sim.render import render_urdf_on_table
@@ -79,6 +84,12 @@ def _render(args: argparse.Namespace) -> int:
     spec = load_object(args.name)
     xyz, quat = spec.rest_pose
     rgb = render_urdf_on_table(spec.urdf_path, xyz, quat, max(spec.size), args.width, args.height)
+    empty = render_urdf_on_table(None, xyz, quat, max(spec.size), args.width, args.height)
+    changed = float((np.abs(rgb.astype(int) - empty.astype(int)).sum(axis=2) > 24).mean())
+    if changed < VISIBLE_FRACTION:  # the picture is the empty table: say so, write nothing
+        raise SpecError(spec.source, "shape", f"the object does not show in the render "
+                        f"({100 * changed:.2f} % of pixels differ from the empty table): its "
+                        f"visual mesh did not load in PyBullet; check {spec.urdf_path}")
     out = Path(args.output)
     if not cv2.imwrite(str(out), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
         raise SpecError(out, None, "cannot write the image (use a .png path in an existing folder)")

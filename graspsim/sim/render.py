@@ -24,14 +24,16 @@ def camera_image(client: int, target, distance: float, yaw: float = 35.0, pitch:
     return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
 
 
-def render_urdf_on_table(urdf_path: str | Path, xyz, quat, extent: float,
+def render_urdf_on_table(urdf_path: str | Path | None, xyz, quat, extent: float,
                          width: int = 640, height: int = 480) -> np.ndarray:
-    """Render one URDF body at a pose on the checkered ground plane (table top z = 0)."""
+    """Render one URDF body at a pose on the checkered ground plane (table top z = 0);
+    ``urdf_path=None`` renders the empty table from the same camera (for comparison)."""
     client = connect_direct()
     try:
         pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
         pybullet.loadURDF("plane.urdf", physicsClientId=client)
-        pybullet.loadURDF(str(urdf_path), list(xyz), list(quat), physicsClientId=client)
+        if urdf_path is not None:
+            pybullet.loadURDF(str(urdf_path), list(xyz), list(quat), physicsClientId=client)
         target = (xyz[0], xyz[1], xyz[2] * 0.8)
         return camera_image(client, target, distance=2.0 * extent + 0.05,
                             width=width, height=height)
