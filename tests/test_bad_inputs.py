@@ -247,3 +247,39 @@ def test_json_never_holds_nan():
     text = json_text({"a": float("nan"), "b": [np.float64("inf"), 1.5], "c": -float("inf")})
     assert json.loads(text) == {"a": None, "b": [None, 1.5], "c": None}
     assert "NaN" not in text and "Infinity" not in text
+
+
+# ------------------------------------------------------------------ object specs
+OBJECT = ("description: a can\nshape: {{type: cylinder, radius: {radius}, length: 0.12}}\n"
+          "mass: {mass}\nfriction: {{lateral: {lateral}, spinning: 0.002, rolling: 0.0001}}\n"
+          "grasp_types: [cylindrical]\n")
+BAD_NUMBER = st.one_of(st.sampled_from(["lots", "-1", "0", ".nan", ".inf", "-.inf", "[1, 2]",
+                                        "{a: 1}", "true", "''", "1e400"]),
+                       st.floats(max_value=0, allow_nan=False, allow_infinity=False).map(repr))
+
+
+@SETTINGS
+@given(field=st.sampled_from(["mass", "radius", "lateral"]), value=BAD_NUMBER)
+def test_bad_object_numbers_are_named(field, value, capsys):
+    fields = {"mass": "0.25", "radius": "0.033", "lateral": "0.8", field: value}
+    if field == "lateral" and value in ("0", "0.0", "-0.0"):
+        return  # zero friction is a legal (slippery) object
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "thing"
+        folder.mkdir()
+        (folder / "object.yaml").write_text(OBJECT.format(**fields))
+        code, out, err = _run(capsys, ["objects", "show", folder, "--json"])
+        assert code == 2, (field, value, out)
+        assert err.count("\n") == 1 and "object.yaml" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("mass", ["1e-3", "2.5E-1", "1e0"])
+def test_yaml_exponent_numbers_are_accepted_in_object_specs(mass, tmp_path, capsys):
+    import json
+
+    folder = tmp_path / "thing"
+    folder.mkdir()
+    (folder / "object.yaml").write_text(OBJECT.format(mass=mass, radius="3.3e-2", lateral="8e-1"))
+    code, out, err = _run(capsys, ["objects", "show", folder, "--json"])
+    assert code == 0, err
+    assert math.isclose(json.loads(out)["mass"], float(mass))
