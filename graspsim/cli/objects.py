@@ -58,9 +58,18 @@ def _import(args: argparse.Namespace) -> int:
     from graspsim.scene.importer import import_mesh
     from graspsim.sim.decompose import convex_decomposition
 
-    spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
-                              out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
-                              overwrite=args.force, decompose=convex_decomposition)
+    if str(args.mesh).lower().endswith(".urdf"):  # URDF + meshes: mass and friction from it
+        from graspsim.scene.urdf_import import import_urdf_object
+
+        spec, notes = import_urdf_object(args.mesh, args.name, args.mass, out_dir=args.output,
+                                         overwrite=args.force, decompose=convex_decomposition,
+                                         grasp_types=tuple(args.grasp_type or ()))
+    elif args.mass is None:
+        raise SpecError("--mass", None, "give the object's mass in kg (a URDF may carry it)")
+    else:
+        spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
+                                  out_dir=args.output, grasp_types=tuple(args.grasp_type or ()),
+                                  overwrite=args.force, decompose=convex_decomposition)
     if args.json:
         print(json_text({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
     else:
@@ -137,10 +146,12 @@ def register(subparsers) -> None:
     q.set_defaults(func=_show)
 
     q = sub.add_parser("import", help="check a mesh, decompose it if concave, write an object",
-                       description="Import a .obj/.stl/.ply mesh as an object folder.")
-    q.add_argument("mesh", help="mesh file (.obj, .stl, .ply)")
+                       description="Import a .obj/.stl/.ply mesh (or a single-link URDF with "
+                       "its meshes) as an object folder.")
+    q.add_argument("mesh", help="mesh file (.obj, .stl, .ply) or object URDF (.urdf)")
     q.add_argument("--name", required=True, help="object name (folder name)")
-    q.add_argument("--mass", required=True, type=float, help="mass in kg")
+    q.add_argument("--mass", type=float, help="mass in kg (required for a mesh; a URDF's "
+                   "<inertial> mass otherwise)")
     q.add_argument("--scale", type=float, default=1.0, help="factor to metres (0.001 for mm)")
     q.add_argument("--grasp-type", action="append", help="a grasp type it suits (repeatable)")
     q.add_argument("-o", "--output", help="output folder (default objects/NAME)")

@@ -66,3 +66,51 @@ def test_a_big_hole_stays_open():
     assert report.filled_holes == 0 and report.open_edges == 24 and len(report.holes) == 1
     assert np.isclose(report.holes[0].perimeter, 2 * 24 * 0.03 * np.sin(np.pi / 24))
     assert not fixed.is_watertight
+
+
+URDF = """<?xml version="1.0"?>
+<robot name="mug">
+  <link name="body">
+    <contact><lateral_friction value="0.55"/><spinning_friction value="0.003"/></contact>
+    <inertial><origin xyz="0 0 0"/><mass value="0.31"/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
+    <visual><geometry><mesh filename="meshes/mug.obj" scale="0.001 0.001 0.001"/></geometry>
+    </visual>
+    <collision><geometry><mesh filename="meshes/mug.obj" scale="0.001 0.001 0.001"/></geometry>
+    </collision>
+  </link>
+</robot>
+"""
+
+
+def test_urdf_object_import_reads_mass_and_friction(tmp_path, capsys):
+    (tmp_path / "meshes").mkdir()
+    # a scan in millimetres with texture seams, referenced from a URDF with scale 0.001
+    sphere = trimesh.creation.icosphere(subdivisions=2, radius=40.0)
+    _write_textured_obj(sphere, tmp_path / "meshes" / "mug.obj", np.random.default_rng(1))
+    (tmp_path / "mug.urdf").write_text(URDF)
+    assert main(["objects", "import", str(tmp_path / "mug.urdf"), "--name", "mug",
+                 "-o", str(tmp_path / "mug"), "--json"]) == 0
+    import json
+
+    res = json.loads(capsys.readouterr().out)
+    assert "mass 0.31 kg from the URDF" in res["notes"]
+    assert "friction from the URDF" in res["notes"]
+    assert any(n.startswith("merged") for n in res["notes"])
+    spec = load_object(tmp_path / "mug")
+    assert spec.mass == 0.31 and np.isclose(max(spec.size), 0.08, rtol=0.01)
+    assert spec.friction[0] == 0.55 and spec.friction[1] == 0.003
+
+
+def test_urdf_with_joints_or_without_mass_is_refused(tmp_path, capsys):
+    (tmp_path / "meshes").mkdir()
+    trimesh.creation.box((40.0, 40.0, 40.0)).export(tmp_path / "meshes" / "mug.obj")
+    no_mass = URDF.replace('<mass value="0.31"/>', "").replace("<inertial>", "<!--").replace(
+        "</inertial>", "-->")
+    (tmp_path / "m.urdf").write_text(no_mass)
+    code = main(["objects", "import", str(tmp_path / "m.urdf"), "--name", "m",
+                 "-o", str(tmp_path / "m")])
+    err = capsys.readouterr().err
+    assert code == 2 and "no mass in the URDF: give --mass" in err and err.count("\n") == 1
+    assert main(["objects", "import", str(tmp_path / "m.urdf"), "--name", "m", "--mass", "0.2",
+                 "-o", str(tmp_path / "m")]) == 0
