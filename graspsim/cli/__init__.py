@@ -49,6 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     parser.add_argument("--version", action="version", version=f"graspsim {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", dest="engine_verbose",
+                        help="show the physics engine's own messages (b3Warning lines)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module_name in COMMAND_MODULES:
         importlib.import_module(module_name).register(sub)
@@ -65,6 +67,8 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    if getattr(args, "engine_verbose", False):
+        os.environ["GRASPSIM_VERBOSE"] = "1"
     from graspsim.safety import interrupt_signals, signal_name
 
     try:

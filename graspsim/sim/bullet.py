@@ -14,7 +14,8 @@ import ctypes
 import os
 import sys
 
-__all__ = ["pybullet", "pybullet_data", "connect_direct", "quiet_output", "quiet_stdout"]
+__all__ = ["pybullet", "pybullet_data", "connect_direct", "load_urdf", "quiet_output",
+           "quiet_stdout", "verbose"]
 
 
 def _libc_fflush() -> None:
@@ -60,6 +61,20 @@ def connect_direct() -> int:
 
         raise SimulationError("pybullet could not open a DIRECT client")
     return client
+
+
+def verbose() -> bool:
+    """True when the user asked for the engine's own messages (``graspsim -v``)."""
+    return os.environ.get("GRASPSIM_VERBOSE", "") not in ("", "0")
+
+
+def load_urdf(*args, **kwargs) -> int:
+    """``pybullet.loadURDF`` without its ``b3Warning`` lines ("No inertial data for link")
+    on the user's terminal, unless verbose."""
+    if verbose():
+        return pybullet.loadURDF(*args, **kwargs)
+    with quiet_output():
+        return pybullet.loadURDF(*args, **kwargs)
 
 
 #: Older name of :func:`quiet_output`.

@@ -8,7 +8,7 @@ import numpy as np
 
 from graspsim.errors import SimulationError
 from graspsim.hands.spec import HandSpec
-from graspsim.sim.bullet import connect_direct, pybullet
+from graspsim.sim.bullet import connect_direct, load_urdf, pybullet
 
 #: Penetration (m) beyond which two non-adjacent links count as self-colliding.
 SELF_COLLISION_DEPTH = 1e-3
@@ -22,7 +22,7 @@ class LoadedHand:
         self.client = connect_direct() if client is None else client
         self._own_client = client is None
         flags = pybullet.URDF_USE_INERTIA_FROM_FILE
-        self.body = pybullet.loadURDF(str(hand.urdf_path), [0, 0, 0], [0, 0, 0, 1],
+        self.body = load_urdf(str(hand.urdf_path), [0, 0, 0], [0, 0, 0, 1],
                                       useFixedBase=True, flags=flags, physicsClientId=self.client)
         if self.body < 0:
             raise SimulationError(f"pybullet could not load {hand.urdf_path}")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from graspsim.sim.bullet import connect_direct, pybullet, pybullet_data
+from graspsim.sim.bullet import connect_direct, load_urdf, pybullet, pybullet_data
 
 
 def camera_image(client: int, target, distance: float, yaw: float = 35.0, pitch: float = -30.0,
@@ -31,9 +31,9 @@ def render_urdf_on_table(urdf_path: str | Path | None, xyz, quat, extent: float,
     client = connect_direct()
     try:
         pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
-        pybullet.loadURDF("plane.urdf", physicsClientId=client)
+        load_urdf("plane.urdf", physicsClientId=client)
         if urdf_path is not None:
-            pybullet.loadURDF(str(urdf_path), list(xyz), list(quat), physicsClientId=client)
+            load_urdf(str(urdf_path), list(xyz), list(quat), physicsClientId=client)
         target = (xyz[0], xyz[1], xyz[2] * 0.8)
         return camera_image(client, target, distance=2.0 * extent + 0.05,
                             width=width, height=height)

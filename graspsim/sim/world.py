@@ -17,7 +17,7 @@ import numpy as np
 
 from graspsim.errors import DivergenceError, SimulationError
 from graspsim.model.transforms import matrix_to_quat
-from graspsim.sim.bullet import connect_direct, pybullet
+from graspsim.sim.bullet import connect_direct, load_urdf, pybullet
 
 Pose = tuple[np.ndarray, np.ndarray]  # (xyz, quaternion xyzw)
 
@@ -132,7 +132,7 @@ class World:
             raise SimulationError("this world already holds a hand")
         self._invalidate()
         self.hand = hand
-        body = self._call(pybullet.loadURDF, str(hand.urdf_path), [0, 0, 1.0],
+        body = self._call(load_urdf, str(hand.urdf_path), [0, 0, 1.0],
                           flags=pybullet.URDF_MAINTAIN_LINK_ORDER)
         self.hand_id = body
         names = {}
@@ -192,7 +192,7 @@ class World:
             raise SimulationError("this world already holds an object")
         self._invalidate()
         self.object = obj
-        body = self._call(pybullet.loadURDF, str(obj.urdf_path), [0, 0, 0.2])
+        body = self._call(load_urdf, str(obj.urdf_path), [0, 0, 0.2])
         self.object_id = body
         inertial = self._call(pybullet.getDynamicsInfo, body, -1)
         self._obj_link_from_inertial = _frame(inertial[3], inertial[4])
