@@ -40,13 +40,20 @@ def list_names(kind: str, marker: str) -> list[str]:
 
 
 def resolve(kind: str, name_or_path: str | os.PathLike, marker: str) -> Path:
-    """Turn a shipped name or a path (folder or file) into the path of its ``marker`` file."""
+    """Turn a shipped name or a path (folder or file) into the path of its ``marker`` file.
+
+    A folder holding ``marker`` is used as given. Otherwise a bare name (no path separator)
+    is a shipped name first, so a stray file called ``default`` or ``can_66`` in the working
+    directory never shadows the shipped one; anything else is a path to the file itself.
+    """
     path = Path(name_or_path)
-    if path.is_file():
-        return path
     if path.is_dir() and (path / marker).is_file():
         return path / marker
-    candidate = data_dir(kind) / str(name_or_path) / marker
-    if candidate.is_file():
+    text = str(name_or_path)
+    bare = os.sep not in text and not (os.altsep and os.altsep in text)
+    candidate = data_dir(kind) / text / marker
+    if bare and candidate.is_file():
         return candidate
+    if path.is_file():
+        return path
     raise UnknownNameError(_ENTRY.get(kind, kind), str(name_or_path), list_names(kind, marker))
