@@ -164,15 +164,44 @@ def _parse_meta_value(text: str):
     return value if isinstance(value, (int, float, bool, str, list)) else text
 
 
+class _Blocks:
+    """Rows gathered in small Python lists and packed into numpy blocks as they fill, so a
+    large file never sits in memory as Python floats (about 4x the array's size)."""
+
+    def __init__(self, dtype, block: int = 4096):
+        self.dtype, self.block = dtype, block
+        self._rows: list = []
+        self._blocks: list[np.ndarray] = []
+        self.n = 0
+
+    def append(self, row) -> None:
+        self._rows.append(row)
+        self.n += 1
+        if len(self._rows) >= self.block:
+            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
+            self._rows = []
+
+    def __len__(self) -> int:
+        return self.n
+
+    def array(self) -> np.ndarray:
+        """Every row appended, as one array (the blocks are released)."""
+        if self._rows:
+            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
+            self._rows = []
+        blocks, self._blocks = self._blocks, []
+        return np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
+
+
 def _read_csv(path: Path, lenient: bool) -> Recording:
     header: dict[str, object] = {}
     columns: list[str] | None = None
-    times: list[float] = []
-    rows: list[list[float]] = []
+    times = _Blocks(float)
+    rows = _Blocks(float)
     labels: list[str] = []
     phases: list[str] = []
     skipped: list[int] = []
-    line_numbers: list[int] = []
+    line_numbers = _Blocks(np.int64)
     try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
         fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
@@ -231,9 +260,10 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 phases.append(parts[phase_idx].strip())
     if columns is None:
         raise RecordingError(f"{path}: no header row 'time,<channels...>' found")
-    if not rows:
+    if not len(rows):
         raise RecordingError(f"{path}: no data rows (only a header)")
-    check_monotonic(times, line_numbers, path)
+    times = times.array()
+    check_monotonic(times, line_numbers.array(), path)
     channels = tuple(c for c in columns[1:] if c not in OPTIONAL_COLUMNS)
     units = str(header.get("units", "raw"))
     if units not in UNITS:
@@ -247,9 +277,10 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
     if skipped:
         meta["skipped_lines"] = len(skipped)
         meta["skipped_line_numbers"] = skipped[:100]
-    values = np.asarray(rows, dtype=float).reshape(len(rows), len(channels))
+    n_rows = len(rows)
+    values = rows.array().reshape(n_rows, len(channels))
     return Recording(
-        times=np.asarray(times, dtype=float), values=values, channels=channels, units=units,
+        times=times, values=values, channels=channels, units=units,
         layout=str(header.get("layout", layout_name_for(channels))), rate_hz=rate_hz,
         labels=tuple(labels) if has_label else None, phases=tuple(phases) if has_phase else None,
         meta=meta, source=str(path))

@@ -104,3 +104,28 @@ def test_replay_cli_error_is_one_line(tmp_path, capsys):
     (tmp_path / "bad.csv").write_text("nonsense\n")
     assert main(["glove", "replay", str(tmp_path / "bad.csv")]) == 2
     assert "bad.csv:1" in capsys.readouterr().err
+
+
+def test_reading_a_long_csv_never_holds_it_as_python_floats(tmp_path):
+    """Peak memory of the CSV reader: a small multiple of the decoded array (tracemalloc)."""
+    import tracemalloc
+
+    from graspsim.glove.recording_io import read_recording as read
+    from graspsim.types import CYBERGLOVE22_CHANNELS
+
+    rng = np.random.default_rng(5)
+    n = 20_000
+    values = rng.integers(1, 255, size=(n, 22))
+    lines = ["# format: graspsim-recording 1", "# units: raw",
+             "time," + ",".join(CYBERGLOVE22_CHANNELS)]
+    lines += [f"{i / 100:.4f}," + ",".join(map(str, row)) for i, row in enumerate(values.tolist())]
+    path = tmp_path / "long.csv"
+    path.write_text("\n".join(lines) + "\n")
+    tracemalloc.start()
+    rec = read(path)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert np.array_equal(rec.values, values) and len(rec) == n
+    decoded_f32 = n * 23 * 4  # frames x (time + channels) as float32
+    # Python lists of floats would take ~14x; packed blocks + one concatenation ~4.5x
+    assert peak < 6 * decoded_f32, peak / decoded_f32  # measured 11.6x before, 3.9x now
