@@ -19,7 +19,7 @@ from graspsim.cli import main
 from graspsim.glove.columnmap import load_column_map
 from graspsim.model.fields import read_yaml_mapping
 
-SETTINGS = settings(max_examples=25, deadline=None,
+SETTINGS = settings(max_examples=25, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 GOOD_CSV = "".join(["time,thumb.rotation,thumb.mcp,label\n"]
@@ -123,7 +123,9 @@ def test_bom_and_label_before_channels_are_read(tmp_path, capsys):
 # ------------------------------------------------------------------ column maps
 CHANNELS = ", ".join(str(i) for i in range(1, 23))
 BAD_VALUES = {
-    "comment": st.one_of(st.integers(), st.floats(allow_nan=False), st.just([1, 2])),
+    # (not inf: YAML reads a bare "inf" as the string "inf", a legal comment prefix)
+    "comment": st.one_of(st.integers(), st.floats(allow_nan=False, allow_infinity=False),
+                         st.just([1, 2])),
     "label": st.one_of(st.floats(allow_nan=False).filter(lambda x: x != int(x)
                                                         if math.isfinite(x) else True),
                        st.integers(max_value=-1), st.just([1]), st.booleans()),
