@@ -73,14 +73,22 @@ def list_names(kind: str, marker: str) -> list[str]:
 
 
 def resolve(kind: str, name_or_path: str | os.PathLike, marker: str) -> Path:
-    """Turn a name (looked up on the search path) or a path into the path of its ``marker``."""
+    """Turn a name (looked up on the search path) or a path into the path of its ``marker``.
+
+    A folder holding ``marker`` is used as given. Otherwise a bare name (no path separator) is
+    looked up on the search path first, so a stray file called ``default`` or ``can_66`` in the
+    working directory never shadows a known one; anything else is a path to the file itself.
+    """
     path = Path(name_or_path)
-    if path.is_file():
-        return path
     if path.is_dir() and (path / marker).is_file():
         return path / marker
-    for _, folder in search_path(kind):
-        candidate = folder / str(name_or_path) / marker
-        if candidate.is_file():
-            return candidate
+    text = str(name_or_path)
+    bare = os.sep not in text and not (os.altsep and os.altsep in text)
+    if bare:
+        for _, folder in search_path(kind):
+            candidate = folder / text / marker
+            if candidate.is_file():
+                return candidate
+    if path.is_file():
+        return path
     raise UnknownNameError(_ENTRY.get(kind, kind), str(name_or_path), list_names(kind, marker))

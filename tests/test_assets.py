@@ -85,3 +85,20 @@ def test_objects_import_writes_to_the_users_folder(tmp_path, monkeypatch, capsys
     assert load_object("bead").source == (tmp_path / "objects" / "bead" / "object.yaml")
     assert main(["objects", "import", str(mesh), "--name", "bead", "--mass", "0.01"]) == 2
     assert "--force" in capsys.readouterr().err
+
+
+def test_a_stray_file_never_shadows_a_shipped_name(tmp_path, monkeypatch):
+    from graspsim.assets import data_dir, resolve
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "can_66").write_text("not an object\n")
+    assert resolve("objects", "can_66", "object.yaml") == (
+        data_dir("objects") / "can_66" / "object.yaml")
+    # a folder of the right kind is used as given, and a path with a separator is a path
+    mine = tmp_path / "objs" / "can_66"
+    mine.mkdir(parents=True)
+    (mine / "object.yaml").write_text("x: 1\n")
+    assert resolve("objects", "objs/can_66", "object.yaml").resolve() == mine / "object.yaml"
+    (tmp_path / "objs" / "thing.yaml").write_text("x: 1\n")
+    got = resolve("objects", "objs/thing.yaml", "object.yaml")
+    assert got.resolve() == tmp_path / "objs" / "thing.yaml"

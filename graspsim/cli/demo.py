@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from graspsim.cli._numbers import positive_int
 from graspsim.cli.live import LiveViewing, add_live_args
 
 
@@ -18,7 +19,7 @@ def register(subparsers) -> None:
             "robot hand on a matching object, tests the grasp in physics, prints a summary "
             "table and writes DIR/demo.rrd and DIR/results.csv. No hardware, no network."))
     p.add_argument("--out", default="demo-out", help="output folder (default: demo-out)")
-    p.add_argument("--per-type", type=int, default=3,
+    p.add_argument("--per-type", type=positive_int, default=3,
                    help="recordings replayed per grasp type (default: 3)")
     p.add_argument("--hands", default="human,bh3,sah", help="hands (default: human,bh3,sah)")
     p.add_argument("--classifier", default="default", help="classifier name or folder")
@@ -29,6 +30,8 @@ def register(subparsers) -> None:
                    help="session seed; each trial's seed derives from it, the recording, the "
                         "grasp's index in it and the hand (default 0)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")
+    p.add_argument("--force", action="store_true",
+                   help="replace results.csv / demo.rrd already in the output folder")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     add_live_args(p)
     p.set_defaults(func=_demo)
@@ -36,14 +39,15 @@ def register(subparsers) -> None:
 
 def _demo(args: argparse.Namespace) -> int:
     from graspsim.pipeline.demo import run_demo
+    from graspsim.safety import claim_output
 
-    with LiveViewing(args) as live:
+    with claim_output(args.out, force=args.force, folder=True,
+                      outputs=("results.csv", "demo.rrd")), LiveViewing(args) as live:
         report = run_demo(out=Path(args.out), per_type=args.per_type,
                           hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
                           classifier=args.classifier, recordings=args.recordings,
                           rrd=not args.no_rrd, progress=not args.quiet, seed=args.seed,
-                          live=live.target,
-                          announce=live.started)
+                          live=live.target, announce=live.started)
         print(report.table())
         print(f"wrote {report.results_path}"
               + (f" and {report.rrd_path}" if report.rrd_path else ""))

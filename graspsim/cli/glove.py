@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+
+from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
+from graspsim.model.text import json_text
 
 
 def register(subparsers) -> None:
@@ -24,15 +26,17 @@ def register(subparsers) -> None:
                    help="glove family to emulate (stretch: seed 001, docs/stretch-glove.md)")
     e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
     e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
-    e.add_argument("--rate", type=float, default=None,
+    e.add_argument("--rate", type=positive_float, default=None,
                    help="stream rate in Hz (default 100; the stretch glove 60)")
     e.add_argument("--status", action="store_true", help="send the status byte")
-    e.add_argument("--corrupt", type=float, default=0.0, help="probability a record is corrupted")
-    e.add_argument("--drop", type=float, default=0.0, help="probability a record is dropped")
-    e.add_argument("--stall-after", type=float, default=None, metavar="S",
+    e.add_argument("--corrupt", type=fraction, default=0.0,
+                   help="probability a record is corrupted")
+    e.add_argument("--drop", type=fraction, default=0.0, help="probability a record is dropped")
+    e.add_argument("--stall-after", type=positive_float, default=None, metavar="S",
                    help="stop sending data after S seconds of streaming")
-    e.add_argument("--seed", type=int, default=0)
-    e.add_argument("--duration", type=float, default=None, help="exit after this many seconds")
+    e.add_argument("--seed", type=nonnegative_int, default=0)
+    e.add_argument("--duration", type=positive_float, default=None,
+                   help="exit after this many seconds")
     e.set_defaults(func=_emulate)
 
     r = sub.add_parser("record", help="record frames from a glove to a file",
@@ -40,13 +44,16 @@ def register(subparsers) -> None:
     r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
     r.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove")
     g = r.add_mutually_exclusive_group(required=True)
-    g.add_argument("--frames", type=int)
-    g.add_argument("--seconds", type=float)
+    g.add_argument("--frames", type=positive_int)
+    g.add_argument("--seconds", type=positive_float)
     r.add_argument("-o", "--output", required=True)
-    r.add_argument("--baud", type=int, default=115200)
-    r.add_argument("--rate", type=float, default=None, help="set the glove sample rate (Hz)")
+    r.add_argument("--force", action="store_true", help="replace an existing output file")
+    r.add_argument("--baud", type=positive_int, default=115200)
+    r.add_argument("--rate", type=positive_float, default=None,
+                   help="set the glove sample rate (Hz)")
     r.add_argument("--mode", choices=("stream", "poll"), default="stream")
-    r.add_argument("--timeout", type=float, default=2.0, help="seconds without data = error")
+    r.add_argument("--timeout", type=positive_float, default=2.0,
+                   help="seconds without data = error")
     r.add_argument("--calibration", help="calibration YAML: write radians instead of raw")
     r.add_argument("--json", action="store_true", help="print a JSON summary")
     r.set_defaults(func=_record)
@@ -72,10 +79,10 @@ def register(subparsers) -> None:
     s = sub.add_parser("synth", help="write a synthetic recording set",
                        description="Synthetic subjects x grasp types x trials, plus a "
                        "calibration recording and fitted calibration per subject.")
-    s.add_argument("--subjects", type=int, default=8)
-    s.add_argument("--trials", type=int, default=10)
-    s.add_argument("--seed", type=int, default=2004)
-    s.add_argument("--rate", type=float, default=50.0)
+    s.add_argument("--subjects", type=positive_int, default=8)
+    s.add_argument("--trials", type=positive_int, default=10)
+    s.add_argument("--seed", type=nonnegative_int, default=2004)
+    s.add_argument("--rate", type=positive_float, default=50.0)
     s.add_argument("--prefix", default="s",
                    help="subject name prefix (default s: s01, s02, ...)")
     s.add_argument("-o", "--output", required=True)
@@ -93,7 +100,7 @@ def _replay(args: argparse.Namespace) -> int:
     rec = read_recording(args.file, column_map=args.column_map, lenient=args.lenient)
     summary = summarize(rec)
     if args.json:
-        print(json.dumps(summary))
+        print(json_text(summary))
     else:
         for key, value in summary.items():
             print(f"{key}: {value}")
@@ -108,7 +115,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     cal = Calibration.fit(rec)
     cal.save(args.output)
     info = {"output": args.output, "channels": len(cal.channels), **cal.meta}
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {args.output}: {len(cal.channels)} channels, poses {', '.join(cal.meta['poses'])}"
           f", rms residual {cal.meta['rms_residual_deg']:.2f} deg")
     return 0
@@ -119,7 +126,7 @@ def _synth(args: argparse.Namespace) -> int:
 
     info = write_synthetic_set(args.output, args.subjects, args.trials, args.seed, args.rate,
                                args.prefix)
-    print(json.dumps(info) if args.json else
+    print(json_text(info) if args.json else
           f"wrote {info['files']} files for {info['subjects']} subjects to {args.output}")
     return 0
 
@@ -170,11 +177,13 @@ def _emulate(args: argparse.Namespace) -> int:
 
 def _record(args: argparse.Namespace) -> int:
     from graspsim.glove.record import record
+    from graspsim.safety import claim_output
 
-    info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
-                  args.mode, args.timeout, args.calibration, args.glove)
+    with claim_output(args.output, force=args.force):
+        info = record(args.port, args.output, args.frames, args.seconds, args.baud, args.rate,
+                      args.mode, args.timeout, args.calibration, args.glove)
     if args.json:
-        print(json.dumps(info))
+        print(json_text(info))
     else:
         print(f"recorded {info['frames']} frames ({info['sensors']} sensors) to {args.output}; "
               f"dropped {info['dropped']}, resyncs {info['resyncs']}")

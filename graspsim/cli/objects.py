@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from graspsim.errors import SpecError
+from graspsim.model.text import json_text
 
 
 def _summary(spec) -> dict:
@@ -29,7 +29,7 @@ def _list(args: argparse.Namespace) -> int:
     rows = [_summary(load_object(n)) for n in list_objects()]
     if args.json:
         keys = ("name", "grasp_types", "mass", "size")
-        print(json.dumps([{k: r[k] for k in keys} for r in rows]))
+        print(json_text([{k: r[k] for k in keys} for r in rows]))
         return 0
     print(f"{'name':<12} {'shape':<9} {'size (mm)':<18} {'mass (kg)':>9}  grasp types")
     for r in rows:
@@ -47,7 +47,7 @@ def _show(args: argparse.Namespace) -> int:
             "rest_pose": {"xyz": list(spec.rest_pose[0]), "quat_xyzw": list(spec.rest_pose[1])},
             "source": str(spec.source), "description": spec.description}
     if args.json:
-        print(json.dumps(info))
+        print(json_text(info))
     else:
         for key, value in info.items():
             print(f"{key:<12} {value}")
@@ -59,11 +59,20 @@ def _import(args: argparse.Namespace) -> int:
     from graspsim.sim.decompose import convex_decomposition
 
     out_dir = args.output or Path("objects") / args.name  # a user folder, never the package
-    spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
-                              out_dir=out_dir, grasp_types=tuple(args.grasp_type or ()),
-                              overwrite=args.force, decompose=convex_decomposition)
+    if str(args.mesh).lower().endswith(".urdf"):  # URDF + meshes: mass and friction from it
+        from graspsim.scene.urdf_import import import_urdf_object
+
+        spec, notes = import_urdf_object(args.mesh, args.name, args.mass, out_dir=out_dir,
+                                         overwrite=args.force, decompose=convex_decomposition,
+                                         grasp_types=tuple(args.grasp_type or ()))
+    elif args.mass is None:
+        raise SpecError("--mass", None, "give the object's mass in kg (a URDF may carry it)")
+    else:
+        spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
+                                  out_dir=out_dir, grasp_types=tuple(args.grasp_type or ()),
+                                  overwrite=args.force, decompose=convex_decomposition)
     if args.json:
-        print(json.dumps({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
+        print(json_text({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
     else:
         print(f"wrote {spec.folder} ({'; '.join(notes)})")
         print(f"  mass {spec.mass:g} kg, size {' x '.join(f'{v:.4g}' for v in spec.size)} m, "
@@ -122,7 +131,7 @@ def _paths(args: argparse.Namespace) -> int:
                       "names": sorted(n for n, p in found.items() if p.parent.parent == folder)}
                      for origin, folder in search_path(kind)]
     if args.json:
-        print(json.dumps(out))
+        print(json_text(out))
         return 0
     print("search path: GRASPSIM_PATH folders, then ./models ./objects ./classifiers, then "
           "shipped (first match wins)")
@@ -159,10 +168,12 @@ def register(subparsers) -> None:
     q.set_defaults(func=_show)
 
     q = sub.add_parser("import", help="check a mesh, decompose it if concave, write an object",
-                       description="Import a .obj/.stl/.ply mesh as an object folder.")
-    q.add_argument("mesh", help="mesh file (.obj, .stl, .ply)")
+                       description="Import a .obj/.stl/.ply mesh (or a single-link URDF with "
+                       "its meshes) as an object folder.")
+    q.add_argument("mesh", help="mesh file (.obj, .stl, .ply) or object URDF (.urdf)")
     q.add_argument("--name", required=True, help="object name (folder name)")
-    q.add_argument("--mass", required=True, type=float, help="mass in kg")
+    q.add_argument("--mass", type=float, help="mass in kg (required for a mesh; a URDF's "
+                   "<inertial> mass otherwise)")
     q.add_argument("--scale", type=float, default=1.0, help="factor to metres (0.001 for mm)")
     q.add_argument("--grasp-type", action="append", help="a grasp type it suits (repeatable)")
     q.add_argument("-o", "--output",

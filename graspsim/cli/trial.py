@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 
+from graspsim.cli._numbers import nonnegative_int, positive_float
 from graspsim.cli.live import LiveViewing, add_live_args
+from graspsim.model.text import json_text
 from graspsim.types import GRASP_TYPES
 
 
@@ -26,8 +27,9 @@ def register(subparsers) -> None:
                         "the rule-based plan")
     p.add_argument("--rule", action="store_true",
                    help="use the rule-based plan even when a shipped plan exists")
-    p.add_argument("--seed", type=int, default=0, help="seed of the pose jitter (default 0)")
-    p.add_argument("--accel", type=float, default=9.81,
+    p.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of the pose jitter (default 0)")
+    p.add_argument("--accel", type=positive_float, default=9.81,
                    help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp)")
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
     p.add_argument("--rrd", metavar="PATH",
@@ -99,7 +101,7 @@ def _trial_with(args: argparse.Namespace, hand, obj, live: LiveViewing, plan) ->
         out = result.to_dict()
         if wrote:
             out["wrote"] = wrote
-        print(json.dumps(out))
+        print(json_text(out))
         return 0
     print(format_result(result))
     if wrote:

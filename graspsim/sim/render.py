@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import SimulationError
-from graspsim.sim.bullet import connect_direct, pybullet, pybullet_data
+from graspsim.sim.bullet import connect_direct, load_urdf, pybullet, pybullet_data
 
 
 def camera_image(client: int, target, distance: float, yaw: float = 35.0, pitch: float = -30.0,
@@ -68,9 +68,9 @@ def object_picture(spec, size: int = 1024) -> Picture:
     client = connect_direct()
     try:
         pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
-        pybullet.loadURDF("plane.urdf", physicsClientId=client)
+        load_urdf("plane.urdf", physicsClientId=client)
         with tempfile.TemporaryDirectory() as tmp:
-            body = pybullet.loadURDF(str(_urdf_with_absolute_meshes(spec.urdf_path, Path(tmp))),
+            body = load_urdf(str(_urdf_with_absolute_meshes(spec.urdf_path, Path(tmp))),
                                      list(xyz), list(quat), useFixedBase=True,
                                      physicsClientId=client)
         extent = max(float(max(spec.size)), 0.01)
@@ -183,7 +183,7 @@ def grasp_picture(hand, q, base: np.ndarray, obj, object_pose: np.ndarray,
         look = pybullet.createVisualShape(pybullet.GEOM_PLANE, rgbaColor=[0.82, 0.8, 0.76, 1],
                                           physicsClientId=client)
         pybullet.createMultiBody(0, plane, look, physicsClientId=client)
-        hand_id = pybullet.loadURDF(str(hand.urdf_path), base[:3, 3].tolist(),
+        hand_id = load_urdf(str(hand.urdf_path), base[:3, 3].tolist(),
                                     matrix_to_quat(base).tolist(), useFixedBase=True,
                                     physicsClientId=client)
         by_name = {pybullet.getJointInfo(hand_id, i, physicsClientId=client)[1].decode(): i
@@ -191,7 +191,7 @@ def grasp_picture(hand, q, base: np.ndarray, obj, object_pose: np.ndarray,
         for name, value in zip(hand.joint_names, np.asarray(q, dtype=float), strict=False):
             pybullet.resetJointState(hand_id, by_name[name], float(value),
                                      physicsClientId=client)
-        obj_id = pybullet.loadURDF(str(obj.urdf_path), object_pose[:3, 3].tolist(),
+        obj_id = load_urdf(str(obj.urdf_path), object_pose[:3, 3].tolist(),
                                    matrix_to_quat(object_pose).tolist(), useFixedBase=True,
                                    physicsClientId=client)
         from graspsim.hands.kinematics import HandKinematics
