@@ -205,8 +205,9 @@ MUTATIONS: tuple[Mutation, ...] = (
       '"reason": o.skipped if r is None else "",',
       ("tests/pipeline/test_demo.py",), "results.csv loses the failure reason"),
     M("results-not-flushed", "graspsim/pipeline/report.py",
-      "        self._writer.writerows(event_rows(event))\n        self._fh.flush()",
-      "        self._writer.writerows(event_rows(event))",
+      "        self._writer.writerow(outcome_row(event.grasp, event.outcome))\n"
+      "        self._fh.flush()",
+      "        self._writer.writerow(outcome_row(event.grasp, event.outcome))\n",
       ("tests/pipeline/test_pipeline.py",), "results rows stay in a buffer until the end"),
 )
 
