@@ -122,9 +122,9 @@ MUTATIONS: tuple[Mutation, ...] = (
       ("tests/glove/test_glove_protocol.py", "tests/glove/test_glove_serial.py"),
       "lost records counted rounding down"),
     M("parser-resync-skips-zero-check", "graspsim/glove/protocol.py",
-      "if b[p + size - 1] == 0 and b.find(b\"\\x00\", p + 1, p + size - 1) < 0:\n"
-      "                skipped",
-      "if b[p + size - 1] == 0:\n                skipped",
+      "return (self._is_header[b[p]] and b[end] == 0\n"
+      "                and b.find(b\"\\x00\", p + 1, end) < 0)",
+      "return (self._is_header[b[p]] and b[end] == 0)",
       ("tests/glove/test_glove_protocol.py", "tests/glove/test_glove_serial.py"),
       "resync accepts a record with a terminator inside it"),
     M("parser-resync-never-advances", "graspsim/glove/protocol.py",

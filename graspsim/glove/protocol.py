@@ -82,23 +82,24 @@ class ParsedRecords:
         return int(self.values.shape[0])
 
 
-class RecordParser:
-    """Incremental record parser: ``feed(bytes)`` returns the complete valid records so far.
+class FramedRecordParser:
+    """Shared block-validate / resync loop for fixed-size binary records (no I/O).
+
+    ``feed(bytes)`` returns the complete valid records so far as ``ParsedRecords``. While in
+    sync it checks whole blocks of records at once (a few by plain byte checks, many with
+    numpy), accepts the good prefix and, at the first bad record, loses sync and resynchronises
+    on the next candidate start whose record checks out. A subclass sets the record size and
+    implements the hooks ``_valid_at`` (one record at a byte offset), ``_valid_rows`` (a (k,
+    size) block -> k bools), ``_next_start`` (the next candidate record start), ``_empty`` and
+    ``_decode`` (accepted rows -> ``ParsedRecords``).
 
     Counters: ``frames`` (valid records), ``dropped`` (corrupt records discarded, estimated
     as the skipped bytes in record lengths rounded up, at least one per loss of sync), ``resyncs``
-    (times sync was lost and regained), ``skipped_bytes``.
+    (times sync was lost and regained), ``skipped_bytes``, ``bytes_seen``.
     """
 
-    def __init__(self, n_sensors: int, status: bool = False, headers: bytes = b"GS"):
-        if n_sensors < 1:
-            raise ValueError("n_sensors must be positive")
-        self.n_sensors = n_sensors
-        self.status = status
-        self.headers = bytes(headers)
-        self.size = record_size(n_sensors, status)
-        self._is_header = np.zeros(256, dtype=bool)
-        self._is_header[list(self.headers)] = True
+    def __init__(self, size: int):
+        self.size = size
         self._rest = b""
         self._lost = -1  # bytes skipped since sync was lost; -1 when in sync
         self.frames = 0
@@ -122,6 +123,32 @@ class RecordParser:
         return {"frames": self.frames, "dropped": self.dropped, "resyncs": self.resyncs,
                 "skipped_bytes": self.skipped_bytes}
 
+    # -- hooks -------------------------------------------------------------------------------
+    def _valid_at(self, b: bytes, p: int) -> bool:
+        """Whether the ``size`` bytes of ``b`` at ``p`` (all present) form a valid record."""
+        raise NotImplementedError
+
+    def _valid_rows(self, block: np.ndarray) -> np.ndarray:
+        """Validity of every row of a (k, size) uint8 block, as k bools."""
+        raise NotImplementedError
+
+    def _next_start(self, b: bytes, p: int, pos: int) -> int:
+        """``p`` if a record may start there, else the next such position (``len(b)`` if none).
+
+        ``pos`` is where this resync step began (the result may keep a partial header at the
+        end of ``b`` but never goes before ``pos``).
+        """
+        raise NotImplementedError
+
+    def _empty(self) -> ParsedRecords:
+        """The result of a ``feed`` that finished no record."""
+        raise NotImplementedError
+
+    def _decode(self, rec: np.ndarray) -> ParsedRecords:
+        """Decode accepted rows (k >= 1, size) uint8 into ``ParsedRecords``."""
+        raise NotImplementedError
+
+    # -- framing -----------------------------------------------------------------------------
     def feed(self, data: bytes) -> ParsedRecords:
         """Consume bytes; return every complete, valid record they finish."""
         self.bytes_seen += len(data)
@@ -138,16 +165,11 @@ class RecordParser:
                 block = arr[pos:pos + k * size].reshape(k, size)
                 if k <= _SMALL_BLOCK:  # a few records: plain byte checks are cheaper
                     good = 0
-                    is_header, find = self._is_header, b.find
-                    while good < k:
-                        p = pos + good * size
-                        if not (is_header[b[p]] and b[p + size - 1] == 0
-                                and find(b"\x00", p + 1, p + size - 1) < 0):
-                            break
+                    valid_at = self._valid_at
+                    while good < k and valid_at(b, pos + good * size):
                         good += 1
                 else:
-                    ok = (block[:, -1] == 0) & self._is_header[block[:, 0]]
-                    ok &= (block[:, 1:-1] != 0).all(axis=1)
+                    ok = self._valid_rows(block)
                     good = k if ok.all() else int(np.argmin(ok))
                 if good:
                     accepted.append(block[:good])
@@ -160,28 +182,23 @@ class RecordParser:
                 break
         self._rest = b[pos:]
         if not accepted:
-            return ParsedRecords(np.empty((0, self.n_sensors), np.uint8),
-                                 np.empty(0, np.uint8) if self.status else None,
-                                 np.empty(0, np.uint8))
+            return self._empty()
         rec = accepted[0] if len(accepted) == 1 else np.concatenate(accepted)
         self.frames += rec.shape[0]
-        values = rec[:, 1:1 + self.n_sensors].copy()
-        status = rec[:, 1 + self.n_sensors].copy() if self.status else None
-        return ParsedRecords(values, status, rec[:, 0].copy())
+        return self._decode(rec)
 
     def _resync(self, b: bytes, pos: int) -> tuple[int, bool]:
         """Out of sync at ``pos``: skip to the next valid record; return (position, found)."""
         n, size = len(b), self.size
         p = pos
         while True:
-            if p < n and not self._is_header[b[p]]:
-                p = self._next_header(b, p + 1)
-            if p >= n or n - p < size:
+            p = self._next_start(b, p, pos)
+            if n - p < size:
                 p = min(p, n)
                 self._lost += p - pos
                 self.skipped_bytes += p - pos
                 return p, False
-            if b[p + size - 1] == 0 and b.find(b"\x00", p + 1, p + size - 1) < 0:
+            if self._valid_at(b, p):
                 skipped = self._lost + (p - pos)
                 self.skipped_bytes += p - pos
                 self.resyncs += 1
@@ -189,6 +206,50 @@ class RecordParser:
                 self._lost = -1
                 return p, True
             p += 1
+
+
+class RecordParser(FramedRecordParser):
+    """Incremental record parser: ``feed(bytes)`` returns the complete valid records so far.
+
+    Counters: ``frames`` (valid records), ``dropped`` (corrupt records discarded, estimated
+    as the skipped bytes in record lengths rounded up, at least one per loss of sync), ``resyncs``
+    (times sync was lost and regained), ``skipped_bytes``.
+    """
+
+    def __init__(self, n_sensors: int, status: bool = False, headers: bytes = b"GS"):
+        if n_sensors < 1:
+            raise ValueError("n_sensors must be positive")
+        super().__init__(record_size(n_sensors, status))
+        self.n_sensors = n_sensors
+        self.status = status
+        self.headers = bytes(headers)
+        self._is_header = np.zeros(256, dtype=bool)
+        self._is_header[list(self.headers)] = True
+
+    def _valid_at(self, b: bytes, p: int) -> bool:
+        end = p + self.size - 1
+        return (self._is_header[b[p]] and b[end] == 0
+                and b.find(b"\x00", p + 1, end) < 0)
+
+    def _valid_rows(self, block: np.ndarray) -> np.ndarray:
+        ok = (block[:, -1] == 0) & self._is_header[block[:, 0]]
+        ok &= (block[:, 1:-1] != 0).all(axis=1)
+        return ok
+
+    def _next_start(self, b: bytes, p: int, pos: int) -> int:
+        if p < len(b) and not self._is_header[b[p]]:
+            return self._next_header(b, p + 1)
+        return p
+
+    def _empty(self) -> ParsedRecords:
+        return ParsedRecords(np.empty((0, self.n_sensors), np.uint8),
+                             np.empty(0, np.uint8) if self.status else None,
+                             np.empty(0, np.uint8))
+
+    def _decode(self, rec: np.ndarray) -> ParsedRecords:
+        values = rec[:, 1:1 + self.n_sensors].copy()
+        status = rec[:, 1 + self.n_sensors].copy() if self.status else None
+        return ParsedRecords(values, status, rec[:, 0].copy())
 
     def _next_header(self, b: bytes, start: int) -> int:
         best = len(b)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from graspsim.glove.protocol import ParsedRecords
+from graspsim.glove.protocol import FramedRecordParser, ParsedRecords
 
 HEADER = b"\xa5\x5a"
 N_CHANNELS = 9
@@ -21,7 +21,6 @@ RATE_HZ = 60.0
 POLL = b"G"
 START = b"S"
 STOP = b"\x03"
-_SMALL_BLOCK = 8
 
 
 def _crc8_table() -> np.ndarray:
@@ -73,7 +72,7 @@ def encode_frames(start_seq: int, counts: np.ndarray) -> bytes:
     return np.hstack([head, body, _crc8_rows(body)[:, None]]).tobytes()
 
 
-class StretchFrameParser:
+class StretchFrameParser(FramedRecordParser):
     """Incremental parser: ``feed(bytes)`` returns the complete valid frames so far.
 
     Counters: ``frames`` (valid frames), ``dropped`` (corrupt frames discarded, estimated from
@@ -86,74 +85,42 @@ class StretchFrameParser:
     status = False
 
     def __init__(self) -> None:
-        self.size = FRAME_SIZE
-        self._rest = b""
-        self._lost = -1  # bytes skipped since sync was lost; -1 when in sync
+        super().__init__(FRAME_SIZE)
         self._last_seq: int | None = None
-        self.frames = 0
-        self.dropped = 0
-        self.resyncs = 0
-        self.skipped_bytes = 0
         self.seq_gaps = 0
-        self.bytes_seen = 0
 
     def reset(self) -> None:
         """Forget buffered bytes and the last sequence number (counters are kept)."""
-        self._rest = b""
-        self._lost = -1
+        super().reset()
         self._last_seq = None
-
-    @property
-    def pending(self) -> int:
-        """Bytes buffered, waiting for the rest of a frame."""
-        return len(self._rest)
 
     def counters(self) -> dict[str, int]:
         """The parser's counters as a dict."""
-        return {"frames": self.frames, "dropped": self.dropped, "resyncs": self.resyncs,
-                "skipped_bytes": self.skipped_bytes, "seq_gaps": self.seq_gaps}
+        return {**super().counters(), "seq_gaps": self.seq_gaps}
 
     def _valid_at(self, b: bytes, p: int) -> bool:
         return (b[p:p + 2] == HEADER
                 and crc8(b[p + 2:p + FRAME_SIZE - 1]) == b[p + FRAME_SIZE - 1])
 
-    def feed(self, data: bytes) -> ParsedRecords:
-        """Consume bytes; return every complete, valid frame they finish."""
-        self.bytes_seen += len(data)
-        b = self._rest + bytes(data) if self._rest else bytes(data)
-        n, size = len(b), FRAME_SIZE
-        arr = np.frombuffer(b, dtype=np.uint8)
-        accepted: list[np.ndarray] = []
-        pos = 0
-        while True:
-            if self._lost < 0:
-                k = (n - pos) // size
-                if k == 0:
-                    break
-                block = arr[pos:pos + k * size].reshape(k, size)
-                if k <= _SMALL_BLOCK:
-                    good = 0
-                    while good < k and self._valid_at(b, pos + good * size):
-                        good += 1
-                else:
-                    ok = (block[:, 0] == HEADER[0]) & (block[:, 1] == HEADER[1])
-                    ok &= _crc8_rows(block[:, 2:-1]) == block[:, -1]
-                    good = k if ok.all() else int(np.argmin(ok))
-                if good:
-                    accepted.append(block[:good])
-                    pos += good * size
-                if good == k:
-                    break
-                self._lost = 0
-            pos, found = self._resync(b, pos)
-            if not found:
-                break
-        self._rest = b[pos:]
-        if not accepted:
-            return ParsedRecords(np.empty((0, N_CHANNELS), np.uint16), None,
-                                 np.empty(0, np.uint8))
-        rec = accepted[0] if len(accepted) == 1 else np.concatenate(accepted)
-        self.frames += rec.shape[0]
+    def _valid_rows(self, block: np.ndarray) -> np.ndarray:
+        ok = (block[:, 0] == HEADER[0]) & (block[:, 1] == HEADER[1])
+        ok &= _crc8_rows(block[:, 2:-1]) == block[:, -1]
+        return ok
+
+    def _next_start(self, b: bytes, p: int, pos: int) -> int:
+        if b[p:p + 2] == HEADER:
+            return p
+        n = len(b)
+        i = b.find(HEADER, p + 1)
+        p = n if i < 0 else i
+        if p == n and n - 1 >= pos and b.endswith(HEADER[:1]):
+            p = n - 1  # keep a trailing A5: it may start the next header
+        return p
+
+    def _empty(self) -> ParsedRecords:
+        return ParsedRecords(np.empty((0, N_CHANNELS), np.uint16), None, np.empty(0, np.uint8))
+
+    def _decode(self, rec: np.ndarray) -> ParsedRecords:
         seq = rec[:, 2].copy()
         self._count_gaps(seq)
         values = np.ascontiguousarray(rec[:, 3:3 + 2 * N_CHANNELS]).view("<u2").astype(np.uint16)
@@ -166,27 +133,3 @@ class StretchFrameParser:
         if s.size > 1:
             self.seq_gaps += int(((np.diff(s) - 1) % 256).sum())
         self._last_seq = int(s[-1])
-
-    def _resync(self, b: bytes, pos: int) -> tuple[int, bool]:
-        """Out of sync at ``pos``: skip to the next valid frame; return (position, found)."""
-        n, size = len(b), FRAME_SIZE
-        p = pos
-        while True:
-            if b[p:p + 2] != HEADER:
-                i = b.find(HEADER, p + 1)
-                p = n if i < 0 else i
-                if p == n and n - 1 >= pos and b.endswith(HEADER[:1]):
-                    p = n - 1  # keep a trailing A5: it may start the next header
-            if n - p < size:
-                p = min(p, n)
-                self._lost += p - pos
-                self.skipped_bytes += p - pos
-                return p, False
-            if self._valid_at(b, p):
-                skipped = self._lost + (p - pos)
-                self.skipped_bytes += p - pos
-                self.resyncs += 1
-                self.dropped += max(1, -(-skipped // size))
-                self._lost = -1
-                return p, True
-            p += 1
