@@ -53,6 +53,11 @@ class GloveEmulator:
                              f"expected {sensors}")
         self.frames = np.clip(np.rint(frames), 1, 254).astype(np.uint8)
         self.sensors, self.status = sensors, status
+        self._init_stream_state(rate_hz, corrupt, drop, stall_after)
+
+    def _init_stream_state(self, rate_hz: float, corrupt: float, drop: float,
+                           stall_after: float | None) -> None:
+        """Stream settings, counters and the (not yet opened) pty, shared by every glove family."""
         self.rate_hz = rate_hz
         self.corrupt, self.drop, self.stall_after = corrupt, drop, stall_after
         self.port: str | None = None

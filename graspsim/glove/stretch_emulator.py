@@ -41,16 +41,7 @@ class StretchGloveEmulator(GloveEmulator):
                              f"(frames, {sp.N_CHANNELS})")
         self.frames = np.clip(np.rint(frames), 0, 65535).astype(np.uint16)
         self.sensors, self.status = sp.N_CHANNELS, False
-        self.rate_hz = rate_hz
-        self.corrupt, self.drop, self.stall_after = corrupt, drop, stall_after
-        self.port: str | None = None
-        self.sent = self.corrupted = self.dropped = self.overflows = 0
-        self._master = self._slave = -1
-        self._thread: threading.Thread | None = None
-        self._running = threading.Event()
-        self._streaming = False
-        self._stream_start = 0.0
-        self._index = 0
+        self._init_stream_state(rate_hz, corrupt, drop, stall_after)
 
     def _record(self, header: bytes) -> bytes:
         """The next frame of the data (looping), with its sequence number."""
