@@ -46,3 +46,16 @@ def fraction(text: str) -> float:
     if not 0.0 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"expected a number from 0 to 1, got {text}")
     return value
+
+
+def finite_float(text: str) -> float:
+    """Any finite number (an offset that may be negative); nan and inf are refused."""
+    return _number(text, float)
+
+
+def nonnegative_float(text: str) -> float:
+    """A finite number >= 0 (a duration that may be zero)."""
+    value = _number(text, float)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text}")
+    return value

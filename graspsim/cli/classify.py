@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.model.text import json_text
 
@@ -262,41 +263,50 @@ def register(subparsers) -> None:
                        description="Labels come from a 'label' column, --labels FILE, or "
                        "folders DATA/<label>/*.txt (one grasp per file).")
     _add_data_args(t)
-    t.add_argument("--model", choices=MODEL_TYPES, required=True)
-    t.add_argument("-o", "--output", required=True, metavar="DIR")
+    t.add_argument("--model", choices=MODEL_TYPES, required=True,
+                   help="classifier family: per-class GMM or the torch MLP (mlp extra)")
+    t.add_argument("-o", "--output", required=True, metavar="DIR",
+                   help="folder to write the model (manifest.json + parameters) into")
     t.add_argument("--force", action="store_true", help="replace a classifier already in DIR")
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of training and evaluation splits (default 0)")
     t.add_argument("--name", help="model name in the manifest (default: folder name)")
     t.add_argument("--cv", choices=("auto", "loso", "kfold", "none"), default="auto",
                    help="evaluation recorded in the manifest (auto: loso if several subjects)")
     _add_gmm_args(t)
-    t.add_argument("--json", action="store_true")
+    t.add_argument("--json", action="store_true", help="print JSON only")
     t.set_defaults(func=cmd_train)
 
     e = sub.add_parser("eval", help="evaluate a classifier under a protocol")
     who = e.add_mutually_exclusive_group(required=True)
     who.add_argument("--model", metavar="DIR", help="stored model: its features and settings")
-    who.add_argument("--model-type", choices=MODEL_TYPES)
+    who.add_argument("--model-type", choices=MODEL_TYPES,
+                     help="train a fresh classifier of this family in each split")
     _add_data_args(e)
     e.add_argument("--protocol", choices=("seed002", "loso", "kfold", "none"), required=True,
                    help="seed002: 20 train/10 test per class; loso: leave one subject out; "
                    "kfold: stratified; none: test a stored model as is")
-    e.add_argument("--folds", type=int, default=5)
-    e.add_argument("--repeats", type=int, default=None)
-    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--folds", type=positive_int, default=5,
+                   help="kfold: number of folds (default 5)")
+    e.add_argument("--repeats", type=positive_int, default=None,
+                   help="seed002: random draws (default 10); kfold: repetitions (default 1)")
+    e.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of the splits and of training (default 0)")
     e.add_argument("--plot", metavar="PNG", help="write the confusion matrix as a PNG")
     _add_gmm_args(e)
-    e.add_argument("--json", action="store_true")
+    e.add_argument("--json", action="store_true", help="print JSON only")
     e.set_defaults(func=cmd_eval)
 
     r = sub.add_parser("predict", help="recognise the grasp in a recording")
-    r.add_argument("--model", required=True, metavar="DIR")
-    r.add_argument("recording")
-    r.add_argument("--column-map", metavar="MAP")
+    r.add_argument("--model", required=True, metavar="DIR",
+                   help="stored classifier: a name in classifiers/ or a folder")
+    r.add_argument("recording", help="recording to classify (graspsim CSV, .npz or text)")
+    r.add_argument("--column-map", metavar="MAP",
+                   help="column-map YAML for third-party text files")
     r.add_argument("--stream", action="store_true",
                    help="treat the file as a continuous stream (online, every grasp)")
     _add_unsegmented_arg(r)
-    r.add_argument("--json", action="store_true")
+    r.add_argument("--json", action="store_true", help="print JSON only")
     r.set_defaults(func=cmd_predict)
 
     p.set_defaults(func=lambda _a: (p.print_help(), 2)[1])
@@ -304,5 +314,7 @@ def register(subparsers) -> None:
 
 def _add_gmm_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--n-components", metavar="N|bic", help="GMM components per class")
-    p.add_argument("--covariance-type", choices=("full", "tied", "diag", "spherical"))
-    p.add_argument("--reg-covar", type=float)
+    p.add_argument("--covariance-type", choices=("full", "tied", "diag", "spherical"),
+                   help="GMM covariance form (default: the model's, full)")
+    p.add_argument("--reg-covar", type=positive_float,
+                   help="GMM: value added to covariance diagonals (default: the model's)")

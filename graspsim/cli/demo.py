@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from graspsim.cli._numbers import positive_int
+from graspsim.cli._numbers import nonnegative_int, positive_int
 from graspsim.cli.live import LiveViewing, add_live_args
 
 
@@ -26,7 +26,7 @@ def register(subparsers) -> None:
     p.add_argument("--recordings", default=None,
                    help="folder of subject folders of recordings (default: recordings/demo, "
                         "subjects the shipped classifiers were not trained on)")
-    p.add_argument("--seed", type=int, default=0,
+    p.add_argument("--seed", type=nonnegative_int, default=0,
                    help="session seed; each trial's seed derives from it, the recording, the "
                         "grasp's index in it and the hand (default 0)")
     p.add_argument("--no-rrd", action="store_true", help="do not write demo.rrd")

@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 
+from graspsim.cli._numbers import nonnegative_int, positive_int
 from graspsim.experiments.executors import BACKENDS
 
 
@@ -25,11 +26,11 @@ def register(subparsers) -> None:
     q.add_argument("spec", help="experiment YAML, or a shipped one by name (hands = "
                                 "experiments/hands.yaml)")
     q.add_argument("-o", "--output", required=True, metavar="OUT", help="results folder")
-    q.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    q.add_argument("--jobs", type=positive_int, default=1, help="worker processes (default 1)")
     q.add_argument("--backend", choices=BACKENDS, default="local",
                    help="local process pool (default) or ray")
     q.add_argument("--address", help="Ray cluster address (default: start a local Ray)")
-    q.add_argument("--chunk", type=int, default=10,
+    q.add_argument("--chunk", type=positive_int, default=10,
                    help="trials per task, all of one (hand, object) (default 10)")
     q.add_argument("--force", action="store_true",
                    help="replace a results folder holding another experiment")
@@ -44,11 +45,11 @@ def register(subparsers) -> None:
 
     q = sub.add_parser(
         "report", help="write report.md, report.html and plots from a results folder",
-        description="Success per hand x grasp type with Wilson 95 %% intervals, per object, "
+        description="Success per hand x grasp type with Wilson 95 % intervals, per object, "
                     "failure reasons, epsilon, sweep curves and a ranking of hands.")
     q.add_argument("results", help="results folder written by 'experiment run'")
     q.add_argument("-o", "--output", required=True, metavar="DIR", help="report folder")
-    q.add_argument("--rrd-failures", type=int, default=0, metavar="K",
+    q.add_argument("--rrd-failures", type=nonnegative_int, default=0, metavar="K",
                    help="re-run K failing trials with a rerun recording each (DIR/failures/)")
     q.add_argument("--force", action="store_true", help="replace an existing report")
     q.add_argument("--json", action="store_true", help="print the summary tables as JSON only")

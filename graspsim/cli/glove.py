@@ -25,7 +25,8 @@ def register(subparsers) -> None:
     e.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
                    help="glove family to emulate (stretch: seed 001, docs/stretch-glove.md)")
     e.add_argument("--recording", help="raw recording to play (default: synthetic data)")
-    e.add_argument("--sensors", type=int, choices=(18, 22), default=22)
+    e.add_argument("--sensors", type=int, choices=(18, 22), default=22,
+                   help="CyberGlove model: 18 or 22 sensors (default 22)")
     e.add_argument("--rate", type=positive_float, default=None,
                    help="stream rate in Hz (default 100; the stretch glove 60)")
     e.add_argument("--status", action="store_true", help="send the status byte")
@@ -34,7 +35,8 @@ def register(subparsers) -> None:
     e.add_argument("--drop", type=fraction, default=0.0, help="probability a record is dropped")
     e.add_argument("--stall-after", type=positive_float, default=None, metavar="S",
                    help="stop sending data after S seconds of streaming")
-    e.add_argument("--seed", type=nonnegative_int, default=0)
+    e.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of the synthetic data and of --corrupt/--drop (default 0)")
     e.add_argument("--duration", type=positive_float, default=None,
                    help="exit after this many seconds")
     e.set_defaults(func=_emulate)
@@ -42,16 +44,20 @@ def register(subparsers) -> None:
     r = sub.add_parser("record", help="record frames from a glove to a file",
                        description="Record from a serial glove (or emulator) to graspsim CSV.")
     r.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0 or a pty")
-    r.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove")
+    r.add_argument("--glove", choices=("cyberglove", "stretch"), default="cyberglove",
+                   help="glove family on the port (default cyberglove)")
     g = r.add_mutually_exclusive_group(required=True)
-    g.add_argument("--frames", type=positive_int)
-    g.add_argument("--seconds", type=positive_float)
-    r.add_argument("-o", "--output", required=True)
+    g.add_argument("--frames", type=positive_int, help="stop after this many frames")
+    g.add_argument("--seconds", type=positive_float, help="stop after this many seconds")
+    r.add_argument("-o", "--output", required=True,
+                   help="recording to write (.csv, flushed every frame)")
     r.add_argument("--force", action="store_true", help="replace an existing output file")
-    r.add_argument("--baud", type=positive_int, default=115200)
+    r.add_argument("--baud", type=positive_int, default=115200,
+                   help="serial speed (default 115200)")
     r.add_argument("--rate", type=positive_float, default=None,
                    help="set the glove sample rate (Hz)")
-    r.add_argument("--mode", choices=("stream", "poll"), default="stream")
+    r.add_argument("--mode", choices=("stream", "poll"), default="stream",
+                   help="stream: the glove sends continuously (S); poll: one G per frame")
     r.add_argument("--timeout", type=positive_float, default=2.0,
                    help="seconds without data = error")
     r.add_argument("--calibration", help="calibration YAML: write radians instead of raw")
@@ -61,32 +67,34 @@ def register(subparsers) -> None:
     p_replay = sub.add_parser("replay", help="summarise a recording",
                               description="Read a recording (graspsim CSV, .npz, or any text "
                               "file with --column-map) and print a summary.")
-    p_replay.add_argument("file")
+    p_replay.add_argument("file", help="recording to read")
     p_replay.add_argument("--column-map", help="column-map YAML for third-party text files")
     p_replay.add_argument("--lenient", action="store_true", help="skip malformed lines")
-    p_replay.add_argument("--json", action="store_true")
+    p_replay.add_argument("--json", action="store_true", help="print JSON only")
     p_replay.set_defaults(func=_replay)
 
     c = sub.add_parser("calibrate", help="fit a calibration from a calibration recording",
                        description="Fit gain/offset per sensor plus the thumb cross-coupling "
                        "term from a recording whose label column names the pose.")
-    c.add_argument("recording")
-    c.add_argument("-o", "--output", required=True)
-    c.add_argument("--column-map")
-    c.add_argument("--json", action="store_true")
+    c.add_argument("recording", help="labelled calibration recording (raw values)")
+    c.add_argument("-o", "--output", required=True, help="calibration YAML to write")
+    c.add_argument("--column-map", help="column-map YAML for third-party text files")
+    c.add_argument("--json", action="store_true", help="print JSON only")
     c.set_defaults(func=_calibrate)
 
     s = sub.add_parser("synth", help="write a synthetic recording set",
                        description="Synthetic subjects x grasp types x trials, plus a "
                        "calibration recording and fitted calibration per subject.")
-    s.add_argument("--subjects", type=positive_int, default=8)
-    s.add_argument("--trials", type=positive_int, default=10)
-    s.add_argument("--seed", type=nonnegative_int, default=2004)
-    s.add_argument("--rate", type=positive_float, default=50.0)
+    s.add_argument("--subjects", type=positive_int, default=8, help="subjects (default 8)")
+    s.add_argument("--trials", type=positive_int, default=10,
+                   help="trials per subject and grasp type (default 10)")
+    s.add_argument("--seed", type=nonnegative_int, default=2004, help="seed (default 2004)")
+    s.add_argument("--rate", type=positive_float, default=50.0,
+                   help="sample rate in Hz (default 50)")
     s.add_argument("--prefix", default="s",
                    help="subject name prefix (default s: s01, s02, ...)")
-    s.add_argument("-o", "--output", required=True)
-    s.add_argument("--json", action="store_true")
+    s.add_argument("-o", "--output", required=True, help="folder to write the set into")
+    s.add_argument("--json", action="store_true", help="print JSON only")
     s.set_defaults(func=_synth)
 
     from graspsim.cli.stretch import register_glove_commands

@@ -6,6 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
+from graspsim.cli._numbers import finite_float, positive_float, positive_int
 from graspsim.errors import SpecError
 from graspsim.model.text import json_text
 
@@ -188,11 +189,11 @@ def register(subparsers) -> None:
     b = sub.add_parser("build", help="write the URDF of a hand (deterministic)")
     b.add_argument("hand", help="hand name in models/ or path to a folder / hand.yaml")
     b.add_argument("-o", "--output", help="output folder (hand.yaml + hand.urdf)")
-    b.add_argument("--hand-length", type=float, help="human hand: hand length in m")
-    b.add_argument("--alpha", type=float, help="human hand: thumb abduction offset (deg)")
-    b.add_argument("--gamma", type=float, help="human hand: thumb roll offset (deg)")
+    b.add_argument("--hand-length", type=positive_float, help="human hand: hand length in m")
+    b.add_argument("--alpha", type=finite_float, help="human hand: thumb abduction offset (deg)")
+    b.add_argument("--gamma", type=finite_float, help="human hand: thumb roll offset (deg)")
     b.add_argument("--bone-lengths", help="human hand: JSON file finger -> lengths (m)")
-    b.add_argument("--synergies", type=int, metavar="M",
+    b.add_argument("--synergies", type=positive_int, metavar="M",
                    help="a variant driven by M motors along the hand's PMDs (needs -o)")
     b.add_argument("--basis", help="PMD basis folder (default: models/<hand>/pmd)")
     b.add_argument("--force", action="store_true", help="overwrite the variant's hand.yaml")
@@ -200,7 +201,7 @@ def register(subparsers) -> None:
     b.set_defaults(func=_build)
 
     c = sub.add_parser("check", help="load in PyBullet: DOF, limits, masses, self-collisions")
-    c.add_argument("hand")
+    c.add_argument("hand", help="hand name in models/ or a folder with hand.yaml")
     c.add_argument("--json", action="store_true", help="print JSON only")
     c.set_defaults(func=_check)
 
@@ -215,7 +216,7 @@ def register(subparsers) -> None:
                    help="with --grasp: which posture (default closed)")
     r.add_argument("--compare", metavar="A,B,...",
                    help="several hands side by side on one sheet, at one scale")
-    r.add_argument("-o", "--output", default="hand.png")
-    r.add_argument("--width", type=int, default=640)
-    r.add_argument("--height", type=int, default=480)
+    r.add_argument("-o", "--output", default="hand.png", help="PNG to write (default hand.png)")
+    r.add_argument("--width", type=positive_int, default=640, help="image width in pixels")
+    r.add_argument("--height", type=positive_int, default=480, help="image height in pixels")
     r.set_defaults(func=_render)

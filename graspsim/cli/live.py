@@ -11,6 +11,7 @@ import argparse
 import sys
 import time
 
+from graspsim.cli._numbers import nonnegative_float
 from graspsim.errors import GraspSimError
 
 
@@ -31,7 +32,7 @@ def add_live_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--grpc-port", default=None, metavar="PORT",
                    help=f"--serve-web / --view: the gRPC port (default {DEFAULT_GRPC_PORT}, or "
                         "a free one if that is taken)")
-    p.add_argument("--linger", type=float, default=None, metavar="S",
+    p.add_argument("--linger", type=nonnegative_float, default=None, metavar="S",
                    help="--serve-web: keep serving this long after the session ends (default: "
                         "until Ctrl-C on a terminal, not at all otherwise)")
 

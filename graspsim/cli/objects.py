@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from graspsim.cli._numbers import positive_float, positive_int
 from graspsim.errors import SpecError
 from graspsim.model.text import json_text
 
@@ -172,9 +173,10 @@ def register(subparsers) -> None:
                        "its meshes) as an object folder.")
     q.add_argument("mesh", help="mesh file (.obj, .stl, .ply) or object URDF (.urdf)")
     q.add_argument("--name", required=True, help="object name (folder name)")
-    q.add_argument("--mass", type=float, help="mass in kg (required for a mesh; a URDF's "
+    q.add_argument("--mass", type=positive_float, help="mass in kg (required for a mesh; a URDF's "
                    "<inertial> mass otherwise)")
-    q.add_argument("--scale", type=float, default=1.0, help="factor to metres (0.001 for mm)")
+    q.add_argument("--scale", type=positive_float, default=1.0,
+                   help="factor to metres (0.001 for mm)")
     q.add_argument("--grasp-type", action="append", help="a grasp type it suits (repeatable)")
     q.add_argument("-o", "--output",
                    help="output folder (default ./objects/NAME, found by name from this folder)")
@@ -185,8 +187,8 @@ def register(subparsers) -> None:
     q = sub.add_parser("render", help="render an object on the table to a PNG (tiny renderer)")
     q.add_argument("name", help="object name or path")
     q.add_argument("-o", "--output", required=True, help="PNG file to write")
-    q.add_argument("--width", type=int, default=640)
-    q.add_argument("--height", type=int, default=480)
+    q.add_argument("--width", type=positive_int, default=640, help="image width in pixels")
+    q.add_argument("--height", type=positive_int, default=480, help="image height in pixels")
     q.set_defaults(func=_render)
 
     q = sub.add_parser("build", help="regenerate object URDFs from their object.yaml")

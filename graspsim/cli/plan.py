@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from graspsim.cli._numbers import nonnegative_int, positive_int
 from graspsim.types import GRASP_TYPES
 
 
@@ -24,10 +25,11 @@ def register(subparsers) -> None:
     p.add_argument("--object", help="object name or object.yaml path")
     p.add_argument("--grasp", help=f"grasp type ({', '.join(GRASP_TYPES)}); default: every "
                                    "type the object suits and the hand has")
-    p.add_argument("--budget", type=int, default=480, help="stage-1 candidates (default 480)")
-    p.add_argument("--top-k", type=int, default=4, help="stage-2 candidates (default 4)")
-    p.add_argument("--seeds", type=int, default=4, help="stage-2 seeds each (default 4)")
-    p.add_argument("--seed", type=int, default=0, help="search seed (default 0)")
+    p.add_argument("--budget", type=positive_int, default=480,
+                   help="stage-1 candidates (default 480)")
+    p.add_argument("--top-k", type=positive_int, default=4, help="stage-2 candidates (default 4)")
+    p.add_argument("--seeds", type=positive_int, default=4, help="stage-2 seeds each (default 4)")
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="search seed (default 0)")
     p.add_argument("--out", metavar="PATH",
                    help="plan file (one case) or folder (several); default: print only")
     p.add_argument("--library", action="store_true",

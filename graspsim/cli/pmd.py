@@ -6,6 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from graspsim.cli._numbers import (
+    fraction,
+    nonnegative_float,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
 from graspsim.errors import GraspSimError
 from graspsim.model.text import json_text
 
@@ -31,12 +38,13 @@ def _groups(text: str | None):
 def _protocol_args(p: argparse.ArgumentParser) -> None:
     from graspsim.glove.pmd_protocol import SEED_ALPHA, SEED_N, SESSION_PARAMS, THIN_DEG
 
-    p.add_argument("--alpha", type=float, default=SEED_ALPHA, help="Eq. (1) alpha (seed 0.8)")
-    p.add_argument("--N", type=float, default=SEED_N, help="Eq. (1) N (seed 3^13)")
-    p.add_argument("--scale", type=float, default=SESSION_PARAMS.scale,
+    p.add_argument("--alpha", type=positive_float, default=SEED_ALPHA,
+                   help="Eq. (1) alpha (seed 0.8)")
+    p.add_argument("--N", type=positive_float, default=SEED_N, help="Eq. (1) N (seed 3^13)")
+    p.add_argument("--scale", type=positive_float, default=SESSION_PARAMS.scale,
                    help="multiplies the Eq. (1) sizes (default 1.5e-4: 183..225 samples a "
                         "group)")
-    p.add_argument("--thin", type=float, default=THIN_DEG,
+    p.add_argument("--thin", type=nonnegative_float, default=THIN_DEG,
                    help="a frame counts when a joint moved this many degrees since the last "
                         "counted frame (5 raw counts without a calibration)")
 
@@ -114,17 +122,17 @@ def register(subparsers) -> None:
     p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
 
     s = sub.add_parser("synth", help="write a synthetic 17-group session (deterministic)")
-    s.add_argument("-o", "--output", required=True)
-    s.add_argument("--subjects", type=int, default=3)
-    s.add_argument("--seed", type=int, default=13)
-    s.add_argument("--rate", type=float, default=100.0, help="glove rate (Hz)")
+    s.add_argument("-o", "--output", required=True, help="session folder to write")
+    s.add_argument("--subjects", type=positive_int, default=3, help="subjects (default 3)")
+    s.add_argument("--seed", type=nonnegative_int, default=13, help="seed (default 13)")
+    s.add_argument("--rate", type=positive_float, default=100.0, help="glove rate (Hz)")
     s.add_argument("--prefix", default="p", help="subject name prefix (p01, p02, ...)")
-    s.add_argument("--enslaving", type=float, default=None,
+    s.add_argument("--enslaving", type=fraction, default=None,
                    help="fix the share of curl fingers moved together have in common (0..1; "
                         "default: drawn per subject in 0.3-0.7)")
     _protocol_args(s)
     s.add_argument("--force", action="store_true", help="write into a non-empty folder")
-    s.add_argument("--json", action="store_true")
+    s.add_argument("--json", action="store_true", help="print JSON only")
     s.set_defaults(func=_synth)
 
     r = sub.add_parser("record", help="guided session: one recording per Table I group",
@@ -136,15 +144,16 @@ def register(subparsers) -> None:
     r.add_argument("-o", "--output", required=True, help="session folder")
     r.add_argument("--groups", help="comma-separated Table I ids (default all 17)")
     r.add_argument("--calibration", help="calibration YAML (thinning in degrees; copied)")
-    r.add_argument("--baud", type=int, default=115200)
-    r.add_argument("--rate", type=float, default=100.0, help="glove rate (Hz)")
-    r.add_argument("--seed", type=int, default=0, help="emulated subject")
-    r.add_argument("--speed", type=float, default=1.0,
+    r.add_argument("--baud", type=positive_int, default=115200,
+                   help="serial speed (default 115200)")
+    r.add_argument("--rate", type=positive_float, default=100.0, help="glove rate (Hz)")
+    r.add_argument("--seed", type=nonnegative_int, default=0, help="emulated subject")
+    r.add_argument("--speed", type=positive_float, default=1.0,
                    help="emulate: stream this many times faster than real time")
     r.add_argument("--no-wait", action="store_true", help="do not wait for Enter per group")
-    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--quiet", action="store_true", help="no prompts or progress lines")
     r.add_argument("--force", action="store_true", help="overwrite group files")
-    r.add_argument("--json", action="store_true")
+    r.add_argument("--json", action="store_true", help="print JSON only")
     _protocol_args(r)
     r.set_defaults(func=_record)
 
@@ -152,22 +161,23 @@ def register(subparsers) -> None:
     f.add_argument("sessions", nargs="+", help="session folders or group recordings")
     f.add_argument("--hand", default="sah", help="any hand with a mapping section")
     f.add_argument("-o", "--output", required=True, help="basis folder, e.g. models/sah/pmd")
-    f.add_argument("--origin", choices=("mode", "mean"), default="mode")
-    f.add_argument("--coverage", type=float, default=0.9, help="workspace box coverage")
+    f.add_argument("--origin", choices=("mode", "mean"), default="mode",
+                   help="PMD origin: the most frequent posture (seed 000, default) or the mean")
+    f.add_argument("--coverage", type=fraction, default=0.9, help="workspace box coverage")
     f.add_argument("--calibration", help="calibration for raw recordings (default: "
                    "calibration.yaml beside each)")
-    f.add_argument("--force", action="store_true")
-    f.add_argument("--json", action="store_true")
+    f.add_argument("--force", action="store_true", help="replace a basis already in the folder")
+    f.add_argument("--json", action="store_true", help="print JSON only")
     f.set_defaults(func=_fit)
 
     rp = sub.add_parser("report", help="figures + markdown of a basis, next to seed 000")
     rp.add_argument("basis", help="basis folder (manifest.json + basis.npz)")
-    rp.add_argument("-o", "--output", required=True)
+    rp.add_argument("-o", "--output", required=True, help="report folder (PNGs + report.md)")
     rp.add_argument("--heldout", nargs="*", default=None,
                     help="held-out grasp recordings for the reconstruction curve (default: "
                          "the shipped recordings/synthetic)")
-    rp.add_argument("--max-heldout", type=int, default=None,
+    rp.add_argument("--max-heldout", type=positive_int, default=None,
                     help="use at most this many held-out files")
-    rp.add_argument("--force", action="store_true")
-    rp.add_argument("--json", action="store_true")
+    rp.add_argument("--force", action="store_true", help="replace an existing report")
+    rp.add_argument("--json", action="store_true", help="print JSON only")
     rp.set_defaults(func=_report)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
+
 
 def register_glove_commands(sub) -> None:
     """Add the stretch-glove subcommands to the ``glove`` group."""
@@ -12,11 +14,12 @@ def register_glove_commands(sub) -> None:
                        description="Synthetic stretch-glove subjects with ground truth: per "
                        "subject a session (don/doff, eight refinement poses, free motion), a "
                        "test session, true joint angles (.npz) and truth YAML.")
-    s.add_argument("-o", "--output", required=True)
-    s.add_argument("--subjects", type=int, default=13)
-    s.add_argument("--seed", type=int, default=1)
-    s.add_argument("--free-seconds", type=float, default=65.0)
-    s.add_argument("--json", action="store_true")
+    s.add_argument("-o", "--output", required=True, help="folder to write the subjects into")
+    s.add_argument("--subjects", type=positive_int, default=13, help="subjects (default 13)")
+    s.add_argument("--seed", type=nonnegative_int, default=1, help="seed (default 1)")
+    s.add_argument("--free-seconds", type=positive_float, default=65.0,
+                   help="seconds of free motion per session (default 65)")
+    s.add_argument("--json", action="store_true", help="print JSON only")
     s.set_defaults(func=_stretch_synth)
 
     p = sub.add_parser("personalise", help="bone lengths and thumb offsets from a session",
@@ -26,9 +29,10 @@ def register_glove_commands(sub) -> None:
                        "estimator is calibrated on synthetic subjects (--population, --seed).")
     p.add_argument("session", help="stretch-glove session recording (raw stretch9, labelled)")
     p.add_argument("-o", "--output", required=True, help="subject YAML to write")
-    p.add_argument("--population", type=int, default=13, help="calibration subjects")
-    p.add_argument("--seed", type=int, default=1, help="seed of the calibration population")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--population", type=positive_int, default=13, help="calibration subjects")
+    p.add_argument("--seed", type=nonnegative_int, default=1,
+                   help="seed of the calibration population")
+    p.add_argument("--json", action="store_true", help="print JSON only")
     p.set_defaults(func=_personalise)
 
 

@@ -15,7 +15,10 @@ from graspsim.sim.decompose import convex_decomposition
 
 
 def run_cli(capsys, *argv):
-    code = main([str(a) for a in argv])
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse's own refusals (exit 2), as a user sees them
+        code = exc.code
     captured = capsys.readouterr()
     return code, captured.out, captured.err
 
