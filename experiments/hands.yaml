@@ -8,4 +8,4 @@ hands: [bh3, sah, human]
 objects: all
 grasp_types: suited
 seeds: 10
-plan: default
+plan: library   # shipped plans (models/<hand>/plans/) where they exist, rule plans elsewhere

@@ -34,10 +34,12 @@ class Chunk:
     keys: tuple[TrialKey, ...]
     trial: tuple[tuple[str, float], ...]  # fixed TrialConfig overrides of the spec
     context: tuple[tuple[str, str], ...]  # experiment name and spec hash
+    plan: str = "default"  # the spec's planner (PLANS in experiments/spec.py)
 
     def split(self) -> list[Chunk]:
         """One chunk per trial."""
-        return [Chunk(self.hand, self.object, (k,), self.trial, self.context) for k in self.keys]
+        return [Chunk(self.hand, self.object, (k,), self.trial, self.context, self.plan)
+                for k in self.keys]
 
 
 def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10) -> list[Chunk]:
@@ -53,7 +55,7 @@ def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10) -> list[Chunk]:
     for (hand, obj), group in groups.items():
         for i in range(0, len(group), size):
             chunks.append(Chunk(spec.hands[hand], spec.objects[obj], tuple(group[i:i + size]),
-                                trial, context))
+                                trial, context, spec.plan))
     return chunks
 
 
@@ -75,8 +77,13 @@ def _spec(kind: str, name: str):
     return _SPECS[(kind, name)]
 
 
-def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict) -> dict:
-    """Run one trial in the runner's world for (hand, object); always returns a row."""
+def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict,
+            planner: str = "default") -> dict:
+    """Run one trial in the runner's world for (hand, object); always returns a row.
+
+    ``planner`` "library" takes the hand's shipped plan of (object, type) when there is one;
+    otherwise, and for "default", the rule-based plan of ``sim.planner``.
+    """
     from graspsim.sim.trial import run_trial
 
     seed = trial_seed(key)
@@ -91,7 +98,9 @@ def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict) -> dic
             world.set_object_friction((lateral * scale, spinning, rolling))
         try:
             config = trial_config(fixed, key.params)
-            result = run_trial(world, key.grasp_type, config=config, seed=seed)
+            plan = runner.library_plan(hand, obj, key.grasp_type) if planner == "library" \
+                else None
+            result = run_trial(world, key.grasp_type, plan=plan, config=config, seed=seed)
         finally:
             if scale is not None:
                 world.set_object_friction(obj.friction)
@@ -117,7 +126,7 @@ def run_chunk(chunk: Chunk) -> list[dict]:
         return [failed_row(k, trial_seed(k), context, f"{type(exc).__name__}: {exc}")
                 for k in chunk.keys]
     fixed = dict(chunk.trial)
-    return [run_key(_RUNNER, hand, obj, key, fixed, context) for key in chunk.keys]
+    return [run_key(_RUNNER, hand, obj, key, fixed, context, chunk.plan) for key in chunk.keys]
 
 
 def _worker_init() -> None:

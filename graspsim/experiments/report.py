@@ -427,8 +427,11 @@ def rerun_failures(frame, manifest: dict, out: Path, k: int) -> list[dict]:
                 world.set_object_friction((lat * scale, spin, roll))
             recorder = TraceRecorder(world)
             world.on_step = recorder.observer()
+            plan = runner.library_plan(hand, obj, row["grasp_type"]) \
+                if spec.get("plan") == "library" else None
             try:
-                result = run_trial(world, row["grasp_type"], config=config, seed=int(row["seed"]))
+                result = run_trial(world, row["grasp_type"], plan=plan, config=config,
+                                   seed=int(row["seed"]))
             finally:
                 world.on_step = None
             write_trial_rrd(path, hand, recorder.trace(), result, obj)

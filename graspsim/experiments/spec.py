@@ -13,7 +13,8 @@ values). The schema::
       accel: [4.9, 9.81]         # TrialConfig fields (effort_scale, max_displacement, ...)
       friction_scale: [0.5, 1.0] # multiplies the object's lateral friction
     trial: {hold_time: 0.5}      # optional fixed TrialConfig overrides
-    plan: default                # the grasp planner (only ``default`` exists)
+    plan: default                # default: rule plans; library: the hand's shipped plans
+                                 # (models/<hand>/plans/) where they exist, rules elsewhere
 """
 
 from __future__ import annotations
@@ -38,7 +39,8 @@ TRIAL_PARAMETERS: tuple[str, ...] = tuple(
 #: Parameters applied to the world rather than to TrialConfig.
 WORLD_PARAMETERS: tuple[str, ...] = ("friction_scale",)
 PARAMETERS: tuple[str, ...] = (*TRIAL_PARAMETERS, *WORLD_PARAMETERS)
-PLANS: tuple[str, ...] = ("default",)
+#: Planners a spec may name: rule-based plans, or shipped plans first (issue 12).
+PLANS: tuple[str, ...] = ("default", "library")
 
 
 @dataclass(frozen=True)

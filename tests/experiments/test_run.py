@@ -123,8 +123,10 @@ def test_cli_run_json_and_errors(spec_file, tmp_path, capsys):
     assert main(["experiment", "run", str(path), "-o", str(tmp_path / "r"), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["ran"] == 1 and out["total"] == 1
-    assert main(["experiment", "run", str(path), "-o", str(tmp_path / "r"), "--jobs", "0"]) == 2
-    assert "--jobs" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as refused:  # argparse refuses it before anything runs
+        main(["experiment", "run", str(path), "-o", str(tmp_path / "r2"), "--jobs", "0"])
+    assert refused.value.code == 2 and "--jobs" in capsys.readouterr().err
+    assert not (tmp_path / "r2").exists()
 
 
 def test_experiment_reports_not_supported_for_a_hand_without_the_type(spec_file, tmp_path):
@@ -162,3 +164,26 @@ def test_friction_scale_reaches_the_object_and_is_undone():
             assert runner.world(hand, obj).object_friction == obj.friction
     assert rows[1.0]["status"] == rows[0.05]["status"] == "ok"
     assert rows[1.0]["success"] and not rows[0.05]["success"]  # a can as slippery as ice
+
+
+def test_library_planner_takes_the_shipped_plan_and_default_the_rule():
+    """sah pen_cap chuck: the shipped plan holds where the rule plan does not (issue 12)."""
+    from graspsim.hands import load_hand
+    from graspsim.scene import load_object
+    from graspsim.sim.trial import TrialRunner
+
+    hand, obj = load_hand("sah"), load_object("pen_cap")
+    ctx = {"experiment": "e", "spec_hash": "h"}
+    key = TrialKey("sah", "pen_cap", "chuck", 0)
+    with TrialRunner() as runner:
+        rows = {p: executors.run_key(runner, hand, obj, key, {}, ctx, p)
+                for p in ("default", "library")}
+    assert rows["library"]["status"] == rows["default"]["status"] == "ok"
+    assert rows["library"]["success"] and not rows["default"]["success"], rows
+
+
+def test_spec_plan_reaches_every_chunk(spec_file):
+    spec = load_experiment(spec_file(plan="library"))
+    chunks = make_chunks(spec, expand(spec), size=2)
+    assert {c.plan for c in chunks} == {"library"}
+    assert {c.plan for c in chunks[0].split()} == {"library"}
