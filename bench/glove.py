@@ -1,12 +1,18 @@
-"""Glove benchmark: parser throughput, read -> calibrated angles latency, synthetic-set baseline.
+"""Glove benchmark: parser throughput, read -> calibrated angles latency, synthetic-set baseline,
+peak memory of replaying (and classifying) a >= 200 MB CSV recording.
 
 Run: .venv/bin/python bench/glove.py  (prints figures, then one JSON line)
+     .venv/bin/python bench/glove.py --memory-only  (only the large-recording memory figure)
 """
 
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -83,8 +89,91 @@ def baseline_accuracy() -> dict:
             "qda_loso_accuracy": float(np.mean(qda))}
 
 
+_CHILD = """
+import resource, sys
+from graspsim.cli import main
+code = main(sys.argv[1:])
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, code)
+"""
+
+
+def write_large_recording(path: Path, target_bytes: int) -> tuple[int, int]:
+    """A long raw CSV of the shipped s01 rows, retimed at 50 Hz: (frames, channels).
+
+    Written in blocks (never held whole); rows keep their label and phase columns.
+    """
+    folder = data_dir("recordings") / "synthetic" / "s01"
+    header, bodies = None, []
+    for f in sorted(folder.glob("*_[0-9][0-9].csv")):
+        lines = f.read_text().splitlines()
+        start = next(i for i, line in enumerate(lines) if line.startswith("time,"))
+        header = header or lines[: start + 1]
+        bodies += [line.split(",", 1)[1] for line in lines[start + 1:]]
+    channels = len(header[-1].split(",")) - 3  # time, ..., label, phase
+    frames = 0
+    with open(path, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        written = fh.tell()
+        while written < target_bytes:
+            block = "".join(f"{(frames + i) / 50:.2f},{bodies[(frames + i) % len(bodies)]}\n"
+                            for i in range(20_000))
+            fh.write(block)
+            written += len(block)
+            frames += 20_000
+    return frames, channels
+
+
+def _child_peak_kib(args: list[str]) -> int:
+    """Peak resident set (KiB, ru_maxrss) of a fresh interpreter running ``graspsim ARGS``."""
+    out = subprocess.run([sys.executable, "-c", _CHILD, *args], capture_output=True, text=True,
+                         check=False)
+    last = out.stdout.strip().splitlines()[-1].split()
+    if len(last) != 2:
+        raise RuntimeError(f"child failed: {out.stderr[-500:]}")
+    return int(last[0])
+
+
+def large_recording_memory(target_mb: int = 210) -> dict:
+    """Peak RSS increase of ``glove replay`` and ``classify predict`` on a >= 200 MB CSV.
+
+    Each command runs in a fresh child process; the baseline is the same command on the first
+    2,000 frames of the same file (same imports, same model), so the difference is what the
+    large file costs. The ratio divides it by the decoded array, frames x channels x 4 bytes.
+    """
+    model = str(data_dir("classifiers") / "default")
+    with tempfile.TemporaryDirectory() as tmp:
+        big, small = Path(tmp) / "s01" / "long.csv", Path(tmp) / "s01" / "short.csv"
+        big.parent.mkdir()
+        cal = data_dir("recordings") / "synthetic" / "s01" / "calibration.yaml"
+        (big.parent / "calibration.yaml").write_text(cal.read_text())
+        frames, channels = write_large_recording(big, target_mb * 1_000_000)
+        with open(big) as src, open(small, "w") as dst:
+            for i, line in enumerate(src):
+                dst.write(line)
+                if i > 2_020:
+                    break
+        size = big.stat().st_size
+        decoded = frames * channels * 4
+        out = {"file_mb": size / 1e6, "frames": frames, "channels": channels,
+               "decoded_f32_mb": decoded / 1e6}
+        for name, args in (("replay", ["glove", "replay", "--json"]),
+                           ("predict", ["classify", "predict", "--model", model, "--json"])):
+            base = _child_peak_kib([*args, str(small)])
+            peak = _child_peak_kib([*args, str(big)])
+            extra = (peak - base) * 1024
+            out[f"{name}_peak_mb"] = peak * 1024 / 1e6
+            out[f"{name}_extra_mb"] = extra / 1e6
+            out[f"{name}_ratio"] = extra / decoded
+    return out
+
+
 def main() -> None:
     """Run every figure and print a final JSON line."""
+    if "--memory-only" in sys.argv:
+        mem = large_recording_memory()
+        _print_memory(mem)
+        print(json.dumps(mem))
+        return
     clean = parse_throughput()
     dirty = parse_throughput(corrupt=0.01)
     p50, p99 = frame_latency()
@@ -100,7 +189,19 @@ def main() -> None:
               f"leave-one-subject-out: nearest-class-mean {100 * base['ncm_loso_accuracy']:.1f} %"
               f", QDA {100 * base['qda_loso_accuracy']:.1f} %")
         result.update({k: v for k, v in base.items() if k != "ncm_per_subject"})
+    mem = large_recording_memory()
+    _print_memory(mem)
+    result.update(mem)
     print(json.dumps(result))
+
+
+def _print_memory(mem: dict) -> None:
+    print(f"large CSV: {mem['file_mb']:.0f} MB, {mem['frames']:,} frames x {mem['channels']} "
+          f"channels = {mem['decoded_f32_mb']:.0f} MB as float32")
+    for name in ("replay", "predict"):
+        print(f"  {name}: peak RSS {mem[f'{name}_peak_mb']:.0f} MB, "
+              f"+{mem[f'{name}_extra_mb']:.0f} MB over the same command on 2,000 frames = "
+              f"{mem[f'{name}_ratio']:.2f}x the float32 array (goal <= 2x)")
 
 
 if __name__ == "__main__":

@@ -148,3 +148,31 @@ def claim_output(path: str | os.PathLike, force: bool = False, folder: bool = Fa
         with contextlib.suppress(OSError):
             lock_path.unlink()
         fh.close()
+
+
+@contextlib.contextmanager
+def atomic_output(path: str | os.PathLike) -> Iterator[Path]:
+    """A temporary path beside ``path`` to write; renamed onto ``path`` only when complete.
+
+    The temporary file keeps the suffix (``np.savez`` adds none), is fsynced, then moved with
+    ``os.replace``: a crash or error mid-write leaves the old file (or none), never a partial
+    one under the final name. The temporary file is removed on failure.
+    """
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.partial-{os.getpid()}-{threading.get_ident()}"
+                         f"{path.suffix}")
+    try:
+        yield tmp
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    with contextlib.suppress(OSError):  # the rename itself survives a power cut
+        fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)

@@ -207,8 +207,12 @@ def segment_one(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpe
 def _peak(values: np.ndarray, rate: float, spec: FeatureSpec) -> float:
     """Largest RMS distance of any frame from the mean of the file's first ``rest_s``."""
     n0 = max(1, int(round(spec.rest_s * rate)))
-    d = values - values[:n0].mean(axis=0)
-    return float(np.sqrt(np.mean(d * d, axis=1)).max())
+    ref = values[:n0].mean(axis=0, dtype=np.float64)
+    peak = -np.inf
+    for a in range(0, len(values), 65536):  # in blocks: no frames-sized temporaries
+        d = values[a : a + 65536] - ref
+        peak = max(peak, float(np.sqrt(np.mean(d * d, axis=1)).max()))
+    return peak
 
 
 def _steady_detail(rec: Recording, seg) -> str:

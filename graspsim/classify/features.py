@@ -101,14 +101,16 @@ class FeatureSpec:
         return len(self.channels)
 
 
-def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None) -> tuple[np.ndarray, str]:
+def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None,
+                     in_place: bool = False) -> tuple[np.ndarray, str]:
     """The spec's channels over time, (frames, n_features), and their units.
 
     Calibrated radians when ``spec.calibrate`` and a calibration are given (or the recording
-    is already in angles), otherwise the raw values.
+    is already in angles), otherwise the raw values. ``in_place`` converts block by block into
+    the recording's own value buffer and returns a view of it (``rec.values`` is consumed:
+    no second frames-sized array for a long recording).
     """
     cal = calibration if spec.calibrate else None
-    values = to_radians(rec.values, rec.units, rec.channels, cal, strict=False, source=rec.source)
     units = "raw" if (rec.units == "raw" and cal is None) else "rad"
     channels = rec.channels
     missing = [c for c in spec.channels if c not in channels]
@@ -117,20 +119,32 @@ def recording_angles(rec: Recording, spec: FeatureSpec, calibration=None) -> tup
             f"{rec.source}: recording lacks feature channel(s) {missing} (has {list(channels)})"
         )
     index = [channels.index(c) for c in spec.channels]
-    return np.asarray(values, dtype=np.float64)[:, index], units
+    if not in_place:
+        values = to_radians(rec.values, rec.units, channels, cal, strict=False, source=rec.source)
+        return np.asarray(values, dtype=np.float64)[:, index], units
+    buf, k = rec.values, len(index)
+    for a in range(0, len(buf), _BLOCK):
+        block = to_radians(buf[a : a + _BLOCK], rec.units, channels, cal, strict=False,
+                           source=rec.source)  # a float64 copy: safe to overwrite its rows
+        buf[a : a + _BLOCK, :k] = block[:, index]
+    return buf[:, :k], units
+
+
+#: Frames converted at a time by ``recording_angles(in_place=True)``.
+_BLOCK = 65536
 
 
 def feature_vector(values: np.ndarray, segment, spec: FeatureSpec) -> np.ndarray:
     """The feature vector of one segment of (frames, n_features) values."""
     key = segment.key
     if spec.reduce == "keyframe":
-        x = values[key].copy()
+        x = np.array(values[key], dtype=np.float64)
     else:
         start = max(segment.hold_start, key - segment.window_frames + 1)
-        x = values[start : key + 1].mean(axis=0)
+        x = values[start : key + 1].mean(axis=0, dtype=np.float64)
     if spec.reference == "rest":
         if segment.rest_end <= segment.rest_start:
             raise RecordingError("this segment has no rest posture (a still or already-closed "
                                  "file): use reference: absolute in the feature spec")
-        x = x - values[segment.rest_start : segment.rest_end].mean(axis=0)
+        x = x - values[segment.rest_start : segment.rest_end].mean(axis=0, dtype=np.float64)
     return x

@@ -54,16 +54,15 @@ def thresholds(spec: FeatureSpec, units: str) -> tuple[float, float]:
 
 def segment_by_phases(phases, rate_hz: float, spec: FeatureSpec, source: str = "") -> GraspSegment:
     """The grasp of a one-grasp recording from its ``phase`` column."""
-    ph = np.asarray(phases)
-    hold = np.flatnonzero(ph == "hold")
-    if len(hold) == 0:
-        raise RecordingError(f"{source}: no 'hold' frames in the phase column")
-    h0 = int(hold[0])
+    ph = phases if isinstance(phases, (tuple, list)) else tuple(phases)
+    try:  # scanned up to the first hold only: a long stream is never copied into an array
+        h0 = ph.index("hold")
+    except ValueError:
+        raise RecordingError(f"{source}: no 'hold' frames in the phase column") from None
     h1 = h0 + 1
     while h1 < len(ph) and ph[h1] == "hold":
         h1 += 1
-    before = np.flatnonzero(ph[:h0] != "rest")
-    rest_end = int(before[0]) if len(before) else h0
+    rest_end = next((i for i in range(h0) if ph[i] != "rest"), h0)
     if rest_end == 0:
         raise RecordingError(f"{source}: no 'rest' frames before the grasp")
     rest_start = max(0, rest_end - frames(spec.rest_s, rate_hz))
@@ -176,8 +175,8 @@ def find_segments(values: np.ndarray, rate_hz: float, spec: FeatureSpec, units: 
     """All grasp segments of a continuous stream (frames, n_features), causally detected."""
     seg = StreamSegmenter(spec, rate_hz, units)
     found = []
-    for x in np.asarray(values, dtype=np.float64):
-        s = seg.push(x)
+    for x in values:  # one frame at a time: a float32 stream is never copied whole
+        s = seg.push(np.asarray(x, dtype=np.float64))
         if s is not None:
             found.append(s)
     return found

@@ -23,6 +23,7 @@ from graspsim.assets import resolve
 from graspsim.classify.features import FeatureSpec
 from graspsim.classify.gmm import COVARIANCE_TYPES, GMMGraspClassifier
 from graspsim.errors import GraspSimError, ModelStoreError
+from graspsim.safety import atomic_output
 
 FORMAT = "graspsim-classifier"
 FORMAT_VERSION = 1
@@ -82,7 +83,7 @@ def _json_safe(params: dict) -> dict:
 
 def _write_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
     """An .npz with fixed timestamps so the same parameters give the same bytes."""
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
+    with atomic_output(path) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
         for name in sorted(arrays):
             buf = io.BytesIO()
             np.lib.format.write_array(buf, np.ascontiguousarray(arrays[name]), allow_pickle=False)
@@ -130,7 +131,8 @@ def save_model(
 
         arrays = {"scaler_mean": classifier.scaler_mean_, "scaler_scale": classifier.scaler_scale_}
         state = {k: v.detach().clone() for k, v in classifier.network_.state_dict().items()}
-        torch.save(state, directory / WEIGHTS)
+        with atomic_output(directory / WEIGHTS) as tmp:
+            torch.save(state, tmp)
         files[WEIGHTS] = {"sha256": _sha256(directory / WEIGHTS),
                           "tensors": {k: list(v.shape) for k, v in state.items()}}
     _write_npz(directory / PARAMS, arrays)
@@ -152,7 +154,8 @@ def save_model(
         "versions": library_versions(),
     }
     manifest["model_sha256"] = model_digest(json.loads(json.dumps(manifest)))
-    (directory / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    with atomic_output(directory / MANIFEST) as tmp:
+        tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     return directory
 
 

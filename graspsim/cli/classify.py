@@ -225,7 +225,8 @@ def cmd_predict(args) -> int:
             if pred is not None:
                 results.append(pred)
     else:
-        values, units = recording_angles(rec, stored.spec, cal)
+        # converted in the recording's own buffer: a long file is held once
+        values, units = recording_angles(rec, stored.spec, cal, in_place=True)
         seg, action, detail = segment_one(rec, values, units, stored.spec, args.on_unsegmented)
         if action in ("steady", "skipped"):
             print(f"{action}: {rec.source}: {detail}", file=sys.stderr)

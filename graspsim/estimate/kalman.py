@@ -38,8 +38,16 @@ class KalmanModel:
 
     def save(self, path) -> None:
         """Write the model as .npz (no pickle)."""
-        np.savez_compressed(path, A=self.A, Q=self.Q, H=self.H, R=self.R, K=self.K,
-                            shape=np.array([self.n_joints, self.lags]))
+        from pathlib import Path
+
+        from graspsim.safety import atomic_output
+
+        path = Path(path)
+        if path.suffix != ".npz":  # np.savez's own rule, kept
+            path = path.with_name(path.name + ".npz")
+        with atomic_output(path) as tmp:
+            np.savez_compressed(tmp, A=self.A, Q=self.Q, H=self.H, R=self.R, K=self.K,
+                                shape=np.array([self.n_joints, self.lags]))
 
     @classmethod
     def load(cls, path) -> KalmanModel:

@@ -37,6 +37,10 @@ def check_monotonic(times, line_numbers, source) -> None:
     bad = np.flatnonzero(np.diff(t) < 0)
     if len(bad):
         i = int(bad[0]) + 1
-        raise RecordingError(
-            f"{source}:{line_numbers[i]}: time goes backwards ({t[i - 1]:g} then {t[i]:g} s; "
-            f"{len(bad)} such frame(s)); timestamps must not decrease")
+        raise RecordingError(backwards_message(source, line_numbers[i], t[i - 1], t[i], len(bad)))
+
+
+def backwards_message(source, line, previous: float, time: float, count: int) -> str:
+    """The one-line refusal of timestamps going backwards, naming the file and the line."""
+    return (f"{source}:{line}: time goes backwards ({previous:g} then {time:g} s; "
+            f"{count} such frame(s)); timestamps must not decrease")

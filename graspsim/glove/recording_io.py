@@ -9,6 +9,7 @@ row per frame.
 from __future__ import annotations
 
 import json
+import math
 import os
 import zipfile
 from pathlib import Path
@@ -19,8 +20,9 @@ import yaml
 
 from graspsim.errors import RecordingError
 from graspsim.glove.layouts import UNITS, layout_name_for
-from graspsim.glove.rate import check_monotonic
+from graspsim.glove.rate import backwards_message
 from graspsim.glove.textio import not_utf8
+from graspsim.safety import atomic_output
 from graspsim.types import Recording
 
 FORMAT_TAG = "graspsim-recording 1"
@@ -164,45 +166,88 @@ def _parse_meta_value(text: str):
     return value if isinstance(value, (int, float, bool, str, list)) else text
 
 
-class _Blocks:
-    """Rows gathered in small Python lists and packed into numpy blocks as they fill, so a
-    large file never sits in memory as Python floats (about 4x the array's size)."""
+#: Rows parsed in Python before they are packed into the preallocated arrays.
+_BLOCK_ROWS = 4096
+#: Largest magnitude a float32 holds; a value beyond it cannot be decoded.
+_F32_MAX = float(np.finfo(np.float32).max)
 
-    def __init__(self, dtype, block: int = 4096):
-        self.dtype, self.block = dtype, block
-        self._rows: list = []
-        self._blocks: list[np.ndarray] = []
+
+def count_line_ends(path: Path, chunk: int = 1 << 20) -> int:
+    """An upper bound on the lines in a text file (LF, CR and CRLF endings), read in chunks."""
+    lf = cr = crlf = 0
+    last = b""
+    with open(path, "rb") as fh:
+        while True:
+            data = fh.read(chunk)
+            if not data:
+                break
+            lf += data.count(b"\n")
+            cr += data.count(b"\r")
+            crlf += data.count(b"\r\n")
+            last = data[-1:]
+    return lf + cr - crlf + (last not in (b"", b"\n", b"\r"))
+
+
+class _FrameArrays:
+    """Frames written straight into arrays preallocated from a line count: float32 values
+    (frames, channels) and float64 times. Rows gather in a small Python block first, so the
+    file never sits in memory as Python floats and the arrays are never copied or joined."""
+
+    def __init__(self, capacity: int, n_channels: int):
+        self.values = np.empty((capacity, n_channels), dtype=np.float32)
+        self.times = np.empty(capacity, dtype=np.float64)
         self.n = 0
+        self._rows: list[list[float]] = []
+        self._times: list[float] = []
 
-    def append(self, row) -> None:
+    def append(self, t: float, row: list[float]) -> None:
+        self._times.append(t)
         self._rows.append(row)
-        self.n += 1
-        if len(self._rows) >= self.block:
-            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
-            self._rows = []
+        if len(self._rows) >= _BLOCK_ROWS:
+            self._pack()
+
+    def _pack(self) -> None:
+        k = len(self._rows)
+        if not k:
+            return
+        if self.n + k > len(self.times):  # more lines than counted (the file grew): grow
+            cap = max(self.n + k, 2 * len(self.times))
+            self.values = np.concatenate([self.values[: self.n],
+                                          np.empty((cap - self.n, self.values.shape[1]),
+                                                   np.float32)])
+            self.times = np.concatenate([self.times[: self.n], np.empty(cap - self.n)])
+        self.values[self.n : self.n + k] = self._rows
+        self.times[self.n : self.n + k] = self._times
+        self.n += k
+        self._rows, self._times = [], []
 
     def __len__(self) -> int:
-        return self.n
+        return self.n + len(self._rows)
 
-    def array(self) -> np.ndarray:
-        """Every row appended, as one array (the blocks are released)."""
-        if self._rows:
-            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
-            self._rows = []
-        blocks, self._blocks = self._blocks, []
-        return np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times, values) trimmed in place to the frames appended."""
+        self._pack()
+        times, values = self.times, self.values
+        self.times = self.values = None
+        times.resize(self.n, refcheck=False)  # shrinks in place: no second copy
+        values.resize((self.n, values.shape[1]), refcheck=False)
+        return times, values
 
 
 def _read_csv(path: Path, lenient: bool) -> Recording:
     header: dict[str, object] = {}
     columns: list[str] | None = None
-    times = _Blocks(float)
-    rows = _Blocks(float)
+    frames: _FrameArrays | None = None
     labels: list[str] = []
     phases: list[str] = []
+    strings: dict[str, str] = {}  # one object per distinct label/phase, not one per frame
     skipped: list[int] = []
-    line_numbers = _Blocks(np.int64)
+    n_skipped = 0
+    prev_t = -np.inf
+    backwards: list = []  # (line, previous time, time) of the first frame going back
+    n_backwards = 0
     try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
+        capacity = count_line_ends(path)
         fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise RecordingError(f"{path}: cannot open: {exc}") from exc
@@ -214,7 +259,9 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
             bad = not_utf8(line)
             if bad is not None:
                 if lenient and columns is not None:
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 hint = "; --lenient skips such rows, not the header" if lenient else ""
                 raise RecordingError(f"{path}:{lineno}: not UTF-8 text (byte 0x{bad:02x}{hint})")
@@ -238,32 +285,42 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 ch_idx = [i for i, c in enumerate(columns) if i > 0 and c not in OPTIONAL_COLUMNS]
                 label_idx = columns.index("label") if has_label else None
                 phase_idx = columns.index("phase") if has_phase else None
+                frames = _FrameArrays(max(capacity - lineno, 1), len(ch_idx))
                 continue
             try:
                 if len(parts) != len(columns):
                     raise ValueError(f"expected {len(columns)} columns, got {len(parts)}")
                 t = float(parts[0])
                 vals = [float(parts[i]) for i in ch_idx]
-                if not np.all(np.isfinite(vals)) or not np.isfinite(t):
+                if not (math.isfinite(t) and math.isfinite(sum(vals))):
                     raise ValueError("non-finite value")
+                if vals and (max(vals) > _F32_MAX or min(vals) < -_F32_MAX):
+                    raise ValueError("value beyond the float32 range")
             except ValueError as exc:
                 if lenient:
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 raise RecordingError(f"{path}:{lineno}: malformed row: {exc}") from None
-            times.append(t)
-            rows.append(vals)
-            line_numbers.append(lineno)
+            if t < prev_t:
+                n_backwards += 1
+                if not backwards:
+                    backwards = [lineno, prev_t, t]
+            prev_t = t
+            frames.append(t, vals)
             if has_label:
-                labels.append(parts[label_idx].strip())
+                lab = parts[label_idx].strip()
+                labels.append(strings.setdefault(lab, lab))
             if has_phase:
-                phases.append(parts[phase_idx].strip())
+                ph = parts[phase_idx].strip()
+                phases.append(strings.setdefault(ph, ph))
     if columns is None:
         raise RecordingError(f"{path}: no header row 'time,<channels...>' found")
-    if not len(rows):
+    if not len(frames):
         raise RecordingError(f"{path}: no data rows (only a header)")
-    times = times.array()
-    check_monotonic(times, line_numbers.array(), path)
+    if backwards:
+        raise RecordingError(backwards_message(path, *backwards, n_backwards))
     channels = tuple(c for c in columns[1:] if c not in OPTIONAL_COLUMNS)
     units = str(header.get("units", "raw"))
     if units not in UNITS:
@@ -274,16 +331,18 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
     except ValueError:
         raise RecordingError(f"{path}: header 'rate_hz' is not a number: {rate!r}") from None
     meta = {k: _parse_meta_value(v) for k, v in header.items() if k not in RESERVED_KEYS}
-    if skipped:
-        meta["skipped_lines"] = len(skipped)
-        meta["skipped_line_numbers"] = skipped[:100]
-    n_rows = len(rows)
-    values = rows.array().reshape(n_rows, len(channels))
+    if n_skipped:
+        meta["skipped_lines"] = n_skipped
+        meta["skipped_line_numbers"] = skipped
+    times, values = frames.arrays()
+    labels_t = tuple(labels) if has_label else None
+    del labels
+    phases_t = tuple(phases) if has_phase else None
+    del phases
     return Recording(
         times=times, values=values, channels=channels, units=units,
         layout=str(header.get("layout", layout_name_for(channels))), rate_hz=rate_hz,
-        labels=tuple(labels) if has_label else None, phases=tuple(phases) if has_phase else None,
-        meta=meta, source=str(path))
+        labels=labels_t, phases=phases_t, meta=meta, source=str(path))
 
 
 def _write_npz(rec: Recording, path: Path) -> None:
@@ -296,7 +355,8 @@ def _write_npz(rec: Recording, path: Path) -> None:
         arrays["labels"] = np.asarray(rec.labels, dtype=str)
     if rec.phases is not None:
         arrays["phases"] = np.asarray(rec.phases, dtype=str)
-    np.savez_compressed(path, **arrays)
+    with atomic_output(path) as tmp:
+        np.savez_compressed(tmp, **arrays)
 
 
 def _read_npz(path: Path) -> Recording:

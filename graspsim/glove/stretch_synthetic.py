@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.glove import stretch_protocol as sp
+from graspsim.safety import atomic_output
 from graspsim.types import STRETCH9_CHANNELS, STRETCH_JOINTS, Recording
 
 #: The ten bones (seed 001, Fig. 2b / Table 1, plus the index metacarpal; docs/stretch-glove.md).
@@ -283,12 +284,12 @@ def write_stretch_set(out_dir: str | Path, n_subjects: int = 13, seed: int = 1,
     for subj in subjects:
         rec, truth = session_with_truth(subj, rng, free_s=free_s)
         write_recording(rec, out / f"{subj.name}_session.csv")
-        np.savez_compressed(out / f"{subj.name}_session_truth.npz", angles=truth,
-                            joints=np.asarray(STRETCH_JOINTS))
+        with atomic_output(out / f"{subj.name}_session_truth.npz") as tmp:
+            np.savez_compressed(tmp, angles=truth, joints=np.asarray(STRETCH_JOINTS))
         test, test_truth = session_with_truth(subj, rng, donnings=1, cycles=0, free_s=free_s)
         write_recording(test, out / f"{subj.name}_test.csv")
-        np.savez_compressed(out / f"{subj.name}_test_truth.npz", angles=test_truth,
-                            joints=np.asarray(STRETCH_JOINTS))
+        with atomic_output(out / f"{subj.name}_test_truth.npz") as tmp:
+            np.savez_compressed(tmp, angles=test_truth, joints=np.asarray(STRETCH_JOINTS))
         (out / f"{subj.name}_truth.yaml").write_text(yaml.safe_dump(subject_truth(subj),
                                                                     sort_keys=False))
         files += 5

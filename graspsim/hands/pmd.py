@@ -116,7 +116,10 @@ class PmdBasis:
         if self.samples is not None:
             arrays["samples"] = np.asarray(self.samples, dtype=np.float32)
             arrays["sample_groups"] = np.asarray(self.sample_groups, dtype=np.int16)
-        np.savez_compressed(folder / ARRAYS, **arrays)
+        from graspsim.safety import atomic_output
+
+        with atomic_output(folder / ARRAYS) as tmp:
+            np.savez_compressed(tmp, **arrays)
         manifest = {
             "format": FORMAT_TAG, "hand": self.hand, "joint_names": list(self.joint_names),
             "origin_kind": self.origin_kind, "coverage": self.coverage,

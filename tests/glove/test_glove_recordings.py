@@ -107,25 +107,36 @@ def test_replay_cli_error_is_one_line(tmp_path, capsys):
 
 
 def test_reading_a_long_csv_never_holds_it_as_python_floats(tmp_path):
-    """Peak memory of the CSV reader: a small multiple of the decoded array (tracemalloc)."""
+    """Peak memory of the CSV reader grows by <= 2x the float32 array per frame (tracemalloc).
+
+    Two files, 20,000 and 60,000 frames: the difference of the peaks over the difference of
+    the decoded arrays is the per-frame cost (the parsing block is a constant in both).
+    """
     import tracemalloc
 
     from graspsim.glove.recording_io import read_recording as read
     from graspsim.types import CYBERGLOVE22_CHANNELS
 
     rng = np.random.default_rng(5)
-    n = 20_000
-    values = rng.integers(1, 255, size=(n, 22))
-    lines = ["# format: graspsim-recording 1", "# units: raw",
-             "time," + ",".join(CYBERGLOVE22_CHANNELS)]
-    lines += [f"{i / 100:.4f}," + ",".join(map(str, row)) for i, row in enumerate(values.tolist())]
-    path = tmp_path / "long.csv"
-    path.write_text("\n".join(lines) + "\n")
-    tracemalloc.start()
-    rec = read(path)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    assert np.array_equal(rec.values, values) and len(rec) == n
-    decoded_f32 = n * 23 * 4  # frames x (time + channels) as float32
-    # Python lists of floats would take ~14x; packed blocks + one concatenation ~4.5x
-    assert peak < 6 * decoded_f32, peak / decoded_f32  # measured 11.6x before, 3.9x now
+    peaks = []
+    for n in (20_000, 60_000):
+        values = rng.integers(1, 255, size=(n, 22))
+        lines = ["# format: graspsim-recording 1", "# units: raw",
+                 "time," + ",".join(CYBERGLOVE22_CHANNELS) + ",phase"]
+        lines += [f"{i / 100:.4f}," + ",".join(map(str, row)) + ",hold"
+                  for i, row in enumerate(values.tolist())]
+        path = tmp_path / f"long{n}.csv"
+        path.write_text("\n".join(lines) + "\n")
+        del lines
+        tracemalloc.start()
+        rec = read(path)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        assert np.array_equal(rec.values, values) and len(rec) == n
+        assert rec.values.dtype == np.float32
+        peaks.append(peak)
+        del rec
+    per_frame = (peaks[1] - peaks[0]) / 40_000
+    # Python lists of floats took ~12x, packed float64 blocks + one concatenation ~4x; now
+    # float32 values + float64 times + the phase tuple (and its list while it is built)
+    assert per_frame < 2 * 22 * 4, per_frame / (22 * 4)
