@@ -11,6 +11,7 @@ folder, then the shipped directory. User files never go into the installed packa
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 from graspsim.errors import UnknownNameError
@@ -67,6 +68,25 @@ def find_all(kind: str, marker: str) -> dict[str, Path]:
     return found
 
 
+def _on_search_path(kind: str, name: str, marker: str) -> tuple[str, Path] | None:
+    """(origin, marker path) of the first folder called ``name`` on the search path."""
+    for origin, folder in search_path(kind):
+        candidate = folder / name / marker
+        if candidate.is_file():
+            return origin, candidate
+    return None
+
+
+_NOTED: set[str] = set()
+
+
+def _note(text: str) -> None:
+    """One line on stderr, once per process (a name is resolved many times in a run)."""
+    if text not in _NOTED:
+        _NOTED.add(text)
+        print(f"note: {text}", file=sys.stderr)
+
+
 def list_names(kind: str, marker: str) -> list[str]:
     """Names of the folders holding ``marker`` (e.g. hand.yaml) on the kind's search path."""
     return sorted(find_all(kind, marker))
@@ -78,17 +98,26 @@ def resolve(kind: str, name_or_path: str | os.PathLike, marker: str) -> Path:
     A folder holding ``marker`` is used as given. Otherwise a bare name (no path separator) is
     looked up on the search path first, so a stray file called ``default`` or ``can_66`` in the
     working directory never shadows a known one; anything else is a path to the file itself.
+    When a bare name could mean both, a one-line note on stderr says which was used.
     """
     path = Path(name_or_path)
-    if path.is_dir() and (path / marker).is_file():
-        return path / marker
     text = str(name_or_path)
     bare = os.sep not in text and not (os.altsep and os.altsep in text)
+    if path.is_dir() and (path / marker).is_file():
+        if bare:
+            known = _on_search_path(kind, text, marker)
+            if known is not None and known[1].resolve() != (path / marker).resolve():
+                _note(f"using ./{text} (a folder with {marker}), not the {known[0]} "
+                      f"{_ENTRY.get(kind, kind)} '{text}'")
+        return path / marker
     if bare:
-        for _, folder in search_path(kind):
-            candidate = folder / text / marker
-            if candidate.is_file():
-                return candidate
+        known = _on_search_path(kind, text, marker)
+        if known is not None:
+            if path.exists():
+                what = "folder" if path.is_dir() else "file"
+                _note(f"using {known[0]} {_ENTRY.get(kind, kind)} '{text}' (a {what} ./{text} "
+                      f"exists; pass ./{text} to use it)")
+            return known[1]
     if path.is_file():
         return path
     raise UnknownNameError(_ENTRY.get(kind, kind), str(name_or_path), list_names(kind, marker))

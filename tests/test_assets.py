@@ -1,4 +1,5 @@
 import os
+from pathlib import Path
 
 import pytest
 
@@ -102,3 +103,31 @@ def test_a_stray_file_never_shadows_a_shipped_name(tmp_path, monkeypatch):
     (tmp_path / "objs" / "thing.yaml").write_text("x: 1\n")
     got = resolve("objects", "objs/thing.yaml", "object.yaml")
     assert got.resolve() == tmp_path / "objs" / "thing.yaml"
+
+
+def test_a_bare_name_that_could_mean_two_things_says_which_was_used(tmp_path, monkeypatch,
+                                                                     capsys):
+    from graspsim import assets
+    from graspsim.assets import data_dir, resolve
+
+    monkeypatch.setattr(assets, "_NOTED", set())
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "can_66").write_text("not an object\n")
+    assert resolve("objects", "can_66", "object.yaml") == (
+        data_dir("objects") / "can_66" / "object.yaml")
+    err = capsys.readouterr().err
+    assert err == ("note: using shipped object 'can_66' (a file ./can_66 exists; pass ./can_66 "
+                   "to use it)\n")
+    resolve("objects", "can_66", "object.yaml")
+    assert capsys.readouterr().err == ""  # once per process
+    assert resolve("objects", "./can_66", "object.yaml") == Path("./can_66")
+    assert capsys.readouterr().err == ""
+    # a folder of the right kind in the working directory wins, and says so
+    (tmp_path / "default").mkdir()
+    (tmp_path / "default" / "manifest.json").write_text("{}\n")
+    assert resolve("classifiers", "default", "manifest.json") == Path("default/manifest.json")
+    assert capsys.readouterr().err == ("note: using ./default (a folder with manifest.json), "
+                                       "not the shipped classifier 'default'\n")
+    # no note when nothing else has the name
+    resolve("objects", "ball_80", "object.yaml")
+    assert capsys.readouterr().err == ""

@@ -70,13 +70,13 @@ class Dataset:
         }
 
 
-def read_recording(path, column_map=None):
+def read_recording(path, column_map=None, allow_out_of_range: bool = False):
     """graspsim.glove.read_recording (any supported file, optional column map)."""
     try:
         from graspsim.glove import read_recording as read
     except ImportError:  # the glove package's re-export is optional; the reader is not
         from graspsim.glove.recording_io import read_recording as read
-    return read(path, column_map=column_map)
+    return read(path, column_map=column_map, allow_out_of_range=allow_out_of_range)
 
 
 def list_recordings(paths, exclude=()) -> list[tuple[Path, Path]]:

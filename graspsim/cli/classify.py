@@ -213,7 +213,8 @@ def cmd_predict(args) -> int:
     from graspsim.glove.rate import sample_rate
 
     stored = load_model(args.model)
-    rec = read_recording(args.recording, column_map=args.column_map)
+    rec = read_recording(args.recording, column_map=args.column_map,
+                         allow_out_of_range=args.allow_out_of_range)
     cal_path = find_calibration(args.recording) if stored.spec.calibrate else None
     cal = Calibration.load(cal_path) if cal_path is not None else None
     results = []
@@ -296,6 +297,8 @@ def register(subparsers) -> None:
     r.add_argument("--column-map", metavar="MAP")
     r.add_argument("--stream", action="store_true",
                    help="treat the file as a continuous stream (online, every grasp)")
+    r.add_argument("--allow-out-of-range", action="store_true",
+                   help="read raw values outside the layout's range instead of refusing")
     _add_unsegmented_arg(r)
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_predict)

@@ -64,6 +64,9 @@ def register(subparsers) -> None:
     p_replay.add_argument("file")
     p_replay.add_argument("--column-map", help="column-map YAML for third-party text files")
     p_replay.add_argument("--lenient", action="store_true", help="skip malformed lines")
+    p_replay.add_argument("--allow-out-of-range", action="store_true",
+                          help="read raw values outside the layout's range (CyberGlove 0..255) "
+                          "instead of refusing the file")
     p_replay.add_argument("--json", action="store_true")
     p_replay.set_defaults(func=_replay)
 
@@ -97,7 +100,8 @@ def register(subparsers) -> None:
 def _replay(args: argparse.Namespace) -> int:
     from graspsim.glove.recording_io import read_recording, summarize
 
-    rec = read_recording(args.file, column_map=args.column_map, lenient=args.lenient)
+    rec = read_recording(args.file, column_map=args.column_map, lenient=args.lenient,
+                         allow_out_of_range=args.allow_out_of_range)
     summary = summarize(rec)
     if args.json:
         print(json_text(summary))

@@ -55,18 +55,26 @@ def _build(args: argparse.Namespace) -> int:
         raise SpecError(args.hand, "--hand-length", "human parameters apply to `human` only")
     if args.synergies is not None:
         return _build_synergy_hand(args)
-    hand = load_hand(args.hand, write_urdf=args.output is None)
+    hand = load_hand(args.hand, write_urdf=False)  # written below, once the mapping is checked
+    if hand.mapping:  # refused here as in `hands check`: a bad mapping is not built
+        from graspsim.mapping.joints import compile_mapping
+
+        compile_mapping(hand)
     if not hand.generated:
         print(f"{hand.name}: references the external URDF {hand.urdf_path}; nothing to build")
         return 0
+    from graspsim.safety import atomic_output
+
     text = write_urdf(hand)
     target = hand.urdf_path
     if args.output:
         out = Path(args.output)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "hand.yaml").write_text(hand.source.read_text())
+        with atomic_output(out / "hand.yaml") as tmp:
+            tmp.write_text(hand.source.read_text())
         target = out / "hand.urdf"
-    target.write_text(text)
+    with atomic_output(target) as tmp:  # never a half-written URDF under the final name
+        tmp.write_text(text)
     print(f"wrote {target}")
     return 0
 
@@ -90,11 +98,12 @@ def _build_synergy_hand(args: argparse.Namespace) -> int:
 def _check(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
 
-    hand = load_hand(args.hand)
+    hand = load_hand(args.hand, write_urdf=False)
     if hand.mapping:  # the glove mapping too: an unknown glove channel is named here
         from graspsim.mapping.joints import compile_mapping
 
         compile_mapping(hand)
+    hand = load_hand(args.hand)  # a valid spec only: its URDF is written if missing or stale
     report = _inspect().check_hand(hand)
     if args.json:
         print(json_text(report))

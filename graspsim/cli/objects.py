@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from graspsim.cli._numbers import nonnegative_int
 from graspsim.errors import SpecError
 from graspsim.model.text import json_text
 
@@ -55,26 +56,34 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _import(args: argparse.Namespace) -> int:
-    from graspsim.scene.importer import import_mesh
-    from graspsim.sim.decompose import convex_decomposition
+    import numpy as np
 
+    from graspsim.scene.importer import import_mesh
+    from graspsim.sim.decompose import decomposer
+
+    decompose = decomposer(args.decompose, np.random.default_rng(args.seed))
+    keep = args.decompose == "none"
     out_dir = args.output or Path("objects") / args.name  # a user folder, never the package
     if str(args.mesh).lower().endswith(".urdf"):  # URDF + meshes: mass and friction from it
         from graspsim.scene.urdf_import import import_urdf_object
 
         spec, notes = import_urdf_object(args.mesh, args.name, args.mass, out_dir=out_dir,
-                                         overwrite=args.force, decompose=convex_decomposition,
-                                         grasp_types=tuple(args.grasp_type or ()))
+                                         overwrite=args.force, decompose=decompose,
+                                         grasp_types=tuple(args.grasp_type or ()),
+                                         allow_concave=keep)
     elif args.mass is None:
         raise SpecError("--mass", None, "give the object's mass in kg (a URDF may carry it)")
     else:
         spec, notes = import_mesh(args.mesh, args.name, args.mass, scale=args.scale,
                                   out_dir=out_dir, grasp_types=tuple(args.grasp_type or ()),
-                                  overwrite=args.force, decompose=convex_decomposition)
+                                  overwrite=args.force, decompose=decompose, allow_concave=keep)
+    parts = len(spec.collision) or 1
     if args.json:
-        print(json_text({**_summary(spec), "notes": list(notes), "folder": str(spec.folder)}))
+        print(json_text({**_summary(spec), "notes": list(notes), "folder": str(spec.folder),
+                         "decompose": args.decompose, "collision_parts": parts}))
     else:
         print(f"wrote {spec.folder} ({'; '.join(notes)})")
+        print(f"  collision: {parts} convex part(s)")
         print(f"  mass {spec.mass:g} kg, size {' x '.join(f'{v:.4g}' for v in spec.size)} m, "
               f"URDF {spec.urdf_path}")
     return 0
@@ -179,6 +188,12 @@ def register(subparsers) -> None:
     q.add_argument("-o", "--output",
                    help="output folder (default ./objects/NAME, found by name from this folder)")
     q.add_argument("--force", action="store_true", help="replace an existing object folder")
+    q.add_argument("--decompose", choices=("none", "vhacd", "coacd"), default="vhacd",
+                   help="convex decomposition of a concave mesh: vhacd (default, PyBullet's "
+                   "V-HACD), coacd (needs the coacd package) or none (one part: PyBullet "
+                   "collides with the convex hull)")
+    q.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="seed of CoACD's search (same seed, same parts)")
     q.add_argument("--json", action="store_true", help="print the result as JSON")
     q.set_defaults(func=_import)
 

@@ -11,16 +11,24 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import RecordingError, SpecError
-from graspsim.glove.angles import to_radians
-from graspsim.glove.layouts import UNITS, Layout, get_layout
-from graspsim.glove.rate import check_monotonic, rate_from_times
+from graspsim.glove.frames import F32_MAX, FrameArrays, count_line_ends
+from graspsim.glove.layouts import (
+    UNITS,
+    Layout,
+    get_layout,
+    out_of_range,
+    out_of_range_message,
+    parse_raw_range,
+)
+from graspsim.glove.rate import backwards_message, rate_from_times
 from graspsim.glove.textio import not_utf8
 from graspsim.model.fields import read_yaml_mapping
 from graspsim.types import Recording
 
 _EPOCH = datetime(1970, 1, 1)
 KNOWN_KEYS = {"delimiter", "header", "comment", "skip_lines", "time", "layout", "channel_names",
-              "channels", "units", "scale", "ignore", "label", "phase", "meta", "n_columns"}
+              "channels", "units", "scale", "ignore", "label", "phase", "meta", "n_columns",
+              "raw_range"}
 
 
 @dataclass(frozen=True)
@@ -115,6 +123,11 @@ def load_column_map(path: str | os.PathLike) -> ColumnMap:
             layout = get_layout(data.get("layout", "cyberglove22"))
         except Exception as exc:
             raise SpecError(path, "layout", str(exc)) from exc
+    if data.get("raw_range") is not None:  # the glove's own sensor range (e.g. [0, 1000])
+        import dataclasses
+
+        layout = dataclasses.replace(layout, raw_range=parse_raw_range(
+            data["raw_range"], f"{path}: raw_range"))
     channels = _as_list(data.get("channels"))
     if len(channels) != len(layout):
         raise SpecError(path, "channels", f"expected {len(layout)} columns (layout "
@@ -185,20 +198,35 @@ def load_column_map(path: str | os.PathLike) -> ColumnMap:
         phase_column=phase_col, n_columns=n_columns, meta=meta)
 
 
-def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = False) -> Recording:
+def _range_check(path: Path, cmap: ColumnMap, columns: list[int], bounds):
+    """Raw values against the layout's (or the map's ``raw_range``), per parsed block."""
+    def check(block: np.ndarray, lines: list[int]) -> None:
+        hit = out_of_range(block, bounds)
+        if hit is not None:
+            r, c = hit
+            raise RecordingError(out_of_range_message(
+                f"{path}:{lines[r]}", cmap.layout.channels[c], columns[c] + 1,
+                float(block[r, c]), cmap.layout.name, bounds))
+    return check
+
+
+def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = False,
+                         allow_out_of_range: bool = False) -> Recording:
     """Read a text recording using a column map (a ColumnMap or the path of its YAML)."""
     path = Path(path)
     cmap = column_map if isinstance(column_map, ColumnMap) else load_column_map(column_map)
     names: list[str] | None = None
     n_cols = cmap.n_columns
-    times_raw: list = []
-    rows: list[list[float]] = []
     labels: list[str] = []
     phases: list[str] = []
+    strings: dict[str, str] = {}  # one object per distinct label/phase, not one per frame
     skipped: list[int] = []
+    n_skipped = 0
     idx = None
-    line_numbers: list[int] = []
+    bounds = cmap.layout.raw_range if cmap.units == "raw" and not allow_out_of_range else None
+    prev_t, backwards, n_backwards = -math.inf, [], 0
     try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
+        frames = FrameArrays(max(count_line_ends(path), 1), len(cmap.layout.channels))
         fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise RecordingError(f"{path}: cannot open: {exc}") from exc
@@ -209,7 +237,9 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
             bad = not_utf8(line)
             if bad is not None:
                 if lenient and not (cmap.header and names is None):
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 raise RecordingError(f"{path}:{lineno}: not UTF-8 text (byte 0x{bad:02x})")
             text = line.strip()
@@ -228,44 +258,54 @@ def read_with_column_map(path: str | os.PathLike, column_map, lenient: bool = Fa
                 n_cols = len(parts)
             if idx is None:
                 idx = _resolve_columns(cmap, names, n_cols, path)
+                if bounds is not None:
+                    frames.check = _range_check(path, cmap, idx["channels"], bounds)
             try:
                 if len(parts) != n_cols:
                     raise ValueError(f"expected {n_cols} columns, got {len(parts)}")
                 vals = [float(parts[i]) for i in idx["channels"]]
                 if not all(map(math.isfinite, vals)):
                     raise ValueError("non-finite channel value")
-                t = _parse_time(cmap, [parts[i] for i in idx["time"]], len(rows))
+                if vals and max(abs(v * cmap.scale) for v in vals) > F32_MAX:
+                    raise ValueError("value beyond the float32 range")
+                t = _parse_time(cmap, [parts[i] for i in idx["time"]], len(frames))
             except ValueError as exc:
                 if lenient:
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 raise RecordingError(f"{path}:{lineno}: malformed line: {exc}") from None
-            times_raw.append(t)
-            rows.append(vals)
-            line_numbers.append(lineno)
+            if t < prev_t:
+                n_backwards += 1
+                backwards = backwards or [lineno, prev_t, t]
+            prev_t = t
+            frames.append(t, [v * cmap.scale for v in vals] if cmap.scale != 1 else vals,
+                          lineno)
             if idx["label"] is not None:
-                labels.append(parts[idx["label"]])
+                labels.append(strings.setdefault(parts[idx["label"]], parts[idx["label"]]))
             if idx["phase"] is not None:
-                phases.append(parts[idx["phase"]])
-    if not rows:
+                phases.append(strings.setdefault(parts[idx["phase"]], parts[idx["phase"]]))
+    if not len(frames):
         raise RecordingError(f"{path}: no data lines found (column map {cmap.source})")
-    times = np.asarray(times_raw, dtype=float)
-    check_monotonic(times, line_numbers, path)
+    if backwards:
+        raise RecordingError(backwards_message(path, *backwards, n_backwards))
+    times, values = frames.arrays()
     if cmap.time_format or cmap.ticks_hz:
-        times = times - times[0]
-    values = np.asarray(rows, dtype=float) * cmap.scale
+        times -= times[0]
     units = cmap.units
-    if units == "deg":
-        values, units = to_radians(values, units), "rad"
+    if units == "deg":  # in place: no second frames-sized array
+        np.deg2rad(values, out=values)
+        units = "rad"
     rate = cmap.rate_hz
     if rate is None:
         inferred = rate_from_times(times)
         rate = round(inferred, 3) if inferred else None
     meta = dict(cmap.meta or {})
     meta["column_map"] = cmap.source
-    if skipped:
-        meta["skipped_lines"] = len(skipped)
-        meta["skipped_line_numbers"] = skipped[:100]
+    if n_skipped:
+        meta["skipped_lines"] = n_skipped
+        meta["skipped_line_numbers"] = skipped
     return Recording(times=times, values=values, channels=cmap.layout.channels, units=units,
                      layout=cmap.layout.name, rate_hz=rate,
                      labels=tuple(labels) if idx["label"] is not None else None,

@@ -18,8 +18,16 @@ from typing import TextIO
 import numpy as np
 import yaml
 
-from graspsim.errors import RecordingError
-from graspsim.glove.layouts import UNITS, layout_name_for
+from graspsim.errors import RecordingError, SpecError
+from graspsim.glove.frames import F32_MAX, FrameArrays, count_line_ends
+from graspsim.glove.layouts import (
+    RAW_RANGE_KEY,
+    UNITS,
+    layout_name_for,
+    out_of_range,
+    out_of_range_message,
+    raw_range_for,
+)
 from graspsim.glove.rate import backwards_message
 from graspsim.glove.textio import not_utf8
 from graspsim.safety import atomic_output
@@ -30,18 +38,25 @@ RESERVED_KEYS = ("format", "layout", "units", "rate_hz", "channels")
 OPTIONAL_COLUMNS = ("label", "phase")
 
 
-def read_recording(path: str | os.PathLike, column_map=None, lenient: bool = False) -> Recording:
-    """Read a graspsim CSV, a ``.npz``, or (with ``column_map``) any text recording."""
+def read_recording(path: str | os.PathLike, column_map=None, lenient: bool = False,
+                   allow_out_of_range: bool = False) -> Recording:
+    """Read a graspsim CSV, a ``.npz``, or (with ``column_map``) any text recording.
+
+    Raw values outside the layout's range (CyberGlove 0..255, or the file's own
+    ``# raw_range: LOW HIGH``) are refused naming the line and column, unless
+    ``allow_out_of_range``.
+    """
     path = Path(path)
     if not path.is_file():
         raise RecordingError(f"{path}: no such recording file")
     if column_map is not None:
         from graspsim.glove.columnmap import read_with_column_map
 
-        return read_with_column_map(path, column_map, lenient=lenient)
+        return read_with_column_map(path, column_map, lenient=lenient,
+                                    allow_out_of_range=allow_out_of_range)
     if path.suffix == ".npz":
-        return _read_npz(path)
-    return _read_csv(path, lenient)
+        return _read_npz(path, allow_out_of_range)
+    return _read_csv(path, lenient, allow_out_of_range)
 
 
 def write_recording(rec: Recording, path: str | os.PathLike) -> Path:
@@ -166,78 +181,33 @@ def _parse_meta_value(text: str):
     return value if isinstance(value, (int, float, bool, str, list)) else text
 
 
-#: Rows parsed in Python before they are packed into the preallocated arrays.
-_BLOCK_ROWS = 4096
-#: Largest magnitude a float32 holds; a value beyond it cannot be decoded.
-_F32_MAX = float(np.finfo(np.float32).max)
+def _range_check(path: Path, header: dict, columns: list[str], ch_idx: list[int]):
+    """The check of raw values against the layout's (or the header's) range, or None."""
+    channels = tuple(columns[i] for i in ch_idx)
+    layout = str(header.get("layout", layout_name_for(channels)))
+    if str(header.get("units", "raw")) != "raw":
+        return None
+    try:
+        bounds = raw_range_for(layout, header.get(RAW_RANGE_KEY), f"{path}: header {RAW_RANGE_KEY}")
+    except SpecError as exc:
+        raise RecordingError(str(exc)) from None
+    if bounds is None:
+        return None
+
+    def check(block: np.ndarray, lines: list[int]) -> None:
+        hit = out_of_range(block, bounds)
+        if hit is not None:
+            r, c = hit
+            raise RecordingError(out_of_range_message(
+                f"{path}:{lines[r]}", channels[c], ch_idx[c] + 1, float(block[r, c]),
+                layout if RAW_RANGE_KEY not in header else "declared", bounds))
+    return check
 
 
-def count_line_ends(path: Path, chunk: int = 1 << 20) -> int:
-    """An upper bound on the lines in a text file (LF, CR and CRLF endings), read in chunks."""
-    lf = cr = crlf = 0
-    last = b""
-    with open(path, "rb") as fh:
-        while True:
-            data = fh.read(chunk)
-            if not data:
-                break
-            lf += data.count(b"\n")
-            cr += data.count(b"\r")
-            crlf += data.count(b"\r\n")
-            last = data[-1:]
-    return lf + cr - crlf + (last not in (b"", b"\n", b"\r"))
-
-
-class _FrameArrays:
-    """Frames written straight into arrays preallocated from a line count: float32 values
-    (frames, channels) and float64 times. Rows gather in a small Python block first, so the
-    file never sits in memory as Python floats and the arrays are never copied or joined."""
-
-    def __init__(self, capacity: int, n_channels: int):
-        self.values = np.empty((capacity, n_channels), dtype=np.float32)
-        self.times = np.empty(capacity, dtype=np.float64)
-        self.n = 0
-        self._rows: list[list[float]] = []
-        self._times: list[float] = []
-
-    def append(self, t: float, row: list[float]) -> None:
-        self._times.append(t)
-        self._rows.append(row)
-        if len(self._rows) >= _BLOCK_ROWS:
-            self._pack()
-
-    def _pack(self) -> None:
-        k = len(self._rows)
-        if not k:
-            return
-        if self.n + k > len(self.times):  # more lines than counted (the file grew): grow
-            cap = max(self.n + k, 2 * len(self.times))
-            self.values = np.concatenate([self.values[: self.n],
-                                          np.empty((cap - self.n, self.values.shape[1]),
-                                                   np.float32)])
-            self.times = np.concatenate([self.times[: self.n], np.empty(cap - self.n)])
-        self.values[self.n : self.n + k] = self._rows
-        self.times[self.n : self.n + k] = self._times
-        self.n += k
-        self._rows, self._times = [], []
-
-    def __len__(self) -> int:
-        return self.n + len(self._rows)
-
-    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """(times, values) trimmed in place to the frames appended."""
-        self._pack()
-        times, values = self.times, self.values
-        self.times = self.values = None
-        times.resize(self.n, refcheck=False)  # shrinks in place: no second copy
-        values.resize((self.n, values.shape[1]), refcheck=False)
-        return times, values
-
-
-def _read_csv(path: Path, lenient: bool) -> Recording:
+def _read_csv(path: Path, lenient: bool, allow_out_of_range: bool = False) -> Recording:
     header: dict[str, object] = {}
     columns: list[str] | None = None
-    frames: _FrameArrays | None = None
+    frames: FrameArrays | None = None
     labels: list[str] = []
     phases: list[str] = []
     strings: dict[str, str] = {}  # one object per distinct label/phase, not one per frame
@@ -285,7 +255,9 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 ch_idx = [i for i, c in enumerate(columns) if i > 0 and c not in OPTIONAL_COLUMNS]
                 label_idx = columns.index("label") if has_label else None
                 phase_idx = columns.index("phase") if has_phase else None
-                frames = _FrameArrays(max(capacity - lineno, 1), len(ch_idx))
+                check = None if allow_out_of_range else _range_check(path, header, columns,
+                                                                     ch_idx)
+                frames = FrameArrays(max(capacity - lineno, 1), len(ch_idx), check)
                 continue
             try:
                 if len(parts) != len(columns):
@@ -294,7 +266,7 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 vals = [float(parts[i]) for i in ch_idx]
                 if not (math.isfinite(t) and math.isfinite(sum(vals))):
                     raise ValueError("non-finite value")
-                if vals and (max(vals) > _F32_MAX or min(vals) < -_F32_MAX):
+                if vals and (max(vals) > F32_MAX or min(vals) < -F32_MAX):
                     raise ValueError("value beyond the float32 range")
             except ValueError as exc:
                 if lenient:
@@ -308,7 +280,7 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 if not backwards:
                     backwards = [lineno, prev_t, t]
             prev_t = t
-            frames.append(t, vals)
+            frames.append(t, vals, lineno)
             if has_label:
                 lab = parts[label_idx].strip()
                 labels.append(strings.setdefault(lab, lab))
@@ -359,7 +331,7 @@ def _write_npz(rec: Recording, path: Path) -> None:
         np.savez_compressed(tmp, **arrays)
 
 
-def _read_npz(path: Path) -> Recording:
+def _read_npz(path: Path, allow_out_of_range: bool = False) -> Recording:
     try:
         with np.load(path, allow_pickle=False) as data:
             header = json.loads(str(data["header"]))
@@ -379,6 +351,19 @@ def _read_npz(path: Path) -> Recording:
                              f"{len(bad)} frame(s)")
     if values.ndim != 2 or values.shape != (times.shape[0], len(channels)):
         raise RecordingError(f"{path}: values shape {values.shape} does not match times/channels")
+    layout, meta = header.get("layout", "custom"), header.get("meta", {})
+    if header.get("units", "raw") == "raw" and not allow_out_of_range:
+        declared = meta.get(RAW_RANGE_KEY) if isinstance(meta, dict) else None
+        try:
+            bounds = raw_range_for(layout, declared, f"{path}: meta {RAW_RANGE_KEY}")
+        except SpecError as exc:
+            raise RecordingError(str(exc)) from None
+        hit = out_of_range(values, bounds) if bounds else None
+        if hit is not None:
+            r, c = hit
+            raise RecordingError(out_of_range_message(
+                f"{path}: frame {r}", channels[c], c + 1, float(values[r, c]),
+                layout if declared is None else "declared", bounds))
     return Recording(times=times, values=values, channels=channels,
                      units=header.get("units", "raw"), layout=header.get("layout", "custom"),
                      rate_hz=header.get("rate_hz"), labels=labels, phases=phases,

@@ -118,11 +118,14 @@ def import_mesh(
     color: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0),
     overwrite: bool = False,
     decompose: Decomposer | None = None,
+    allow_concave: bool = False,
 ) -> tuple[ObjectSpec, tuple[str, ...]]:
     """Check a mesh, decompose it if concave, write object.yaml + URDF; returns (spec, notes).
 
     ``decompose(vertices, faces) -> [(vertices, faces), ...]`` splits a concave mesh into
-    convex parts (the CLI hands in ``graspsim.sim.decompose.convex_decomposition``: V-HACD).
+    convex parts (the CLI hands in V-HACD or CoACD from ``graspsim.sim.decompose``). With
+    ``allow_concave`` and no decomposer a concave mesh is kept whole: one collision part, which
+    PyBullet treats as its convex hull.
     """
     if not _NAME.match(name):
         raise SpecError("--name", None, f"{name!r}: use lower-case letters, digits, _ and -")
@@ -142,10 +145,13 @@ def import_mesh(
     shape: dict = {"type": "mesh", "file": mesh_file}
     notes = list(checked.notes)
     if not checked.convex:
-        if decompose is None:
+        if decompose is None and not allow_concave:
             raise SpecError(path, None, "the mesh is concave and no convex decomposition was "
                                         "given (decompose=...)")
-        parts = decompose(np.asarray(checked.mesh.vertices), np.asarray(checked.mesh.faces))
+        if decompose is None:  # kept whole: what PyBullet would collide with anyway
+            parts = [(np.asarray(checked.mesh.vertices), np.asarray(checked.mesh.faces))]
+        else:
+            parts = decompose(np.asarray(checked.mesh.vertices), np.asarray(checked.mesh.faces))
         (folder / "collision").mkdir(exist_ok=True)
         for old in (folder / "collision").glob("part_*.obj"):
             old.unlink()
@@ -155,7 +161,13 @@ def import_mesh(
             names.append(f"collision/part_{i:02d}.obj")
             write_obj(hull, folder / names[-1], comment=f"{name} convex part {i}")
         shape["collision"] = names
-        notes.append(f"decomposed into {len(parts)} convex parts")
+        if decompose is None:
+            notes.append("not decomposed (--decompose none): 1 collision part, the convex hull "
+                         "(concavities are filled)")
+        else:
+            how = getattr(decompose, "label", "")
+            notes.append(f"decomposed into {len(parts)} convex parts"
+                         + (f" ({how})" if how else ""))
     data = {
         "description": description or f"imported from {Path(path).name}",
         "shape": shape,

@@ -51,7 +51,8 @@ def _friction(path: Path, link_name: str) -> tuple[tuple[float, float, float], b
 
 def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
                        out_dir: str | Path | None = None, overwrite: bool = False,
-                       decompose=None, grasp_types: tuple[str, ...] = ()):
+                       decompose=None, grasp_types: tuple[str, ...] = (),
+                       allow_concave: bool = False):
     """Import a single-link URDF object; returns (spec, notes) like :func:`import_mesh`."""
     path = Path(path)
     model = read_urdf(path, strict_shapes=False)
@@ -80,7 +81,8 @@ def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
     spec, mesh_notes = import_mesh(geom.mesh_path, name, mass, scale=float(scale[0]),
                                    out_dir=out_dir, grasp_types=grasp_types, friction=friction,
                                    description=f"imported from {path.name}",
-                                   overwrite=overwrite, decompose=decompose)
+                                   overwrite=overwrite, decompose=decompose,
+                                   allow_concave=allow_concave)
     if link.inertial is not None:
         given = np.asarray(link.inertial.inertia, dtype=float)
         ours = np.asarray(spec.inertia, dtype=float)

@@ -1,4 +1,7 @@
-"""Convex decomposition of a concave mesh with PyBullet's V-HACD, quietly."""
+"""Convex decomposition of a concave mesh: PyBullet's V-HACD (quietly) or CoACD (optional).
+
+``objects import --decompose none|vhacd|coacd`` picks one through :func:`decomposer`.
+"""
 
 from __future__ import annotations
 
@@ -8,8 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
-from graspsim.errors import SimulationError
+from graspsim.errors import GraspSimError, SimulationError
 from graspsim.sim.bullet import pybullet, quiet_stdout
+
+#: The choices of ``objects import --decompose``.
+DECOMPOSITIONS = ("none", "vhacd", "coacd")
 
 
 def _read_parts(path: Path) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -55,3 +61,47 @@ def convex_decomposition(
     if not parts:
         raise SimulationError("V-HACD returned no convex parts")
     return parts
+
+
+convex_decomposition.label = "V-HACD"
+
+
+def coacd_decomposition(vertices: np.ndarray, faces: np.ndarray, rng: np.random.Generator,
+                        threshold: float = 0.05) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Convex parts (vertices, faces) of a closed mesh by CoACD (``pip install coacd``).
+
+    CoACD's own search is seeded from ``rng``: the same generator state gives the same parts.
+    """
+    try:
+        import coacd
+    except ImportError:
+        raise GraspSimError("--decompose coacd needs the optional package 'coacd' (pip install "
+                            "coacd, or pip install 'graspsim[coacd]'); or use --decompose "
+                            "vhacd") from None
+    coacd.set_log_level("error")
+    seed = int(rng.integers(0, 2**31 - 1))
+    with quiet_stdout():
+        parts = coacd.run_coacd(coacd.Mesh(np.asarray(vertices, float), np.asarray(faces, int)),
+                                threshold=threshold, seed=seed)
+    out = [(np.asarray(v, dtype=float), np.asarray(f, dtype=np.int64)) for v, f in parts]
+    if not out:
+        raise SimulationError("CoACD returned no convex parts")
+    return out
+
+
+def decomposer(name: str, rng: np.random.Generator | None = None):
+    """The decomposition called ``name`` (``none`` -> None: collide with the convex hull)."""
+    if name == "none":
+        return None
+    if name == "vhacd":
+        return convex_decomposition
+    if name == "coacd":
+        if rng is None:
+            raise GraspSimError("CoACD needs a random generator (its search is seeded)")
+
+        def run(vertices, faces):
+            return coacd_decomposition(vertices, faces, rng)
+
+        run.label = "CoACD"
+        return run
+    raise GraspSimError(f"unknown decomposition {name!r} (known: {', '.join(DECOMPOSITIONS)})")

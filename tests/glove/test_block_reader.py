@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from graspsim.errors import RecordingError
-from graspsim.glove import recording_io
+from graspsim.glove import frames, recording_io
 from graspsim.glove.recording_io import count_line_ends, read_recording
 from graspsim.types import CYBERGLOVE22_CHANNELS
 
@@ -77,7 +77,7 @@ def test_block_reader_matches_reference(tmp_path, n, newline):
 
 
 def test_block_reader_lenient_comments_blank_lines_and_small_blocks(tmp_path, monkeypatch):
-    monkeypatch.setattr(recording_io, "_BLOCK_ROWS", 5)
+    monkeypatch.setattr(frames, "BLOCK_ROWS", 5)
     path = _write(tmp_path / "r.csv", 5000, noise=True, extras=False)
     with pytest.raises(RecordingError, match=r"r\.csv:\d+: malformed row: expected 23 columns"):
         read_recording(path)
@@ -90,7 +90,7 @@ def test_block_reader_lenient_comments_blank_lines_and_small_blocks(tmp_path, mo
 
 
 def test_block_reader_grows_when_the_count_was_short(tmp_path, monkeypatch):
-    monkeypatch.setattr(recording_io, "_BLOCK_ROWS", 3)
+    monkeypatch.setattr(frames, "BLOCK_ROWS", 3)
     monkeypatch.setattr(recording_io, "count_line_ends", lambda p: 6)
     path = _write(tmp_path / "r.csv", 50)
     rec = read_recording(path)
@@ -133,3 +133,25 @@ def test_count_line_ends_is_an_upper_bound(tmp_path):
         (tmp_path / "f").write_bytes(text)
         assert count_line_ends(tmp_path / "f", chunk=2) >= lines
         assert count_line_ends(tmp_path / "f") == lines
+
+
+def test_column_map_reader_uses_the_same_blocks(tmp_path, monkeypatch):
+    monkeypatch.setattr(frames, "BLOCK_ROWS", 7)
+    rng = np.random.default_rng(4)
+    deg = np.round(rng.uniform(-20, 90, (500, 18)), 3)
+    lines = ["tick;flag;" + ";".join(f"s{i}" for i in range(18))]
+    lines += [f"{1000 + 2 * i};ok;" + ";".join(map(str, row)) for i, row in enumerate(deg)]
+    lines.insert(300, "1598;ok;broken")
+    (tmp_path / "x.txt").write_text("\n".join(lines) + "\n")
+    (tmp_path / "map.yaml").write_text(
+        "delimiter: ';'\nheader: true\ntime: {column: tick, ticks_hz: 200}\n"
+        f"layout: cyberglove18\nchannels: {[f's{i}' for i in range(18)]}\nunits: deg\n"
+        "ignore: [flag]\n")
+    with pytest.raises(RecordingError, match=r"x\.txt:301: malformed line"):
+        read_recording(tmp_path / "x.txt", column_map=tmp_path / "map.yaml")
+    rec = read_recording(tmp_path / "x.txt", column_map=tmp_path / "map.yaml", lenient=True)
+    assert rec.values.dtype == np.float32 and rec.units == "rad"
+    assert np.array_equal(rec.times, (1000 + 2 * np.arange(500)) / 200 - 5.0)
+    assert np.array_equal(rec.values, np.deg2rad(deg.astype(np.float32)))
+    assert np.allclose(rec.values, np.deg2rad(deg), atol=1e-6)
+    assert rec.meta["skipped_line_numbers"] == [301]

@@ -1,0 +1,84 @@
+"""Raw values outside the layout's range: refused with file, line and column, or accepted."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from graspsim.cli import main
+from graspsim.errors import RecordingError
+from graspsim.glove.recording_io import read_recording, write_recording
+from graspsim.types import CYBERGLOVE22_CHANNELS, Recording
+
+
+def _csv(tmp_path, value, extra_header=""):
+    rows = np.full((20, 22), 100.0)
+    rows[13, 4] = value
+    rec = Recording(np.arange(20) / 100, rows, CYBERGLOVE22_CHANNELS, "raw", "cyberglove22",
+                    100.0)
+    path = write_recording(rec, tmp_path / "r.csv")
+    if extra_header:
+        text = path.read_text().replace("# units: raw\n", f"# units: raw\n{extra_header}\n")
+        path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("value", [256, -1, 1000])
+def test_out_of_range_csv_is_refused_with_line_and_column(tmp_path, value):
+    path = _csv(tmp_path, value)
+    lines = path.read_text().splitlines()
+    line = next(i for i, t in enumerate(lines, 1) if t.startswith("0.13,"))
+    with pytest.raises(RecordingError, match=rf"r\.csv:{line}: column 6 \(index\.mcp\): raw "
+                       rf"value {value} outside the cyberglove22 range 0\.\.255"):
+        read_recording(path)
+    rec = read_recording(path, allow_out_of_range=True)
+    assert rec.values[13, 4] == value
+
+
+def test_in_range_and_declared_range_are_accepted(tmp_path):
+    assert read_recording(_csv(tmp_path, 255)).values[13, 4] == 255
+    rec = read_recording(_csv(tmp_path, 1000, "# raw_range: 0 1023"))
+    assert rec.values[13, 4] == 1000
+    with pytest.raises(RecordingError, match="outside the declared range 0..1023"):
+        read_recording(_csv(tmp_path, 1024, "# raw_range: 0 1023"))
+    with pytest.raises(RecordingError, match=r"r\.csv: header raw_range: expected two numbers"):
+        read_recording(_csv(tmp_path, 10, "# raw_range: lots"))
+
+
+def test_angles_are_not_range_checked(tmp_path):
+    rec = Recording(np.arange(5) / 100, np.full((5, 22), 300.0), CYBERGLOVE22_CHANNELS, "deg",
+                    "cyberglove22", 100.0)
+    assert len(read_recording(write_recording(rec, tmp_path / "a.csv"))) == 5
+
+
+def test_out_of_range_npz_is_refused_naming_the_frame(tmp_path):
+    rows = np.full((8, 22), 100.0)
+    rows[5, 21] = 300
+    rec = Recording(np.arange(8) / 100, rows, CYBERGLOVE22_CHANNELS, "raw", "cyberglove22", 100.0)
+    path = write_recording(rec, tmp_path / "r.npz")
+    with pytest.raises(RecordingError, match=r"r\.npz: frame 5: column 22 \(wrist\.abduction\)"):
+        read_recording(path)
+    assert read_recording(path, allow_out_of_range=True).values[5, 21] == 300
+
+
+def test_column_map_range(tmp_path):
+    names = [f"s{i}" for i in range(3)]
+    (tmp_path / "x.txt").write_text("t,s0,s1,s2\n0,1,2,3\n0.01,4,1200,6\n")
+    (tmp_path / "m.yaml").write_text(
+        f"delimiter: ','\nheader: true\ntime: {{column: t}}\nchannel_names: {names}\n"
+        f"channels: {names}\nraw_range: [0, 1000]\n")
+    with pytest.raises(RecordingError, match=r"x\.txt:3: column 3 \(s1\): raw value 1200 "
+                       "outside the m range 0..1000"):
+        read_recording(tmp_path / "x.txt", column_map=tmp_path / "m.yaml")
+    rec = read_recording(tmp_path / "x.txt", column_map=tmp_path / "m.yaml",
+                         allow_out_of_range=True)
+    assert rec.values[1, 1] == 1200
+
+
+def test_cli_refuses_in_one_line_and_the_flag_accepts(tmp_path, capsys):
+    path = _csv(tmp_path, 400)
+    assert main(["glove", "replay", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "r.csv:" in err and "--allow-out-of-range" in err
+    assert "Traceback" not in err
+    assert main(["glove", "replay", str(path), "--allow-out-of-range", "--json"]) == 0
