@@ -97,10 +97,11 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, code)
 """
 
 
-def write_large_recording(path: Path, target_bytes: int) -> tuple[int, int]:
+def write_large_recording(path: Path, target_bytes: int, phases: bool = True) -> tuple[int, int]:
     """A long raw CSV of the shipped s01 rows, retimed at 50 Hz: (frames, channels).
 
-    Written in blocks (never held whole); rows keep their label and phase columns.
+    Written in blocks (never held whole); rows keep their label and (if ``phases``) phase
+    columns.
     """
     folder = data_dir("recordings") / "synthetic" / "s01"
     header, bodies = None, []
@@ -109,7 +110,10 @@ def write_large_recording(path: Path, target_bytes: int) -> tuple[int, int]:
         start = next(i for i, line in enumerate(lines) if line.startswith("time,"))
         header = header or lines[: start + 1]
         bodies += [line.split(",", 1)[1] for line in lines[start + 1:]]
-    channels = len(header[-1].split(",")) - 3  # time, ..., label, phase
+    if not phases:
+        header[-1] = header[-1].rsplit(",", 1)[0]
+        bodies = [b.rsplit(",", 1)[0] for b in bodies]
+    channels = len(header[-1].split(",")) - (3 if phases else 2)  # time, ..., label[, phase]
     frames = 0
     with open(path, "w") as fh:
         fh.write("\n".join(header) + "\n")
@@ -139,31 +143,37 @@ def large_recording_memory(target_mb: int = 210) -> dict:
     Each command runs in a fresh child process; the baseline is the same command on the first
     2,000 frames of the same file (same imports, same model), so the difference is what the
     large file costs. The ratio divides it by the decoded array, frames x channels x 4 bytes.
+    Two files: with a phase column (predict segments by phases) and without (predict runs the
+    velocity segmenter; ``--stream`` the online classifier).
     """
     model = str(data_dir("classifiers") / "default")
-    with tempfile.TemporaryDirectory() as tmp:
-        big, small = Path(tmp) / "s01" / "long.csv", Path(tmp) / "s01" / "short.csv"
-        big.parent.mkdir()
-        cal = data_dir("recordings") / "synthetic" / "s01" / "calibration.yaml"
-        (big.parent / "calibration.yaml").write_text(cal.read_text())
-        frames, channels = write_large_recording(big, target_mb * 1_000_000)
-        with open(big) as src, open(small, "w") as dst:
-            for i, line in enumerate(src):
-                dst.write(line)
-                if i > 2_020:
-                    break
-        size = big.stat().st_size
-        decoded = frames * channels * 4
-        out = {"file_mb": size / 1e6, "frames": frames, "channels": channels,
-               "decoded_f32_mb": decoded / 1e6}
-        for name, args in (("replay", ["glove", "replay", "--json"]),
-                           ("predict", ["classify", "predict", "--model", model, "--json"])):
-            base = _child_peak_kib([*args, str(small)])
-            peak = _child_peak_kib([*args, str(big)])
-            extra = (peak - base) * 1024
-            out[f"{name}_peak_mb"] = peak * 1024 / 1e6
-            out[f"{name}_extra_mb"] = extra / 1e6
-            out[f"{name}_ratio"] = extra / decoded
+    predict = ["classify", "predict", "--model", model, "--json"]
+    cases = {True: (("replay", ["glove", "replay", "--json"]), ("predict", predict)),
+             False: (("predict_velocity", predict), ("predict_stream", [*predict, "--stream"]))}
+    out: dict = {}
+    for phases, commands in cases.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            big, small = Path(tmp) / "s01" / "long.csv", Path(tmp) / "s01" / "short.csv"
+            big.parent.mkdir()
+            cal = data_dir("recordings") / "synthetic" / "s01" / "calibration.yaml"
+            (big.parent / "calibration.yaml").write_text(cal.read_text())
+            frames, channels = write_large_recording(big, target_mb * 1_000_000, phases)
+            with open(big) as src, open(small, "w") as dst:
+                for i, line in enumerate(src):
+                    dst.write(line)
+                    if i > 2_020:
+                        break
+            decoded = frames * channels * 4
+            key = "" if phases else "_no_phase"
+            out.update({f"file{key}_mb": big.stat().st_size / 1e6, f"frames{key}": frames,
+                        f"channels{key}": channels, f"decoded_f32{key}_mb": decoded / 1e6})
+            for name, args in commands:
+                base = _child_peak_kib([*args, str(small)])
+                peak = _child_peak_kib([*args, str(big)])
+                extra = (peak - base) * 1024
+                out[f"{name}_peak_mb"] = peak * 1024 / 1e6
+                out[f"{name}_extra_mb"] = extra / 1e6
+                out[f"{name}_ratio"] = extra / decoded
     return out
 
 
@@ -196,9 +206,16 @@ def main() -> None:
 
 
 def _print_memory(mem: dict) -> None:
-    print(f"large CSV: {mem['file_mb']:.0f} MB, {mem['frames']:,} frames x {mem['channels']} "
-          f"channels = {mem['decoded_f32_mb']:.0f} MB as float32")
-    for name in ("replay", "predict"):
+    for key, names in (("", ("replay", "predict")),
+                       ("_no_phase", ("predict_velocity", "predict_stream"))):
+        print(f"large CSV{' without a phase column' if key else ''}: "
+              f"{mem[f'file{key}_mb']:.0f} MB, {mem[f'frames{key}']:,} frames x "
+              f"{mem[f'channels{key}']} channels = {mem[f'decoded_f32{key}_mb']:.0f} MB as float32")
+        _print_ratios(mem, names)
+
+
+def _print_ratios(mem: dict, names) -> None:
+    for name in names:
         print(f"  {name}: peak RSS {mem[f'{name}_peak_mb']:.0f} MB, "
               f"+{mem[f'{name}_extra_mb']:.0f} MB over the same command on 2,000 frames = "
               f"{mem[f'{name}_ratio']:.2f}x the float32 array (goal <= 2x)")

@@ -96,6 +96,9 @@ class GloveFrame:
 class Recording:
     """A glove recording held in memory: ``values`` is (frames, channels).
 
+    Text recordings are decoded into float32 ``values`` (half the memory of float64; raw
+    counts are exact) and float64 ``times``; arrays built in code may be float64.
+
     ``labels`` and ``phases`` are optional per-frame strings; ``meta`` carries free-form
     information such as subject, trial and object names.
     """

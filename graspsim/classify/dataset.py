@@ -232,11 +232,13 @@ def load_dataset(
     column_map=None,
     labels_file=None,
     on_unsegmented: str = "error",
+    allow_out_of_range: bool = False,
 ) -> Dataset:
     """Read every recording under ``paths`` into a labelled feature set.
 
     ``on_unsegmented`` (error | skip | steady) is the policy for files where the velocity
     segmenter finds no grasp; ``Dataset.notes`` says what was done with each file.
+    ``allow_out_of_range`` reads raw values outside the layout's range instead of refusing.
     """
 
     spec = spec or FeatureSpec()
@@ -254,7 +256,7 @@ def load_dataset(
     calibrations: dict[Path, object] = {}
     loaded, units_seen = [], set()
     for f, root in list_recordings(paths, exclude=[labels_file] if labels_file else ()):
-        rec = read_recording(f, column_map=column_map)
+        rec = read_recording(f, column_map=column_map, allow_out_of_range=allow_out_of_range)
         cal = None
         if spec.calibrate and rec.units == "raw":
             cal_path = find_calibration(f)

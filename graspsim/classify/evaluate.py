@@ -116,14 +116,35 @@ def splits_for(protocol: str, y, groups, rng: np.random.Generator, folds: int = 
     raise GraspSimError(f"unknown protocol {protocol!r} (known: {', '.join(PROTOCOLS)})")
 
 
+def check_class_counts(y: np.ndarray, minimum: int, where: str = "the training set",
+                       hint: str = "more recordings of it") -> None:
+    """Refuse a training set where a class has fewer than ``minimum`` samples (named)."""
+    names, counts = np.unique(np.asarray(y).astype(str), return_counts=True)
+    if len(counts) and counts.min() < minimum:
+        c = str(names[int(np.argmin(counts))])
+        raise GraspSimError(f"{where}: class {c!r} has {int(counts.min())} sample(s), fewer "
+                            f"than the {minimum} the classifier needs ({hint})")
+
+
 def evaluate(make_model: Callable[[int], object], X: np.ndarray, y: np.ndarray, splits,
-             protocol: str = "") -> EvalResult:
-    """Train ``make_model(split_index)`` on each split's train part and pool the test results."""
+             protocol: str = "", min_per_class: int = 1) -> EvalResult:
+    """Train ``make_model(split_index)`` on each split's train part and pool the test results.
+
+    A split whose training part has a class with fewer than ``min_per_class`` samples (or
+    none) is refused with a message naming the split and the class.
+    """
     classes = tuple(str(c) for c in np.unique(y))
     index = {c: i for i, c in enumerate(classes)}
     cm = np.zeros((len(classes), len(classes)), dtype=int)
     accs = []
     for i, (train, test) in enumerate(splits):
+        present = set(np.asarray(y[train]).astype(str))
+        missing = [c for c in classes if c not in present]
+        if missing:
+            raise GraspSimError(f"{protocol or 'evaluation'} split {i + 1}: no training sample "
+                                f"of class {missing[0]!r} (use fewer folds or more recordings)")
+        check_class_counts(y[train], min_per_class, f"{protocol or 'evaluation'} split {i + 1}",
+                           "use fewer folds or more recordings")
         model = make_model(i).fit(X[train], y[train])
         pred = model.predict(X[test])
         for t, p in zip(y[test], pred, strict=True):

@@ -31,6 +31,11 @@ def make_estimator(model_type: str, seed: int, params: dict | None = None):
     raise GraspSimError(f"unknown model type {model_type!r} (known: gmm, mlp)")
 
 
+def _min_per_class(model_type: str) -> int:
+    """Samples a class needs in a training set: a GMM fits a covariance (2), an MLP 1."""
+    return 2 if model_type == "gmm" else 1
+
+
 def _add_data_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--data", nargs="+", required=True, metavar="PATH",
                    help="recording files or folders (searched recursively)")
@@ -39,6 +44,13 @@ def _add_data_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--features", metavar="JSON", help="feature spec JSON (default: 15 finger "
                    "sensors at the hold key frame minus rest, calibrated when possible)")
     _add_unsegmented_arg(p)
+    _add_range_arg(p)
+
+
+def _add_range_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--allow-out-of-range", action="store_true",
+                   help="read raw values outside the layout's range (CyberGlove 0..255) "
+                   "instead of refusing the file")
 
 
 def _add_unsegmented_arg(p: argparse.ArgumentParser) -> None:
@@ -93,14 +105,16 @@ def _load(args, spec):
     from graspsim.classify.dataset import load_dataset
 
     return load_dataset(args.data, spec, column_map=args.column_map, labels_file=args.labels,
-                        on_unsegmented=args.on_unsegmented)
+                        on_unsegmented=args.on_unsegmented,
+                        allow_out_of_range=args.allow_out_of_range)
 
 
-def _layout_of(paths, column_map) -> str:
+def _layout_of(paths, column_map, allow_out_of_range: bool = False) -> str:
     from graspsim.classify.dataset import list_recordings, read_recording
 
     first = list_recordings(paths)[0][0]
-    return read_recording(first, column_map=column_map).layout
+    return read_recording(first, column_map=column_map,
+                          allow_out_of_range=allow_out_of_range).layout
 
 
 def cmd_train(args) -> int:
@@ -127,6 +141,9 @@ def _train(args) -> int:
     seg_report = _report_segmentation(data.notes, args.json)
     spec = with_thresholds(data.spec, data)
     hyper = _hyper(args)
+    from graspsim.classify.evaluate import check_class_counts
+
+    check_class_counts(data.y, _min_per_class(args.model))
     model = make_estimator(args.model, args.seed, hyper).fit(data.X, data.y)
     metrics = {"train_accuracy": float(np.mean(model.predict(data.X) == data.y))}
     protocol = args.cv
@@ -136,10 +153,11 @@ def _train(args) -> int:
         rng = np.random.default_rng(args.seed)
         splits = splits_for(protocol, data.y, data.groups, rng, folds=5)
         res = evaluate(lambda i: make_estimator(args.model, args.seed + i, hyper),
-                       data.X, data.y, splits, protocol)
+                       data.X, data.y, splits, protocol, _min_per_class(args.model))
         metrics["cv"] = {"protocol": protocol, "seed": args.seed, **res.to_json()}
     out = save_model(args.output, model, spec, data.summary(), metrics,
-                     layout=_layout_of(args.data, args.column_map), name=args.name)
+                     layout=_layout_of(args.data, args.column_map, args.allow_out_of_range),
+                     name=args.name)
     summary = {"model": str(out), "model_type": args.model, "classes": list(model.classes_),
                "n_samples": int(len(data.y)), **{k: v for k, v in metrics.items() if k != "cv"}}
     if "cv" in metrics:
@@ -187,7 +205,7 @@ def cmd_eval(args) -> int:
         splits = splits_for(args.protocol, data.y, data.groups, rng, folds=args.folds,
                             repeats=args.repeats)
         res = evaluate(lambda i: make_estimator(model_type, args.seed + i, hyper),
-                       data.X, data.y, splits, args.protocol)
+                       data.X, data.y, splits, args.protocol, _min_per_class(model_type))
     if args.plot:
         plot_confusion(res, args.plot, f"{model_type} {args.protocol}: "
                        f"{100 * res.accuracy:.1f} %")
@@ -297,8 +315,7 @@ def register(subparsers) -> None:
     r.add_argument("--column-map", metavar="MAP")
     r.add_argument("--stream", action="store_true",
                    help="treat the file as a continuous stream (online, every grasp)")
-    r.add_argument("--allow-out-of-range", action="store_true",
-                   help="read raw values outside the layout's range instead of refusing")
+    _add_range_arg(r)
     _add_unsegmented_arg(r)
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_predict)

@@ -82,3 +82,25 @@ def test_cli_refuses_in_one_line_and_the_flag_accepts(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "r.csv:" in err and "--allow-out-of-range" in err
     assert "Traceback" not in err
     assert main(["glove", "replay", str(path), "--allow-out-of-range", "--json"]) == 0
+
+
+def test_train_and_eval_take_the_flag(tmp_path, capsys):
+    from graspsim.assets import data_dir
+
+    data = tmp_path / "data"
+    data.mkdir()
+    for g in ("chuck", "cylindrical", "hook", "lateral_pinch", "power"):
+        for k in (1, 2, 3):
+            text = (data_dir("recordings") / "synthetic" / "s01" / f"{g}_{k:02d}.csv").read_text()
+            if (g, k) == ("hook", 2):
+                head, sep, rest = text.partition("\n0.02,")
+                text = head + sep + "300," + rest.split(",", 1)[1]
+            (data / f"{g}_{k:02d}.csv").write_text(text)
+    argv = ["classify", "train", "--data", str(data), "--model", "gmm", "--cv", "none", "-o",
+            str(tmp_path / "m")]
+    assert main(argv) == 2
+    assert "hook_02.csv:" in capsys.readouterr().err
+    assert main([*argv, "--allow-out-of-range"]) == 0
+    capsys.readouterr()
+    assert main(["classify", "eval", "--model", str(tmp_path / "m"), "--data", str(data),
+                 "--protocol", "kfold", "--folds", "3", "--allow-out-of-range", "--json"]) == 0

@@ -110,3 +110,59 @@ def test_a_bad_recording_leaves_no_corrupt_output(cut, junk, existing, capsys):
             assert (out.read_bytes() == before) if existing else not out.exists()
         else:
             Calibration.load(out)
+
+
+@st.composite
+def damaged_training_sets(draw) -> tuple[int, str, int]:
+    """(which file, kind of damage, which data line) for a small training set."""
+    return (draw(st.integers(0, 9)),
+            draw(st.sampled_from(["cut", "nan", "bytes", "swap", "range", "header"])),
+            draw(st.integers(1, 150)))
+
+
+def _damage(text: str, kind: str, i: int) -> bytes:
+    lines = text.splitlines(keepends=True)
+    start = next(k for k, line in enumerate(lines) if line.startswith("time,")) + 1
+    j = min(start + i, len(lines) - 2)
+    if kind == "cut":
+        lines[j] = lines[j][: len(lines[j]) // 2] + "\n"
+    elif kind in ("nan", "range"):  # the first channel's value becomes NaN or 300 (> 255)
+        head, _, rest = lines[j].partition(",")
+        lines[j] = head + ("," + ("nan" if kind == "nan" else "300") + ",") + rest.split(",", 1)[1]
+    elif kind == "swap":
+        lines[j], lines[j + 1] = lines[j + 1], lines[j]
+    elif kind == "header":
+        lines = lines[:start]
+    data = "".join(lines).encode()
+    if kind == "bytes":
+        pos = sum(len(x.encode()) for x in lines[:j]) + 3
+        data = data[:pos] + b"\xff\xfe" + data[pos:]
+    return data
+
+
+TRAIN_FILES = [data_dir("recordings") / "synthetic" / "s01" / f"{g}_{k:02d}.csv"
+               for g in ("chuck", "cylindrical", "hook", "lateral_pinch", "power") for k in (1, 2)]
+
+
+@settings(max_examples=6, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(case=damaged_training_sets())
+def test_a_bad_training_file_leaves_no_classifier_behind(case, capsys):
+    """`classify train -o DIR` with one damaged recording: refused in one line, and DIR holds
+    no manifest, parameters or weights (a half-written classifier is never left)."""
+    which, kind, line = case
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "data"
+        data.mkdir()
+        for k, f in enumerate(TRAIN_FILES):
+            text = f.read_text()
+            (data / f.name).write_bytes(_damage(text, kind, line) if k == which else text.encode())
+        out = Path(tmp) / "model"
+        code, err = _run(capsys, ["classify", "train", "--data", data, "--model", "gmm",
+                                  "--cv", "none", "-o", out, "--json"])
+        assert code == 2, (kind, err)
+        assert err.count("\n") == 1 and TRAIN_FILES[which].name in err, err
+        assert "Traceback" not in err
+        left = sorted(p.name for p in out.iterdir()) if out.exists() else []
+        assert not {"manifest.json", "params.npz", "mlp.pt"} & set(left), left
+        assert not [n for n in left if ".partial-" in n], left
