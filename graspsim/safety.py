@@ -83,6 +83,33 @@ def interrupt_signals() -> Iterator[None]:
             signal.signal(sig, h)
 
 
+@contextlib.contextmanager
+def interrupts_deferred() -> Iterator[list[KeyboardInterrupt]]:
+    """While active, Ctrl-C, SIGTERM and SIGHUP are noted, not raised (main thread only).
+
+    For closing outputs (a rerun footer, the last results rows): a signal that arrives then
+    must not cut the closing short. The yielded list holds the interrupt to raise afterwards.
+    """
+    late: list[KeyboardInterrupt] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield late
+        return
+
+    def handler(signum, _frame):
+        if not late:
+            name = signal.Signals(signum).name
+            late.append(KeyboardInterrupt() if signum == signal.SIGINT else _Signalled(name))
+
+    old = {}
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        old[sig] = signal.signal(sig, handler)
+    try:
+        yield late
+    finally:
+        for sig, h in old.items():
+            signal.signal(sig, h)
+
+
 def check_output_file(path: str | os.PathLike, force: bool = False, what: str = "output",
                       flag: str = "--force") -> Path:
     """``path`` as a file output: refuse a folder, a missing parent, or an existing file."""

@@ -182,3 +182,19 @@ def test_record_killed_keeps_every_frame(tmp_path):
     finally:
         emu.terminate()
         emu.wait(timeout=10)
+
+
+def test_a_signal_while_outputs_close_is_held_until_they_are_closed():
+    import os
+
+    from graspsim.safety import interrupt_signals, interrupts_deferred, signal_name
+
+    with interrupt_signals():
+        before = signal.getsignal(signal.SIGTERM)
+        with interrupts_deferred() as late:
+            os.kill(os.getpid(), signal.SIGTERM)  # delivered here: noted, not raised
+            os.kill(os.getpid(), signal.SIGHUP)  # a second one changes nothing
+            closed = True
+        assert closed and len(late) == 1 and signal_name(late[0]) == "SIGTERM"
+        assert isinstance(late[0], KeyboardInterrupt)
+        assert signal.getsignal(signal.SIGTERM) is before  # the handlers are back

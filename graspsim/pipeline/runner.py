@@ -89,13 +89,17 @@ def run_sources(sources: Iterable, config: SessionConfig, classifier: str = "def
     except KeyboardInterrupt as exc:  # Ctrl-C, SIGTERM, SIGHUP: close everything, then say so
         interrupted = exc
     finally:
-        report.events = list(session.events)
-        report.frames, report.dropped = session.frames, session.dropped
-        session.close()
-        bar.finish()
-        if writer is not None:
-            writer.close()
-            report.results_path = writer.path
+        from graspsim.safety import interrupts_deferred
+
+        with interrupts_deferred() as late:  # a signal now must not cut the closing short
+            report.events = list(session.events)
+            report.frames, report.dropped = session.frames, session.dropped
+            session.close()
+            bar.finish()
+            if writer is not None:
+                writer.close()
+                report.results_path = writer.path
+    interrupted = interrupted or (late[0] if late else None)
     report.seconds = time.perf_counter() - start
     if logger is not None:
         report.rrd_path = logger.path
