@@ -127,12 +127,14 @@ def test_demo_killed_keeps_results_and_a_valid_rrd(tmp_path, sig):
                              "--per-type", "3", "--quiet"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        _wait_for(lambda: len(_rows(out / "results.csv")) >= 1, proc, "a first results row")
-        # a second writer on the same folder fails at once, and says why
+        # a second writer on the same folder fails at once, and says why (checked while the
+        # first is still starting, so the first cannot finish before the signal below)
+        _wait_for(lambda: (out / ".graspsim.lock").exists(), proc, "the output lock")
         second = subprocess.run([*GRASPSIM, "demo", "--out", str(out), "--force", "--quiet"],
                                 capture_output=True, text=True, timeout=120)
         assert second.returncode == 2 and "is writing it" in second.stderr
         assert second.stderr.count("\n") == 1
+        _wait_for(lambda: len(_rows(out / "results.csv")) >= 1, proc, "a first results row")
         proc.send_signal(sig)
         _, err = proc.communicate(timeout=120)
     finally:
@@ -182,3 +184,19 @@ def test_record_killed_keeps_every_frame(tmp_path):
     finally:
         emu.terminate()
         emu.wait(timeout=10)
+
+
+def test_a_signal_while_outputs_close_is_held_until_they_are_closed():
+    import os
+
+    from graspsim.safety import interrupt_signals, interrupts_deferred, signal_name
+
+    with interrupt_signals():
+        before = signal.getsignal(signal.SIGTERM)
+        with interrupts_deferred() as late:
+            os.kill(os.getpid(), signal.SIGTERM)  # delivered here: noted, not raised
+            os.kill(os.getpid(), signal.SIGHUP)  # a second one changes nothing
+            closed = True
+        assert closed and len(late) == 1 and signal_name(late[0]) == "SIGTERM"
+        assert isinstance(late[0], KeyboardInterrupt)
+        assert signal.getsignal(signal.SIGTERM) is before  # the handlers are back

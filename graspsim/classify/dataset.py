@@ -70,13 +70,13 @@ class Dataset:
         }
 
 
-def read_recording(path, column_map=None):
+def read_recording(path, column_map=None, allow_out_of_range: bool = False):
     """graspsim.glove.read_recording (any supported file, optional column map)."""
     try:
         from graspsim.glove import read_recording as read
     except ImportError:  # the glove package's re-export is optional; the reader is not
         from graspsim.glove.recording_io import read_recording as read
-    return read(path, column_map=column_map)
+    return read(path, column_map=column_map, allow_out_of_range=allow_out_of_range)
 
 
 def list_recordings(paths, exclude=()) -> list[tuple[Path, Path]]:
@@ -207,8 +207,12 @@ def segment_one(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpe
 def _peak(values: np.ndarray, rate: float, spec: FeatureSpec) -> float:
     """Largest RMS distance of any frame from the mean of the file's first ``rest_s``."""
     n0 = max(1, int(round(spec.rest_s * rate)))
-    d = values - values[:n0].mean(axis=0)
-    return float(np.sqrt(np.mean(d * d, axis=1)).max())
+    ref = values[:n0].mean(axis=0, dtype=np.float64)
+    peak = -np.inf
+    for a in range(0, len(values), 65536):  # in blocks: no frames-sized temporaries
+        d = values[a : a + 65536] - ref
+        peak = max(peak, float(np.sqrt(np.mean(d * d, axis=1)).max()))
+    return peak
 
 
 def _steady_detail(rec: Recording, seg) -> str:
@@ -228,11 +232,13 @@ def load_dataset(
     column_map=None,
     labels_file=None,
     on_unsegmented: str = "error",
+    allow_out_of_range: bool = False,
 ) -> Dataset:
     """Read every recording under ``paths`` into a labelled feature set.
 
     ``on_unsegmented`` (error | skip | steady) is the policy for files where the velocity
     segmenter finds no grasp; ``Dataset.notes`` says what was done with each file.
+    ``allow_out_of_range`` reads raw values outside the layout's range instead of refusing.
     """
 
     spec = spec or FeatureSpec()
@@ -250,7 +256,7 @@ def load_dataset(
     calibrations: dict[Path, object] = {}
     loaded, units_seen = [], set()
     for f, root in list_recordings(paths, exclude=[labels_file] if labels_file else ()):
-        rec = read_recording(f, column_map=column_map)
+        rec = read_recording(f, column_map=column_map, allow_out_of_range=allow_out_of_range)
         cal = None
         if spec.calibrate and rec.units == "raw":
             cal_path = find_calibration(f)

@@ -9,6 +9,7 @@ row per frame.
 from __future__ import annotations
 
 import json
+import math
 import os
 import zipfile
 from pathlib import Path
@@ -17,10 +18,19 @@ from typing import TextIO
 import numpy as np
 import yaml
 
-from graspsim.errors import RecordingError
-from graspsim.glove.layouts import UNITS, layout_name_for
-from graspsim.glove.rate import check_monotonic
+from graspsim.errors import RecordingError, SpecError
+from graspsim.glove.frames import F32_MAX, FrameArrays, count_line_ends
+from graspsim.glove.layouts import (
+    RAW_RANGE_KEY,
+    UNITS,
+    layout_name_for,
+    out_of_range,
+    out_of_range_message,
+    raw_range_for,
+)
+from graspsim.glove.rate import backwards_message
 from graspsim.glove.textio import not_utf8
+from graspsim.safety import atomic_output
 from graspsim.types import Recording
 
 FORMAT_TAG = "graspsim-recording 1"
@@ -28,18 +38,25 @@ RESERVED_KEYS = ("format", "layout", "units", "rate_hz", "channels")
 OPTIONAL_COLUMNS = ("label", "phase")
 
 
-def read_recording(path: str | os.PathLike, column_map=None, lenient: bool = False) -> Recording:
-    """Read a graspsim CSV, a ``.npz``, or (with ``column_map``) any text recording."""
+def read_recording(path: str | os.PathLike, column_map=None, lenient: bool = False,
+                   allow_out_of_range: bool = False) -> Recording:
+    """Read a graspsim CSV, a ``.npz``, or (with ``column_map``) any text recording.
+
+    Raw values outside the layout's range (CyberGlove 0..255, or the file's own
+    ``# raw_range: LOW HIGH``) are refused naming the line and column, unless
+    ``allow_out_of_range``.
+    """
     path = Path(path)
     if not path.is_file():
         raise RecordingError(f"{path}: no such recording file")
     if column_map is not None:
         from graspsim.glove.columnmap import read_with_column_map
 
-        return read_with_column_map(path, column_map, lenient=lenient)
+        return read_with_column_map(path, column_map, lenient=lenient,
+                                    allow_out_of_range=allow_out_of_range)
     if path.suffix == ".npz":
-        return _read_npz(path)
-    return _read_csv(path, lenient)
+        return _read_npz(path, allow_out_of_range)
+    return _read_csv(path, lenient, allow_out_of_range)
 
 
 def write_recording(rec: Recording, path: str | os.PathLike) -> Path:
@@ -164,45 +181,43 @@ def _parse_meta_value(text: str):
     return value if isinstance(value, (int, float, bool, str, list)) else text
 
 
-class _Blocks:
-    """Rows gathered in small Python lists and packed into numpy blocks as they fill, so a
-    large file never sits in memory as Python floats (about 4x the array's size)."""
+def _range_check(path: Path, header: dict, columns: list[str], ch_idx: list[int]):
+    """The check of raw values against the layout's (or the header's) range, or None."""
+    channels = tuple(columns[i] for i in ch_idx)
+    layout = str(header.get("layout", layout_name_for(channels)))
+    if str(header.get("units", "raw")) != "raw":
+        return None
+    try:
+        bounds = raw_range_for(layout, header.get(RAW_RANGE_KEY), f"{path}: header {RAW_RANGE_KEY}")
+    except SpecError as exc:
+        raise RecordingError(str(exc)) from None
+    if bounds is None:
+        return None
 
-    def __init__(self, dtype, block: int = 4096):
-        self.dtype, self.block = dtype, block
-        self._rows: list = []
-        self._blocks: list[np.ndarray] = []
-        self.n = 0
-
-    def append(self, row) -> None:
-        self._rows.append(row)
-        self.n += 1
-        if len(self._rows) >= self.block:
-            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
-            self._rows = []
-
-    def __len__(self) -> int:
-        return self.n
-
-    def array(self) -> np.ndarray:
-        """Every row appended, as one array (the blocks are released)."""
-        if self._rows:
-            self._blocks.append(np.asarray(self._rows, dtype=self.dtype))
-            self._rows = []
-        blocks, self._blocks = self._blocks, []
-        return np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
+    def check(block: np.ndarray, lines: list[int]) -> None:
+        hit = out_of_range(block, bounds)
+        if hit is not None:
+            r, c = hit
+            raise RecordingError(out_of_range_message(
+                f"{path}:{lines[r]}", channels[c], ch_idx[c] + 1, float(block[r, c]),
+                layout if RAW_RANGE_KEY not in header else "declared", bounds))
+    return check
 
 
-def _read_csv(path: Path, lenient: bool) -> Recording:
+def _read_csv(path: Path, lenient: bool, allow_out_of_range: bool = False) -> Recording:
     header: dict[str, object] = {}
     columns: list[str] | None = None
-    times = _Blocks(float)
-    rows = _Blocks(float)
+    frames: FrameArrays | None = None
     labels: list[str] = []
     phases: list[str] = []
+    strings: dict[str, str] = {}  # one object per distinct label/phase, not one per frame
     skipped: list[int] = []
-    line_numbers = _Blocks(np.int64)
+    n_skipped = 0
+    prev_t = -np.inf
+    backwards: list = []  # (line, previous time, time) of the first frame going back
+    n_backwards = 0
     try:  # a BOM (Excel) is fine; bytes that are not UTF-8 are caught per line below
+        capacity = count_line_ends(path)
         fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise RecordingError(f"{path}: cannot open: {exc}") from exc
@@ -214,7 +229,9 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
             bad = not_utf8(line)
             if bad is not None:
                 if lenient and columns is not None:
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 hint = "; --lenient skips such rows, not the header" if lenient else ""
                 raise RecordingError(f"{path}:{lineno}: not UTF-8 text (byte 0x{bad:02x}{hint})")
@@ -238,32 +255,44 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
                 ch_idx = [i for i, c in enumerate(columns) if i > 0 and c not in OPTIONAL_COLUMNS]
                 label_idx = columns.index("label") if has_label else None
                 phase_idx = columns.index("phase") if has_phase else None
+                check = None if allow_out_of_range else _range_check(path, header, columns,
+                                                                     ch_idx)
+                frames = FrameArrays(max(capacity - lineno, 1), len(ch_idx), check)
                 continue
             try:
                 if len(parts) != len(columns):
                     raise ValueError(f"expected {len(columns)} columns, got {len(parts)}")
                 t = float(parts[0])
                 vals = [float(parts[i]) for i in ch_idx]
-                if not np.all(np.isfinite(vals)) or not np.isfinite(t):
+                if not (math.isfinite(t) and math.isfinite(sum(vals))):
                     raise ValueError("non-finite value")
+                if vals and (max(vals) > F32_MAX or min(vals) < -F32_MAX):
+                    raise ValueError("value beyond the float32 range")
             except ValueError as exc:
                 if lenient:
-                    skipped.append(lineno)
+                    n_skipped += 1
+                    if len(skipped) < 100:
+                        skipped.append(lineno)
                     continue
                 raise RecordingError(f"{path}:{lineno}: malformed row: {exc}") from None
-            times.append(t)
-            rows.append(vals)
-            line_numbers.append(lineno)
+            if t < prev_t:
+                n_backwards += 1
+                if not backwards:
+                    backwards = [lineno, prev_t, t]
+            prev_t = t
+            frames.append(t, vals, lineno)
             if has_label:
-                labels.append(parts[label_idx].strip())
+                lab = parts[label_idx].strip()
+                labels.append(strings.setdefault(lab, lab))
             if has_phase:
-                phases.append(parts[phase_idx].strip())
+                ph = parts[phase_idx].strip()
+                phases.append(strings.setdefault(ph, ph))
     if columns is None:
         raise RecordingError(f"{path}: no header row 'time,<channels...>' found")
-    if not len(rows):
+    if not len(frames):
         raise RecordingError(f"{path}: no data rows (only a header)")
-    times = times.array()
-    check_monotonic(times, line_numbers.array(), path)
+    if backwards:
+        raise RecordingError(backwards_message(path, *backwards, n_backwards))
     channels = tuple(c for c in columns[1:] if c not in OPTIONAL_COLUMNS)
     units = str(header.get("units", "raw"))
     if units not in UNITS:
@@ -274,16 +303,18 @@ def _read_csv(path: Path, lenient: bool) -> Recording:
     except ValueError:
         raise RecordingError(f"{path}: header 'rate_hz' is not a number: {rate!r}") from None
     meta = {k: _parse_meta_value(v) for k, v in header.items() if k not in RESERVED_KEYS}
-    if skipped:
-        meta["skipped_lines"] = len(skipped)
-        meta["skipped_line_numbers"] = skipped[:100]
-    n_rows = len(rows)
-    values = rows.array().reshape(n_rows, len(channels))
+    if n_skipped:
+        meta["skipped_lines"] = n_skipped
+        meta["skipped_line_numbers"] = skipped
+    times, values = frames.arrays()
+    labels_t = tuple(labels) if has_label else None
+    del labels
+    phases_t = tuple(phases) if has_phase else None
+    del phases
     return Recording(
         times=times, values=values, channels=channels, units=units,
         layout=str(header.get("layout", layout_name_for(channels))), rate_hz=rate_hz,
-        labels=tuple(labels) if has_label else None, phases=tuple(phases) if has_phase else None,
-        meta=meta, source=str(path))
+        labels=labels_t, phases=phases_t, meta=meta, source=str(path))
 
 
 def _write_npz(rec: Recording, path: Path) -> None:
@@ -296,10 +327,11 @@ def _write_npz(rec: Recording, path: Path) -> None:
         arrays["labels"] = np.asarray(rec.labels, dtype=str)
     if rec.phases is not None:
         arrays["phases"] = np.asarray(rec.phases, dtype=str)
-    np.savez_compressed(path, **arrays)
+    with atomic_output(path) as tmp:
+        np.savez_compressed(tmp, **arrays)
 
 
-def _read_npz(path: Path) -> Recording:
+def _read_npz(path: Path, allow_out_of_range: bool = False) -> Recording:
     try:
         with np.load(path, allow_pickle=False) as data:
             header = json.loads(str(data["header"]))
@@ -319,6 +351,19 @@ def _read_npz(path: Path) -> Recording:
                              f"{len(bad)} frame(s)")
     if values.ndim != 2 or values.shape != (times.shape[0], len(channels)):
         raise RecordingError(f"{path}: values shape {values.shape} does not match times/channels")
+    layout, meta = header.get("layout", "custom"), header.get("meta", {})
+    if header.get("units", "raw") == "raw" and not allow_out_of_range:
+        declared = meta.get(RAW_RANGE_KEY) if isinstance(meta, dict) else None
+        try:
+            bounds = raw_range_for(layout, declared, f"{path}: meta {RAW_RANGE_KEY}")
+        except SpecError as exc:
+            raise RecordingError(str(exc)) from None
+        hit = out_of_range(values, bounds) if bounds else None
+        if hit is not None:
+            r, c = hit
+            raise RecordingError(out_of_range_message(
+                f"{path}: frame {r}", channels[c], c + 1, float(values[r, c]),
+                layout if declared is None else "declared", bounds))
     return Recording(times=times, values=values, channels=channels,
                      units=header.get("units", "raw"), layout=header.get("layout", "custom"),
                      rate_hz=header.get("rate_hz"), labels=labels, phases=phases,
