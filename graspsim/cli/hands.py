@@ -99,7 +99,9 @@ def _check(args: argparse.Namespace) -> int:
     if args.json:
         print(json_text(report))
         return 0
-    print(f"{report['name']}: {report['dof']} independent DOF, {report['joints']} joints "
+    coupled = (f" ({len(report['motors'])} synergy motors driving "
+               f"{report['independent_joints']} coupled joints)" if report["motors"] else "")
+    print(f"{report['name']}: {report['dof']} actuated DOF{coupled}, {report['joints']} joints "
           f"({report['bullet_joints']} in PyBullet), fingers {', '.join(report['fingers'])}")
     print(f"  URDF {report['urdf']}; total mass {report['spec_mass']:.3f} kg")
     for name, (lo, hi) in report["limits"].items():

@@ -28,6 +28,13 @@ def register(subparsers) -> None:
     p.add_argument("--top-k", type=int, default=4, help="stage-2 candidates (default 4)")
     p.add_argument("--seeds", type=int, default=4, help="stage-2 seeds each (default 4)")
     p.add_argument("--seed", type=int, default=0, help="search seed (default 0)")
+    p.add_argument("--posture-space", default="rule", metavar="SPACE",
+                   help="what the search moves the fingers in (seed 000 IV.A): rule (default: "
+                        "the rule's postures plus 3 offsets along the hand's PMD basis, as "
+                        "the shipped plans were made), joints (every independent joint), "
+                        "pmd:M (the first M PMDs of models/<hand>/pmd/, inside their 90%% "
+                        "box), eigen:M (the first M eigengrasps: PCA of the hand's hold "
+                        "postures over the shipped grasp recordings, 90%% box)")
     p.add_argument("--out", metavar="PATH",
                    help="plan file (one case) or folder (several); default: print only")
     p.add_argument("--library", action="store_true",
@@ -67,7 +74,8 @@ def _plan(args: argparse.Namespace) -> int:
     from graspsim.sim.search import SearchConfig
 
     cases = _cases(args)
-    cfg = SearchConfig(budget=args.budget, top_k=args.top_k, seeds=args.seeds)
+    cfg = SearchConfig(budget=args.budget, top_k=args.top_k, seeds=args.seeds,
+                       posture_space=args.posture_space)
     targets = []
     for h, o, g in cases:
         hand, obj = load_hand(h), load_object(o)
@@ -82,9 +90,15 @@ def _plan(args: argparse.Namespace) -> int:
         if target is not None and target.exists() and not args.force:
             raise GraspSimError(f"{target}: exists (use --force to overwrite)")
         targets.append((hand, obj, g, target))
+    spaces = {}
+    if args.posture_space != "rule":  # unknown spaces and hands without a basis fail here
+        from graspsim.mapping.posture_space import posture_space
+
+        for hand, _, _, _ in targets:
+            spaces.setdefault(hand.name, posture_space(hand, args.posture_space))
     out = []
     for hand, obj, g, target in targets:
-        record, stats = plan_case(hand, obj, g, cfg, seed=args.seed)
+        record, stats = plan_case(hand, obj, g, cfg, seed=args.seed, space=spaces.get(hand.name))
         if target is not None:
             save_plan(record, target, force=args.force)
         entry = {"hand": hand.name, "object": obj.name, "grasp_type": g,
@@ -92,6 +106,7 @@ def _plan(args: argparse.Namespace) -> int:
                  "touching": list(record.touching),
                  "candidates_per_s": round(stats["candidates_per_s"], 1),
                  "seconds": round(stats["stage1_s"] + stats["stage2_s"], 2),
+                 "posture_space": stats["posture_space"], "evaluations": stats["evaluations"],
                  "wrote": str(target) if target else None}
         out.append(entry)
         if not args.json:

@@ -113,7 +113,10 @@ def check_hand(hand: HandSpec) -> dict:
         return {
             "name": hand.name,
             "urdf": str(hand.urdf_path),
-            "dof": len(hand.independent_joints),
+            # actuated DOF: a synergy hand's motors, else its independent joints
+            "dof": len(hand.synergies.names) if hand.synergies else len(hand.independent_joints),
+            "independent_joints": len(hand.independent_joints),
+            "motors": list(hand.synergies.names) if hand.synergies else [],
             "joints": len(hand.joint_names),
             "bullet_joints": len(loaded.joint_info),
             "fingers": [f.name for f in hand.fingers],

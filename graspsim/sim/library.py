@@ -18,8 +18,13 @@ LIBRARY_HANDS = ("human", "sah", "bh3")
 
 
 def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
-              seed: int = 0, world: World | None = None) -> tuple[PlanRecord, dict]:
-    """Search one case; returns the record (palm pose in the object frame) and statistics."""
+              seed: int = 0, world: World | None = None,
+              space=None) -> tuple[PlanRecord, dict]:
+    """Search one case; returns the record (palm pose in the object frame) and statistics.
+
+    ``space``: a built :class:`~graspsim.mapping.posture_space.PostureSpace` to search in
+    (default: ``config.posture_space``).
+    """
     cfg = config or SearchConfig()
     own = world is None
     if own:
@@ -27,7 +32,7 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
         world.add_hand(hand)
         world.add_object(obj)
     try:
-        best, top, stats = search_grasp(world, grasp_type, cfg, seed=seed)
+        best, top, stats = search_grasp(world, grasp_type, cfg, seed=seed, space=space)
     finally:
         if own:
             world.close()
@@ -35,6 +40,8 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
             "stage1_s": round(stats["stage1_s"], 3), "stage2_s": round(stats["stage2_s"], 3),
             "candidates": [round(c.success, 3) for c in top],
             "source": "rule" if bool(np.isnan(best.x).all()) else "search"}
+    if stats["posture_space"] != "rule":  # rule-space records stay as issue 12 wrote them
+        info["posture_space"] = stats["posture_space"]
     score = round(best.score, 6) if np.isfinite(best.score) else -100.0  # -100: the rule's plan
     record = record_from_plan(best.plan, hand.name, obj.name, grasp_type, obj.rest_pose,
                               stage1_score=score, epsilon=round(best.epsilon, 6),

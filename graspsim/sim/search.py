@@ -14,7 +14,16 @@ finger closes alone along its pre-shape -> closed line until it touches (GraspIt
 auto-grasp), and the contacts are scored with the epsilon metric of ``sim/quality.py``
 (soft-finger torsion included) plus shaping terms that reward fingers in contact and
 penalise the gap of fingers that do not touch. The cross-entropy method (explicit Generator)
-searches x. Stage 2 runs the best distinct candidates through the full trial protocol on
+searches x.
+
+``SearchConfig.posture_space`` chooses what the amplitudes ``a`` move (seed 000 §IV.A):
+``rule`` (the default, as the shipped plans were made) offsets the rule's postures along the
+basis above; ``joints``, ``pmd:M`` and ``eigen:M`` (``mapping/posture_space.py``) search
+inside that space: the rule's pre-shape and closed posture are projected into it (coordinates
+held in its box) and ``a`` moves the closed coordinates by ``a`` steps and the pre-shape's
+by half, so every pre-shape and closed posture tried is a point of the space (clipped to the
+joint limits). Only the auto-grasp's per-finger stop points leave it, as in GraspIt's
+eigengrasp planner. Stage 2 runs the best distinct candidates through the full trial protocol on
 jittered seeds; the plan is the candidate with the highest success rate (ties: epsilon).
 """
 
@@ -27,6 +36,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from graspsim.errors import SimulationError
+from graspsim.mapping.posture_space import PostureSpace, parse_posture_space, posture_space
 from graspsim.sim.bullet import pybullet
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers, plan_grasp
 from graspsim.sim.quality import grasp_quality
@@ -61,6 +71,12 @@ class SearchConfig:
     standoff: float = 0.05  # m the physics approach starts back
     sweep_time: float = 0.5  # s the physics close sweeps the targets (GraspPlan.sweep_time)
     include_rule: bool = True  # verify the rule-based plan (sim/planner.py) in stage 2 as well
+    #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
+    posture_space: str = "rule"
+
+    def __post_init__(self) -> None:
+        if self.posture_space != "rule":
+            parse_posture_space(self.posture_space)
 
 
 @dataclass
@@ -105,7 +121,8 @@ def posture_basis(hand, m: int) -> np.ndarray:
 class KinematicScorer:
     """Stage 1 on a World: place, cast, auto-grasp and score candidates (no physics steps)."""
 
-    def __init__(self, world: World, grasp_type: str, config: SearchConfig):
+    def __init__(self, world: World, grasp_type: str, config: SearchConfig,
+                 space: PostureSpace | None = None):
         self.world, self.grasp_type, self.cfg = world, grasp_type, config
         hand = world.hand
         world.reset()
@@ -115,8 +132,20 @@ class KinematicScorer:
         names = hand.independent_joints
         self.pre0 = np.array([pre.get(n, 0.0) for n in names])
         self.closed0 = np.array([closed.get(n, 0.0) for n in names])
-        self.basis = posture_basis(hand, config.synergy_dims)
-        self.dims = POSE_DIMS + len(self.basis)
+        if space is None and config.posture_space != "rule":
+            space = posture_space(hand, config.posture_space)
+        if space is not None and tuple(space.joint_names) != tuple(names):
+            raise SimulationError(f"posture space {space.label} is not over the independent "
+                                  f"joints of {hand.name}")
+        self.space = space
+        if space is None:
+            self.basis = posture_basis(hand, config.synergy_dims)
+            self.dims = POSE_DIMS + len(self.basis)
+        else:
+            self.basis = np.zeros((0, len(names)))
+            self.q_pre0 = space.clip(space.coordinates(self.pre0))
+            self.q_closed0 = space.clip(space.coordinates(self.closed0))
+            self.dims = POSE_DIMS + space.dim
         self.fingers = [hand.fingers[k] for k in moving_fingers(hand, pre, closed)]
         self._finger_joint_ids = []
         self._finger_links = []
@@ -135,8 +164,18 @@ class KinematicScorer:
     def _call(self, fn, *args, **kw):
         return fn(*args, physicsClientId=self.world.client, **kw)
 
+    def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pre-shape and closed coordinates of a candidate in the posture space (box-clipped)."""
+        if self.space is None:
+            raise SimulationError("posture_space rule has no coordinates (offsets only)")
+        a = self.space.scale * np.asarray(x[POSE_DIMS:], dtype=float)
+        return self.space.clip(self.q_pre0 + 0.5 * a), self.space.clip(self.q_closed0 + a)
+
     def postures(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pre-shape and closed posture (independent joints) of a candidate."""
+        if self.space is not None:
+            q_pre, q_closed = self.coordinates(x)
+            return self.space.posture(q_pre), self.space.posture(q_closed)
         delta = x[POSE_DIMS:] @ self.basis if len(self.basis) else 0.0
         pre = np.clip(self.pre0 + 0.5 * delta, self._lo, self._hi)
         closed = np.clip(self.closed0 + delta, self._lo, self._hi)
@@ -308,17 +347,20 @@ def verify(world: World, grasp_type: str, candidates: list[Candidate], seeds: in
 
 
 def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = None,
-                 seed: int = 0, trial_config=None) -> tuple[Candidate, list[Candidate], dict]:
+                 seed: int = 0, trial_config=None, space: PostureSpace | None = None,
+                 ) -> tuple[Candidate, list[Candidate], dict]:
     """Plan one (hand, object, grasp type): stage 1 then stage 2; same seed, same plan.
 
     Returns the chosen candidate, the verified ones and statistics (evaluations, seconds).
+    ``space`` overrides ``config.posture_space`` with a built space. The rule's own plan
+    competes in stage 2 only when its postures lie in the space (``rule`` and ``joints``).
     """
     import time
 
     cfg = config or SearchConfig()
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
-    scorer = KinematicScorer(world, grasp_type, cfg)
+    scorer = KinematicScorer(world, grasp_type, cfg, space)
     ranked = cross_entropy(scorer, rng)
     t1 = time.perf_counter()
     top: list[Candidate] = []
@@ -330,7 +372,9 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
         top.append(c)
         if len(top) == cfg.top_k:
             break
-    if cfg.include_rule:  # the rule's own plan competes too: a plan is never worse than it
+    in_space = scorer.space is None or scorer.space.kind == "joints"
+    # the rule's own plan competes too: a plan is never worse than it
+    if cfg.include_rule and in_space:
         top.append(Candidate(np.full(scorer.dims, np.nan), -np.inf, -1.0, (),
                              scorer.prior))
     if not top:
@@ -340,5 +384,7 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
     t2 = time.perf_counter()
     best = max(top, key=lambda c: (c.success, c.epsilon, c.score))
     stats = {"evaluations": scorer.evaluations, "stage1_s": t1 - t0, "stage2_s": t2 - t1,
-             "candidates_per_s": scorer.evaluations / max(t1 - t0, 1e-9)}
+             "candidates_per_s": scorer.evaluations / max(t1 - t0, 1e-9),
+             "verified": sum(c.plan is not None for c in top),
+             "posture_space": scorer.space.label if scorer.space else "rule"}
     return best, top, stats

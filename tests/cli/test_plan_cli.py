@@ -27,3 +27,17 @@ def test_plan_rejects_unknown_grasp_and_missing_hand(capsys):
     assert main(["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "fist"]) == 2
     assert main(["plan", "--object", "pen_cap"]) == 2
     assert "fist" in capsys.readouterr().err
+
+
+def test_plan_in_a_posture_space_and_its_refusals(capsys):
+    base = ["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "chuck", *SMALL]
+    assert main([*base, "--posture-space", "pmd:3", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed[0]["posture_space"] == "pmd:3" and printed[0]["evaluations"] == 12
+    assert main([*base, "--posture-space", "pmd"]) == 2
+    assert "expected rule, joints, pmd:M, eigen:M" in capsys.readouterr().err
+    assert main([*base, "--posture-space", "pmd:14"]) == 2
+    assert "M must be 1..13" in capsys.readouterr().err
+    assert main(["plan", "--hand", "sah_pmd3", "--object", "pen_cap", "--grasp", "chuck",
+                 *SMALL, "--posture-space", "pmd:3"]) == 2
+    assert "sah_pmd3 has no PMD basis" in capsys.readouterr().err

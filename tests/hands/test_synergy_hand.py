@@ -134,3 +134,17 @@ def test_bad_synergy_sections_name_the_field(section, field):
         parse_synergies("hand.yaml", section, IND)
     assert "hand.yaml" in str(err.value)
     assert parse_synergies("hand.yaml", _section(), IND).names == ("a", "b")
+
+
+def test_hands_check_reports_the_motors_as_the_actuated_dof(capsys):
+    from graspsim.cli import main
+    from graspsim.sim.inspect import check_hand
+
+    for name, motors in (("sah_pmd3", 3), ("sah_pmd2", 2), ("sah", 0)):
+        report = check_hand(load_hand(name))
+        assert report["dof"] == (motors or 13) and report["independent_joints"] == 13
+        assert len(report["motors"]) == motors and report["joints"] == 17
+    assert main(["hands", "check", "sah_pmd3"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith("sah_pmd3: 3 actuated DOF (3 synergy motors driving 13 coupled "
+                            "joints), 17 joints")

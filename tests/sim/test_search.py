@@ -102,3 +102,65 @@ def test_same_seed_same_plan_through_both_stages():
     for d in (da, db):
         d["search"] = {k: v for k, v in d["search"].items() if not k.endswith("_s")}
     assert da == db
+
+
+@pytest.fixture(scope="module")
+def spaces():
+    from graspsim.mapping.posture_space import (
+        default_grasp_recordings,
+        eigen_space,
+        joint_space,
+        posture_space,
+    )
+
+    sah = load_hand("sah")
+    return {"pmd:3": posture_space(sah, "pmd:3"), "joints": joint_space(sah),
+            "eigen:3": eigen_space(sah, 3, default_grasp_recordings()[::40])}
+
+
+@pytest.mark.parametrize("label", ["pmd:3", "eigen:3", "joints"])
+def test_the_search_tries_only_postures_of_the_chosen_space(sah_pen, spaces, label):
+    space = spaces[label]
+    scorer = KinematicScorer(sah_pen, "chuck", SMALL, space)
+    assert scorer.dims == POSE_DIMS + space.dim
+    ranked = cross_entropy(scorer, np.random.default_rng(1))
+    names = sah_pen.hand.independent_joints
+    planned = 0
+    for c in ranked:
+        q_pre, q_closed = scorer.coordinates(c.x)
+        pre, closed = scorer.postures(c.x)
+        for q, h in ((q_pre, pre), (q_closed, closed)):
+            assert np.all(q >= space.low - 1e-12) and np.all(q <= space.high + 1e-12)
+            assert np.array_equal(h, space.posture(q))
+            # off the span only where a joint sits at its limit
+            off = np.abs(h - (space.origin + q @ space.directions)) > 1e-9
+            at_limit = (np.isclose(h, space.joint_lower) | np.isclose(h, space.joint_upper))
+            assert not np.any(off & ~at_limit)
+        if c.plan is not None:  # the plan's pre-shape is the candidate's
+            planned += 1
+            assert np.allclose([c.plan.preshape[n] for n in names], pre)
+    assert planned > 0
+    sah_pen.reset()
+
+
+def test_unknown_posture_space_is_refused():
+    from graspsim.errors import GraspSimError
+
+    with pytest.raises(GraspSimError, match="--posture-space"):
+        SearchConfig(posture_space="synergies:3")
+
+
+def test_same_seed_same_plan_in_pmd_space_and_no_rule_plan_outside_the_space(spaces):
+    from graspsim.sim.library import plan_case
+
+    hand, obj = load_hand("sah"), load_object("pen_cap")
+    cfg = SearchConfig(budget=24, population=12, top_k=1, seeds=1, posture_space="pmd:3")
+    a, sa = plan_case(hand, obj, "chuck", cfg, seed=5)
+    b, _ = plan_case(hand, obj, "chuck", cfg, seed=5, space=spaces["pmd:3"])
+    c, _ = plan_case(hand, obj, "chuck", cfg, seed=6)
+    da, db, dc = a.to_dict(), b.to_dict(), c.to_dict()
+    for d in (da, db, dc):
+        d["search"] = {k: v for k, v in d["search"].items() if not k.endswith("_s")}
+    assert da == db and da["search"]["posture_space"] == "pmd:3"
+    assert da["preshape"] != dc["preshape"]
+    assert sa["verified"] == 1 and a.search["source"] == "search"  # the rule did not compete
