@@ -19,6 +19,12 @@ def test_wilson_interval_known_values():
     assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == pytest.approx(1.0)
     assert wilson_interval(0, 10)[1] == pytest.approx(0.2775, abs=1e-4)
     assert all(math.isnan(v) for v in wilson_interval(0, 0))
+    # the interval always holds the observed rate (0/3 and 10/10 once fell a hair outside,
+    # which made the bar plot's error bars negative)
+    for n in range(1, 60):
+        for k in range(n + 1):
+            lo, hi = wilson_interval(k, n)
+            assert 0.0 <= lo <= k / n <= hi <= 1.0, (k, n)
 
 
 def _fake_results(folder, spec, outcomes):
