@@ -9,7 +9,8 @@ issue-12 default ``rule`` (the rule's postures plus offsets along the PMD basis)
 
 Every case and space gets the same stage-1 budget (candidates), the same stage-2 budget
 (top-k candidates x seeds) and the rule's own plan does not compete in any space
-(``include_rule=False``). A chosen plan is then tested on held-out trial seeds (100, 101, ...)
+(``include_rule=False``); a search whose every candidate collides has no plan (0 successes,
+counted under "no plan"). A chosen plan is then tested on held-out trial seeds (100, 101, ...)
 in a fresh world: that is the success rate reported. Prints tables, then one JSON line.
 """
 
@@ -50,6 +51,7 @@ def build_spaces(hand, labels) -> tuple[dict, dict]:
 
 def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds) -> dict:
     """Plan every (hand, case, space, search seed); returns the rows and the summaries."""
+    from graspsim.errors import SimulationError
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.library import library_cases, plan_case
@@ -67,20 +69,29 @@ def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds) -> dict:
                                    posture_space=label)
                 for s in search_seeds:
                     t0 = time.perf_counter()
-                    rec, stats = plan_case(hand, obj, g, cfg, seed=s, space=spaces[label])
+                    try:
+                        rec, stats = plan_case(hand, obj, g, cfg, seed=s, space=spaces[label])
+                    except SimulationError as exc:  # every candidate collided: no plan
+                        if "no collision-free candidate" not in str(exc):
+                            raise
+                        rec, stats = None, {"stage1_s": time.perf_counter() - t0,
+                                            "evaluations": budget, "verified": 0}
                     wall = time.perf_counter() - t0
-                    ok = evaluate(hand, obj, g, rec.to_plan(obj.rest_pose), held)
+                    ok = evaluate(hand, obj, g, rec.to_plan(obj.rest_pose), held) if rec else 0
                     row = {"hand": h, "object": o, "grasp": g, "space": label, "seed": s,
-                           "success": ok, "trials": len(held), "stage2": rec.success,
+                           "success": ok, "trials": len(held), "no_plan": rec is None,
+                           "stage2": rec.success if rec else 0.0,
                            "plan_s": round(wall, 2), "stage1_s": round(stats["stage1_s"], 2),
                            "evaluations": stats["evaluations"],
                            "stage2_trials": stats["verified"] * seeds,
-                           "touching": list(rec.touching), "epsilon": rec.epsilon}
+                           "touching": list(rec.touching) if rec else []}
                     rows.append(row)
+                    what = (f"(stage 2 {rec.success:.2f})" if rec else
+                            "(no collision-free candidate)")
                     print(f"  {h:5} {o:12} {g:14} {label:8} seed {s}: {ok:2}/{len(held)} "
-                          f"(stage 2 {rec.success:.2f})  {wall:5.1f} s  "
-                          f"{stats['evaluations']} cand + {row['stage2_trials']} trials  "
-                          f"touching {','.join(rec.touching) or '-'}", flush=True)
+                          f"{what}  {wall:5.1f} s  {stats['evaluations']} cand + "
+                          f"{row['stage2_trials']} trials  touching "
+                          f"{','.join(row['touching']) or '-'}", flush=True)
     return {"rows": rows, "build_s": build}
 
 
@@ -102,6 +113,7 @@ def summarise(rows, labels) -> dict:
         out[f"{h}/{label}"] = {
             "success": round(wins / trials, 3), "successes": wins, "trials": trials,
             "cases_with_a_hold": sum(r["success"] > 0 for r in rs), "cases": len(rs),
+            "no_plan": sum(r["no_plan"] for r in rs),
             "per_type": per_type,
             "plan_s_median": round(statistics.median(times), 2),
             "plan_s_mean": round(statistics.mean(times), 2),
@@ -129,7 +141,8 @@ def print_tables(rows, summary, labels, hands) -> None:
         print(f"\n{h}: per posture space")
         print(f"{'space':8} {'success':>14} {'cases held':>10} " +
               " ".join(f"{t:>13}" for t in TYPES) +
-              f" {'plan s med/max':>15} {'stage-1 cand':>12} {'stage-2 trials':>14}")
+              f" {'plan s med/max':>15} {'stage-1 cand':>12} {'stage-2 trials':>14}"
+              f" {'no plan':>7}")
         for lab in labels:
             s = summary[f"{h}/{lab}"]
             types = [f"{s['per_type'][t][0]}/{s['per_type'][t][1]}" if t in s["per_type"]
@@ -138,7 +151,7 @@ def print_tables(rows, summary, labels, hands) -> None:
                   f" {s['cases_with_a_hold']:>4}/{s['cases']:<5} "
                   + " ".join(f"{c:>13}" for c in types)
                   + f" {s['plan_s_median']:>7.1f}/{s['plan_s_max']:<7.1f}"
-                  f" {s['stage1_candidates']:>12} {s['stage2_trials']:>14}")
+                  f" {s['stage1_candidates']:>12} {s['stage2_trials']:>14} {s['no_plan']:>7}")
 
 
 def main(argv=None) -> int:
