@@ -142,13 +142,14 @@ def _lock(lock_path: Path, target: Path):
 
 @contextlib.contextmanager
 def claim_output(path: str | os.PathLike, force: bool = False, folder: bool = False,
-                 outputs: Sequence[str] = (), append: bool = False) -> Iterator[Path]:
+                 outputs: Sequence[str] | None = (), append: bool = False) -> Iterator[Path]:
     """Hold an exclusive lock on an output file or folder while writing it.
 
     A file: refused when it is a folder, its folder is missing, or it exists (unless
     ``force`` or ``append``); locked through ``PATH.lock``. A folder (``folder=True``):
-    created if missing; refused when any of ``outputs`` already exists in it (unless
-    ``force``); locked through ``DIR/.graspsim.lock``. The lock file is removed at the end.
+    created if missing; refused when any of ``outputs`` already exists in it, or with
+    ``outputs=None`` when it holds anything (unless ``force``); locked through
+    ``DIR/.graspsim.lock``. The lock file is removed at the end.
     """
     path = Path(path)
     if folder:
@@ -164,7 +165,9 @@ def claim_output(path: str | os.PathLike, force: bool = False, folder: bool = Fa
     fh = _lock(lock_path, path)
     try:
         if folder:
-            existing = [n for n in outputs if (path / n).exists()]
+            names = outputs if outputs is not None else sorted(
+                p.name for p in path.iterdir() if p.name != FOLDER_LOCK)
+            existing = [n for n in names if (path / n).exists()]
             if existing and not force:
                 raise OutputError(f"{path / existing[0]}: already exists (use --force to "
                                   "replace the outputs in this folder)")

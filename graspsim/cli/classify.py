@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.model.text import json_text
 
@@ -177,6 +178,7 @@ def _train(args) -> int:
     return 0
 
 
+@claims_outputs("plot")
 def cmd_eval(args) -> int:
     """``graspsim classify eval``: cross-validate (or test) a classifier on recordings."""
     from graspsim.classify.evaluate import EvalResult, evaluate, plot_confusion, splits_for
@@ -313,6 +315,7 @@ def register(subparsers) -> None:
     e.add_argument("--seed", type=nonnegative_int, default=0,
                    help="seed of the splits and of training (default 0)")
     e.add_argument("--plot", metavar="PNG", help="write the confusion matrix as a PNG")
+    add_force_arg(e, "an existing --plot file")
     _add_gmm_args(e)
     e.add_argument("--json", action="store_true", help="print JSON only")
     e.set_defaults(func=cmd_eval)

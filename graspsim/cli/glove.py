@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.model.text import json_text
 
 
@@ -81,6 +82,7 @@ def register(subparsers) -> None:
                        "term from a recording whose label column names the pose.")
     c.add_argument("recording", help="labelled calibration recording (raw values)")
     c.add_argument("-o", "--output", required=True, help="calibration YAML to write")
+    add_force_arg(c, "an existing calibration file")
     c.add_argument("--column-map", help="column-map YAML for third-party text files")
     c.add_argument("--json", action="store_true", help="print JSON only")
     c.set_defaults(func=_calibrate)
@@ -97,6 +99,7 @@ def register(subparsers) -> None:
     s.add_argument("--prefix", default="s",
                    help="subject name prefix (default s: s01, s02, ...)")
     s.add_argument("-o", "--output", required=True, help="folder to write the set into")
+    add_force_arg(s, "files in a folder that is not empty")
     s.add_argument("--json", action="store_true", help="print JSON only")
     s.set_defaults(func=_synth)
 
@@ -119,6 +122,7 @@ def _replay(args: argparse.Namespace) -> int:
     return 0
 
 
+@claims_outputs("output")
 def _calibrate(args: argparse.Namespace) -> int:
     from graspsim.glove.calibration import Calibration
     from graspsim.glove.recording_io import read_recording
@@ -133,6 +137,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+@claims_outputs("output", folder=True)
 def _synth(args: argparse.Namespace) -> int:
     from graspsim.glove.synthetic import write_synthetic_set
 

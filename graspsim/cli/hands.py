@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from graspsim.cli._numbers import finite_float, positive_float, positive_int
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.errors import SpecError
 from graspsim.model.text import json_text
 
@@ -148,6 +149,7 @@ def _title(hand, label: str) -> str:
     return f"{hand.name} | {label} | {info['dof']} DOF ({info['joints']} joints)"
 
 
+@claims_outputs("output")
 def _render(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
     from graspsim.sim.render import hand_picture, panel, sheet, write_png
@@ -228,6 +230,7 @@ def register(subparsers) -> None:
     r.add_argument("--compare", metavar="A,B,...",
                    help="several hands side by side on one sheet, at one scale")
     r.add_argument("-o", "--output", default="hand.png", help="PNG to write (default hand.png)")
+    add_force_arg(r, "an existing PNG")
     r.add_argument("--width", type=positive_int, default=640, help="image width in pixels")
     r.add_argument("--height", type=positive_int, default=480, help="image height in pixels")
     r.set_defaults(func=_render)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.model.text import json_text
 
 #: ``graspsim map tune …`` is parsed as this hidden command (see graspsim.cli.main), since an
@@ -28,6 +29,7 @@ def register(subparsers) -> None:
     _mapping_args(p)
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--trajectory", metavar="CSV", help="write the robot joint trajectory here")
+    add_force_arg(p, "an existing --trajectory file")
     p.set_defaults(func=_map)
     t = subparsers.add_parser(
         MAP_TUNE, prog="graspsim map tune",
@@ -36,6 +38,7 @@ def register(subparsers) -> None:
     _mapping_args(t)
     t.add_argument("-o", "--output", metavar="YAML",
                    help="write the tuned mapping section here (default: print it)")
+    add_force_arg(t, "an existing output file")
     t.add_argument("--json", action="store_true", help="print JSON only")
     t.set_defaults(func=_map_tune)
 
@@ -65,6 +68,7 @@ def _human_angles(paths, column_map, calibration_path):
     return np.concatenate(postures), np.concatenate(times)
 
 
+@claims_outputs("trajectory")
 def _map(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
     from graspsim.mapping.agreement import fingertip_agreement
@@ -109,6 +113,7 @@ def _map(args: argparse.Namespace) -> int:
     return 0
 
 
+@claims_outputs("output")
 def _map_tune(args: argparse.Namespace) -> int:
     import yaml
 

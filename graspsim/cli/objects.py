@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.errors import SpecError
 from graspsim.model.text import json_text
 
@@ -89,6 +90,7 @@ def _import(args: argparse.Namespace) -> int:
     return 0
 
 
+@claims_outputs("output")
 def _render(args: argparse.Namespace) -> int:
     from graspsim.scene.spec import load_object
     from graspsim.sim.render import object_picture, panel, write_png
@@ -201,6 +203,7 @@ def register(subparsers) -> None:
     q = sub.add_parser("render", help="render an object on the table to a PNG (tiny renderer)")
     q.add_argument("name", help="object name or path")
     q.add_argument("-o", "--output", required=True, help="PNG file to write")
+    add_force_arg(q, "an existing PNG")
     q.add_argument("--width", type=positive_int, default=640, help="image width in pixels")
     q.add_argument("--height", type=positive_int, default=480, help="image height in pixels")
     q.set_defaults(func=_render)

@@ -66,7 +66,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
                    help="direct (default) or pmd:M: robot joints projected into the hand's "
                         "M-PMD space (models/<hand>/pmd) and clipped to its 90 %% box")
     p.add_argument("--rrd", metavar="PATH", help="write a rerun recording here")
-    p.add_argument("--force", action="store_true", help="replace an existing --rrd file")
+    p.add_argument("--force", action="store_true", help="replace an existing --rrd or --video file")
     p.add_argument("--video", metavar="MP4",
                    help="render the trials to an mp4 (tiny renderer, mp4v); without --rrd the "
                         "rerun file goes beside it")
@@ -100,8 +100,9 @@ def _run(args: argparse.Namespace) -> int:
     with contextlib.ExitStack() as outputs, LiveViewing(args) as live:
         if args.results:
             outputs.enter_context(claim_output(args.results, append=True))
-        if args.rrd:
-            outputs.enter_context(claim_output(args.rrd, force=args.force))
+        for path in (args.rrd, args.video):
+            if path:
+                outputs.enter_context(claim_output(path, force=args.force))
         if args.glove == "stretch":  # seed 001's glove: Kalman joint angles (estimate/)
             from graspsim.pipeline.stretch_source import open_stretch_source
 

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 
 
 def register_glove_commands(sub) -> None:
@@ -15,6 +16,7 @@ def register_glove_commands(sub) -> None:
                        "subject a session (don/doff, eight refinement poses, free motion), a "
                        "test session, true joint angles (.npz) and truth YAML.")
     s.add_argument("-o", "--output", required=True, help="folder to write the subjects into")
+    add_force_arg(s, "files in a folder that is not empty")
     s.add_argument("--subjects", type=positive_int, default=13, help="subjects (default 13)")
     s.add_argument("--seed", type=nonnegative_int, default=1, help="seed (default 1)")
     s.add_argument("--free-seconds", type=positive_float, default=65.0,
@@ -29,6 +31,7 @@ def register_glove_commands(sub) -> None:
                        "estimator is calibrated on synthetic subjects (--population, --seed).")
     p.add_argument("session", help="stretch-glove session recording (raw stretch9, labelled)")
     p.add_argument("-o", "--output", required=True, help="subject YAML to write")
+    add_force_arg(p, "an existing subject file")
     p.add_argument("--population", type=positive_int, default=13, help="calibration subjects")
     p.add_argument("--seed", type=nonnegative_int, default=1,
                    help="seed of the calibration population")
@@ -36,6 +39,7 @@ def register_glove_commands(sub) -> None:
     p.set_defaults(func=_personalise)
 
 
+@claims_outputs("output", folder=True)
 def _stretch_synth(args: argparse.Namespace) -> int:
     from graspsim.glove.stretch_synthetic import write_stretch_set
 
@@ -45,6 +49,7 @@ def _stretch_synth(args: argparse.Namespace) -> int:
     return 0
 
 
+@claims_outputs("output")
 def _personalise(args: argparse.Namespace) -> int:
     import warnings
     from pathlib import Path

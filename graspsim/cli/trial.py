@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from graspsim.cli._numbers import nonnegative_int, positive_float
+from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.model.text import json_text
 from graspsim.types import GRASP_TYPES
@@ -36,10 +37,12 @@ def register(subparsers) -> None:
                    help="write the trial to a rerun recording (open with graspsim view PATH)")
     p.add_argument("--png", metavar="PATH",
                    help="write a picture of the grasp at the end of the squeeze")
+    add_force_arg(p, "an existing --rrd or --png file")
     add_live_args(p)
     p.set_defaults(func=_trial)
 
 
+@claims_outputs("rrd", "png")
 def _trial(args: argparse.Namespace) -> int:
     from graspsim.errors import GraspSimError, UnknownNameError
     from graspsim.hands import load_hand

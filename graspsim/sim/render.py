@@ -283,9 +283,11 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
     import cv2
 
     path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise SimulationError(f"{path}: not a .png file name (pictures are written as PNG)")
     path.parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
-        raise SimulationError(f"{path}: cannot write the image (use a .png path)")
+        raise SimulationError(f"{path}: cannot write the image")
     return path
 
 
