@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspsim.cli._inputs import add_range_arg
 from graspsim.cli._numbers import nonnegative_int, positive_float, positive_int
 from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.errors import GraspSimError, SpecError
@@ -46,13 +47,7 @@ def _add_data_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--features", metavar="JSON", help="feature spec JSON (default: 15 finger "
                    "sensors at the hold key frame minus rest, calibrated when possible)")
     _add_unsegmented_arg(p)
-    _add_range_arg(p)
-
-
-def _add_range_arg(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--allow-out-of-range", action="store_true",
-                   help="read raw values outside the layout's range (CyberGlove 0..255) "
-                   "instead of refusing the file")
+    add_range_arg(p)
 
 
 def _add_unsegmented_arg(p: argparse.ArgumentParser) -> None:
@@ -328,7 +323,7 @@ def register(subparsers) -> None:
                    help="column-map YAML for third-party text files")
     r.add_argument("--stream", action="store_true",
                    help="treat the file as a continuous stream (online, every grasp)")
-    _add_range_arg(r)
+    add_range_arg(r)
     _add_unsegmented_arg(r)
     r.add_argument("--json", action="store_true", help="print JSON only")
     r.set_defaults(func=cmd_predict)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from graspsim.cli._inputs import add_range_arg
 from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
 from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.model.text import json_text
@@ -71,9 +72,7 @@ def register(subparsers) -> None:
     p_replay.add_argument("file", help="recording to read")
     p_replay.add_argument("--column-map", help="column-map YAML for third-party text files")
     p_replay.add_argument("--lenient", action="store_true", help="skip malformed lines")
-    p_replay.add_argument("--allow-out-of-range", action="store_true",
-                          help="read raw values outside the layout's range (CyberGlove 0..255) "
-                          "instead of refusing the file")
+    add_range_arg(p_replay)
     p_replay.add_argument("--json", action="store_true", help="print JSON only")
     p_replay.set_defaults(func=_replay)
 
@@ -84,6 +83,7 @@ def register(subparsers) -> None:
     c.add_argument("-o", "--output", required=True, help="calibration YAML to write")
     add_force_arg(c, "an existing calibration file")
     c.add_argument("--column-map", help="column-map YAML for third-party text files")
+    add_range_arg(c)
     c.add_argument("--json", action="store_true", help="print JSON only")
     c.set_defaults(func=_calibrate)
 
@@ -127,7 +127,8 @@ def _calibrate(args: argparse.Namespace) -> int:
     from graspsim.glove.calibration import Calibration
     from graspsim.glove.recording_io import read_recording
 
-    rec = read_recording(args.recording, column_map=args.column_map)
+    rec = read_recording(args.recording, column_map=args.column_map,
+                         allow_out_of_range=args.allow_out_of_range)
     cal = Calibration.fit(rec)
     cal.save(args.output)
     info = {"output": args.output, "channels": len(cal.channels), **cal.meta}

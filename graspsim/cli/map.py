@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspsim.cli._inputs import add_range_arg
 from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.model.text import json_text
 
@@ -51,9 +52,10 @@ def _mapping_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--calibration", metavar="YAML",
                    help="calibration (default: calibration.yaml beside the recording)")
     p.add_argument("--human", default="human", help="human hand model (default: human)")
+    add_range_arg(p)
 
 
-def _human_angles(paths, column_map, calibration_path):
+def _human_angles(paths, column_map, calibration_path, allow_out_of_range=False):
     """Concatenated (N, 22) human postures of recordings, with their times."""
     from graspsim.estimate import HumanPoseCompleter
     from graspsim.glove.angles import to_radians
@@ -61,7 +63,8 @@ def _human_angles(paths, column_map, calibration_path):
 
     postures, times = [], []
     for path in paths:
-        rec, cal = load_recording_with_calibration(path, column_map, calibration_path)
+        rec, cal = load_recording_with_calibration(path, column_map, calibration_path,
+                                                   allow_out_of_range)
         angles = to_radians(rec.values, rec.units, rec.channels, cal, source=rec.source)
         postures.append(HumanPoseCompleter(rec.channels).complete(angles))
         times.append(rec.times)
@@ -76,7 +79,8 @@ def _map(args: argparse.Namespace) -> int:
 
     mapping = compile_mapping(load_hand(args.hand))
     human = load_hand(args.human)
-    angles, times = _human_angles(args.recording, args.column_map, args.calibration)
+    angles, times = _human_angles(args.recording, args.column_map, args.calibration,
+                                  args.allow_out_of_range)
     robot = mapping.full(angles)
     agreement = fingertip_agreement(mapping, human, angles)
     if args.trajectory:
@@ -123,7 +127,8 @@ def _map_tune(args: argparse.Namespace) -> int:
 
     mapping = compile_mapping(load_hand(args.hand))
     human = load_hand(args.human)
-    angles, _ = _human_angles(args.recording, args.column_map, args.calibration)
+    angles, _ = _human_angles(args.recording, args.column_map, args.calibration,
+                                  args.allow_out_of_range)
     tuned, before, after = tune_mapping(mapping, human, angles)
     section = {"mapping": tuned.to_dict()}
     text = yaml.safe_dump(section, sort_keys=False)

@@ -6,6 +6,7 @@ import argparse
 import contextlib
 
 from graspsim.classify.choice import CONFIDENCE_THRESHOLD
+from graspsim.cli._inputs import add_range_arg
 from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
 from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.errors import GraspSimError
@@ -26,6 +27,7 @@ def register(subparsers) -> None:
                    help="replay:FILE | serial:PORT | emulate | synthetic")
     _session_args(p)
     p.add_argument("--column-map", metavar="YAML", help="column map for replay of text files")
+    add_range_arg(p)
     p.add_argument("--calibration", metavar="YAML",
                    help="calibration (default: calibration.yaml beside a replayed file; "
                         "the emulated/synthetic glove's own calibration otherwise)")
@@ -111,7 +113,8 @@ def _run(args: argparse.Namespace) -> int:
         else:
             source = open_source(args.source, column_map=args.column_map,
                                  calibration=args.calibration, baud=args.baud, seed=args.seed,
-                                 seconds=args.seconds)
+                                 seconds=args.seconds,
+                                 allow_out_of_range=args.allow_out_of_range)
         if args.filter == "kalman":
             from graspsim.estimate.angle_filter import kalman_filtered_source
 

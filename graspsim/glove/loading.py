@@ -22,7 +22,8 @@ def find_calibration(path: str | os.PathLike) -> Path | None:
 
 
 def load_recording_with_calibration(path: str | os.PathLike, column_map=None,
-                                    calibration_path: str | os.PathLike | None = None):
+                                    calibration_path: str | os.PathLike | None = None,
+                                    allow_out_of_range: bool = False):
     """(recording, calibration or None): the calibration given, else found beside the file.
 
     A calibration is loaded only for raw recordings; raw values with none found raise.
@@ -33,7 +34,7 @@ def load_recording_with_calibration(path: str | os.PathLike, column_map=None,
     p = Path(path)
     if not p.exists():
         raise RecordingError(f"{p}: no such recording")
-    rec = read_recording(p, column_map=column_map)
+    rec = read_recording(p, column_map=column_map, allow_out_of_range=allow_out_of_range)
     if rec.units != "raw":
         return rec, None
     cal_path = Path(calibration_path) if calibration_path else find_calibration(p)

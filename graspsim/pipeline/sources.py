@@ -43,13 +43,15 @@ class SessionSource:
         self.closers.clear()
 
 
-def replay_source(path: str | Path, column_map=None, calibration=None) -> SessionSource:
+def replay_source(path: str | Path, column_map=None, calibration=None,
+                  allow_out_of_range: bool = False) -> SessionSource:
     """A recorded file, replayed as fast as possible (labels and object from the file)."""
     from graspsim.glove.loading import load_recording_with_calibration
     from graspsim.glove.rate import sample_rate
     from graspsim.glove.source import RecordingSource
 
-    rec, cal = load_recording_with_calibration(path, column_map, calibration)
+    rec, cal = load_recording_with_calibration(path, column_map, calibration,
+                                               allow_out_of_range)
     label = rec.meta.get("grasp_type") or (rec.labels[-1] if rec.labels else None)
     return SessionSource(str(path), iter(RecordingSource(rec)), rec.channels,
                          sample_rate(rec), rec.units, cal, False, label, rec.meta.get("object"))
@@ -138,7 +140,8 @@ def synthetic_source(seed: int = 0, rate_hz: float = 50.0, trials: int = 1) -> S
 
 
 def open_source(spec: str, column_map=None, calibration=None, baud: int = 115200,
-                seed: int = 0, seconds: float | None = None) -> SessionSource:
+                seed: int = 0, seconds: float | None = None,
+                allow_out_of_range: bool = False) -> SessionSource:
     """Parse ``replay:FILE``, ``serial:PORT``, ``emulate`` or ``synthetic`` and open it.
 
     The stretch glove's sources are opened by ``pipeline.stretch_source.open_stretch_source``.
@@ -147,7 +150,7 @@ def open_source(spec: str, column_map=None, calibration=None, baud: int = 115200
     if kind == "replay":
         if not arg:
             raise GraspSimError("--source replay:FILE needs a file")
-        return replay_source(arg, column_map, calibration)
+        return replay_source(arg, column_map, calibration, allow_out_of_range)
     if kind == "serial":
         if not arg:
             raise GraspSimError("--source serial:PORT needs a port")

@@ -104,3 +104,36 @@ def test_train_and_eval_take_the_flag(tmp_path, capsys):
     capsys.readouterr()
     assert main(["classify", "eval", "--model", str(tmp_path / "m"), "--data", str(data),
                  "--protocol", "kfold", "--folds", "3", "--allow-out-of-range", "--json"]) == 0
+
+
+def test_every_command_that_reads_recordings_offers_the_flag_the_error_names():
+    """The refusal says 'pass --allow-out-of-range': each reader of recordings must take it."""
+    import argparse
+
+    from graspsim.cli import build_parser
+    from graspsim.glove.layouts import OUT_OF_RANGE_FLAG
+
+    def walk(parser, path):
+        yield path, parser
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    yield from walk(sub, (*path, name))
+
+    readers = [(path, p) for path, p in walk(build_parser(), ("graspsim",))
+               if "--column-map" in p._option_string_actions]
+    assert len(readers) >= 6  # replay, calibrate, train, eval, predict, map, map tune, run
+    for path, p in readers:
+        assert OUT_OF_RANGE_FLAG in p._option_string_actions, path
+
+
+def test_map_refuses_then_reads_with_the_flag(tmp_path, capsys):
+    from graspsim.assets import data_dir
+
+    path = _csv(tmp_path, 300)
+    cal = str(data_dir("recordings") / "synthetic" / "s01" / "calibration.yaml")
+    assert main(["map", "--hand", "bh3", str(path), "--calibration", cal]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "outside the cyberglove22 range" in err
+    assert main(["map", "--hand", "bh3", str(path), "--calibration", cal,
+                 "--allow-out-of-range"]) == 0
