@@ -55,6 +55,17 @@ def _mapping_args(p: argparse.ArgumentParser) -> None:
     add_range_arg(p)
 
 
+def _mapping_inputs(args: argparse.Namespace):
+    """(compiled robot mapping, human hand, human postures, their times) of map/map tune."""
+    from graspsim.hands import load_hand
+    from graspsim.mapping.joints import compile_mapping
+
+    mapping = compile_mapping(load_hand(args.hand))
+    angles, times = _human_angles(args.recording, args.column_map, args.calibration,
+                                  args.allow_out_of_range)
+    return mapping, load_hand(args.human), angles, times
+
+
 def _human_angles(paths, column_map, calibration_path, allow_out_of_range=False):
     """Concatenated (N, 22) human postures of recordings, with their times."""
     from graspsim.estimate import HumanPoseCompleter
@@ -73,14 +84,9 @@ def _human_angles(paths, column_map, calibration_path, allow_out_of_range=False)
 
 @claims_outputs("trajectory")
 def _map(args: argparse.Namespace) -> int:
-    from graspsim.hands import load_hand
     from graspsim.mapping.agreement import fingertip_agreement
-    from graspsim.mapping.joints import compile_mapping
 
-    mapping = compile_mapping(load_hand(args.hand))
-    human = load_hand(args.human)
-    angles, times = _human_angles(args.recording, args.column_map, args.calibration,
-                                  args.allow_out_of_range)
+    mapping, human, angles, times = _mapping_inputs(args)
     robot = mapping.full(angles)
     agreement = fingertip_agreement(mapping, human, angles)
     if args.trajectory:
@@ -121,14 +127,9 @@ def _map(args: argparse.Namespace) -> int:
 def _map_tune(args: argparse.Namespace) -> int:
     import yaml
 
-    from graspsim.hands import load_hand
     from graspsim.mapping.agreement import tune_mapping
-    from graspsim.mapping.joints import compile_mapping
 
-    mapping = compile_mapping(load_hand(args.hand))
-    human = load_hand(args.human)
-    angles, _ = _human_angles(args.recording, args.column_map, args.calibration,
-                                  args.allow_out_of_range)
+    mapping, human, angles, _ = _mapping_inputs(args)
     tuned, before, after = tune_mapping(mapping, human, angles)
     section = {"mapping": tuned.to_dict()}
     text = yaml.safe_dump(section, sort_keys=False)
