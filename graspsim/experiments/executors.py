@@ -77,6 +77,12 @@ def _spec(kind: str, name: str):
     return _SPECS[(kind, name)]
 
 
+def planned(runner, hand, obj, grasp_type: str, planner: str):
+    """The plan a spec's ``planner`` gives a trial: the shipped one for "library" (when there
+    is one), else None (run_trial then takes the rule-based plan)."""
+    return runner.library_plan(hand, obj, grasp_type) if planner == "library" else None
+
+
 def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict,
             planner: str = "default") -> dict:
     """Run one trial in the runner's world for (hand, object); always returns a row.
@@ -98,8 +104,7 @@ def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict,
             world.set_object_friction((lateral * scale, spinning, rolling))
         try:
             config = trial_config(fixed, key.params)
-            plan = runner.library_plan(hand, obj, key.grasp_type) if planner == "library" \
-                else None
+            plan = planned(runner, hand, obj, key.grasp_type, planner)
             result = run_trial(world, key.grasp_type, plan=plan, config=config, seed=seed)
         finally:
             if scale is not None:

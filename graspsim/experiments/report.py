@@ -391,6 +391,7 @@ def build_sections(frame, manifest: dict, out: Path, files: list[Path]) -> tuple
 
 def rerun_failures(frame, manifest: dict, out: Path, k: int) -> list[dict]:
     """Re-run the first ``k`` failing trials (by key) with a rerun recording each."""
+    from graspsim.experiments.executors import planned
     from graspsim.experiments.spec import TrialKey, trial_config
     from graspsim.hands import load_hand
     from graspsim.log.trial import write_trial_rrd
@@ -428,8 +429,7 @@ def rerun_failures(frame, manifest: dict, out: Path, k: int) -> list[dict]:
                 world.set_object_friction((lat * scale, spin, roll))
             recorder = TraceRecorder(world)
             world.on_step = recorder.observer()
-            plan = runner.library_plan(hand, obj, row["grasp_type"]) \
-                if spec.get("plan") == "library" else None
+            plan = planned(runner, hand, obj, row["grasp_type"], spec.get("plan", "default"))
             try:
                 result = run_trial(world, row["grasp_type"], plan=plan, config=config,
                                    seed=int(row["seed"]))
