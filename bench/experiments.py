@@ -4,7 +4,7 @@ All figures are ratios measured in this one run on the same trials (the machine 
 absolute trials/s move with its load, ratios much less):
 
 - ``overhead_ratio``: trials/s of ``experiment run --jobs 1`` (process pool of one, results
-  store, chunking, seeds) / trials/s of a plain loop of ``run_trial`` in this process over the
+  store, chunking, seeds) / trials/s of a plain loop of trial requests in this process over the
   same keys and seeds, worlds reused the same way. Goal >= 0.95. Each side runs ``--reps``
   times, alternated, and the fastest run of each counts. Because a shared machine's load
   swings by tens of percent between consecutive runs, ``framework_share`` is also given: the
@@ -31,7 +31,6 @@ from pathlib import Path
 
 from graspsim.experiments.runner import run_experiment
 from graspsim.experiments.spec import expand, load_experiment, parse_experiment
-from graspsim.seeds import trial_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,20 +43,17 @@ def bench_spec(seeds: int):
 
 
 def plain_loop(spec) -> tuple[float, int]:
-    """Seconds for a plain in-process loop of run_trial over the spec's keys (worlds reused)."""
-    from graspsim.hands import load_hand
-    from graspsim.scene import load_object
-    from graspsim.sim.trial import TrialRunner, run_trial
+    """Seconds for a plain in-process loop of trial requests over the spec's keys (worlds
+    reused)."""
+    from graspsim.experiments.executors import key_request
+    from graspsim.sim.request import TrialRunner
 
     keys = expand(spec)
     start = time.perf_counter()
-    hands, objects = {}, {}
     with TrialRunner() as runner:
         for key in keys:
-            hand = hands.setdefault(key.hand, load_hand(spec.hands[key.hand]))
-            obj = objects.setdefault(key.object, load_object(spec.objects[key.object]))
-            run_trial(runner.world(hand, obj), key.grasp_type, config=spec.trial_config(key),
-                      seed=trial_seed(key))
+            runner.run(key_request(spec.hands[key.hand], spec.objects[key.object], key,
+                                   spec.trial, spec.plan))
     return time.perf_counter() - start, len(keys)
 
 

@@ -190,8 +190,8 @@ MUTATIONS: tuple[Mutation, ...] = (
       ("tests/classify/test_classify_store.py",), "arrays with NaN accepted"),
     # -- pipeline and results ----------------------------------------------------------------
     M("pipeline-weak-motors", "graspsim/pipeline/session.py",
-      "TrialRunner(config=TrialConfig(accel=config.accel))",
-      "TrialRunner(config=TrialConfig(accel=config.accel, effort_scale=0.02))",
+      "config=TrialConfig(accel=self.config.accel), search=search,",
+      "config=TrialConfig(accel=self.config.accel, effort_scale=0.02), search=search,",
       ("tests/pipeline/test_demo.py",), "every pipeline trial at 2 % motor effort"),
     M("pipeline-non-grasp-tried", "graspsim/pipeline/session.py",
       "if is_non_grasp(prediction.label):", "if False:",

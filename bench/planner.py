@@ -93,13 +93,13 @@ def _plain(v):
 
 def evaluate(hand, obj, grasp, plan, seeds=range(10)):
     """Success count of a plan (None: the rule's) over seeds, in a fresh world."""
-    from graspsim.sim.trial import run_trial
+    from graspsim.sim.request import trial_in
     from graspsim.sim.world import World
 
     with World() as world:
         world.add_hand(hand)
         world.add_object(obj)
-        return sum(run_trial(world, grasp, plan=plan, seed=s).success for s in seeds)
+        return sum(trial_in(world, grasp, plan, seed=s).success for s in seeds)
 
 
 def table(title, counts):

@@ -38,7 +38,7 @@ from graspsim.types import GRASP_TYPES
 def closed_posture_trials(seeds: int) -> dict:
     from graspsim.scene import load_object
     from graspsim.sim.planner import plan_grasp
-    from graspsim.sim.trial import run_trial
+    from graspsim.sim.request import trial_in
     from graspsim.sim.world import World
 
     hand = load_hand("sah")
@@ -63,7 +63,7 @@ def closed_posture_trials(seeds: int) -> dict:
                     for seed in range(seeds):
                         world.reset()
                         plan = plan_grasp(world, gtype, closed=closed)
-                        res = run_trial(world, gtype, plan=plan,
+                        res = trial_in(world, gtype, plan,
                                         rng=np.random.default_rng(seed))
                         table[gtype][variant] += int(bool(res.success))
             finally:
@@ -74,7 +74,7 @@ def closed_posture_trials(seeds: int) -> dict:
 def synergy_hands(seeds: int, hands=("sah", "sah_pmd3", "sah_pmd2")) -> dict:
     """Full trials with each hand's own plan: 13 motors vs 3 vs 2 synergy motors."""
     from graspsim.scene import load_object
-    from graspsim.sim.trial import run_trial
+    from graspsim.sim.request import trial_in
     from graspsim.sim.world import World
 
     table: dict[str, dict[str, int]] = {g: {} for g in GRASP_TYPES}
@@ -90,7 +90,7 @@ def synergy_hands(seeds: int, hands=("sah", "sah_pmd3", "sah_pmd2")) -> dict:
                 try:
                     for seed in range(seeds):
                         world.reset()
-                        res = run_trial(world, gtype, rng=np.random.default_rng(seed))
+                        res = trial_in(world, gtype, "rule", seed=seed)
                         table[gtype][name] += int(bool(res.success))
                 finally:
                     world.close()

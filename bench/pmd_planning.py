@@ -28,13 +28,13 @@ TYPES = ("hook", "power", "cylindrical", "lateral_pinch", "chuck")
 
 def evaluate(hand, obj, grasp, plan, seeds) -> int:
     """Successes of a plan over trial seeds, in a fresh world."""
-    from graspsim.sim.trial import run_trial
+    from graspsim.sim.request import trial_in
     from graspsim.sim.world import World
 
     with World() as world:
         world.add_hand(hand)
         world.add_object(obj)
-        return sum(run_trial(world, grasp, plan=plan, seed=s).success for s in seeds)
+        return sum(trial_in(world, grasp, plan, seed=s).success for s in seeds)
 
 
 def build_spaces(hand, labels) -> tuple[dict, dict]:

@@ -18,11 +18,9 @@ import argparse
 import json
 import time
 
-from graspsim.hands import load_hand
-from graspsim.scene import load_object
 from graspsim.sim import control
 from graspsim.sim.bullet import pybullet
-from graspsim.sim.trial import TrialRunner
+from graspsim.sim.request import TrialRequest, TrialRunner
 
 
 class _TimedStep:
@@ -41,20 +39,22 @@ class _TimedStep:
 
 def bench_hand(name: str, obj_name: str, grasp: str, trials: int) -> dict:
     """Time ``trials`` trials, then the physics of the same trials, for one hand."""
-    hand, obj = load_hand(name), load_object(obj_name)
+    def request(seed: int) -> TrialRequest:
+        return TrialRequest(name, obj_name, grasp, seed, plan="library")
+
     with TrialRunner() as runner:
-        world = runner.world(hand, obj)
-        runner.run(hand, obj, grasp, seed=-1 % 2**31)  # warm-up: plan, caches
+        world = runner.world(request(0))
+        runner.run(request(-1 % 2**31))  # warm-up: plan, caches
         timed = _TimedStep(pybullet.stepSimulation)
         trial_time, steps, results = 0.0, 0, []
         for seed in range(trials):  # the two passes interleaved, so machine load hits both
             steps0, t0 = world.steps, time.perf_counter()
-            results.append(runner.run(hand, obj, grasp, seed=seed))
+            results.append(runner.run(request(seed)))
             trial_time += time.perf_counter() - t0
             steps += world.steps - steps0
             pybullet.stepSimulation = timed
             try:
-                again = runner.run(hand, obj, grasp, seed=seed)
+                again = runner.run(request(seed))
             finally:
                 pybullet.stepSimulation = timed.step
             if again != results[-1]:
@@ -64,8 +64,7 @@ def bench_hand(name: str, obj_name: str, grasp: str, trials: int) -> dict:
         successes = sum(r.success for r in results)
 
         # reference: the hand closed on the object, stepped bare for as many steps
-        world.reset()
-        plan = runner.plan(hand, obj, grasp)
+        plan = runner.resolve(request(0)).plan
         world.reset()
         world.teleport_hand(plan.palm_position, plan.palm_orientation)
         world.set_joint_positions(plan.preshape)

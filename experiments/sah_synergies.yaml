@@ -4,12 +4,12 @@
 # grasp types, 5 seeds each (12 object/type pairs x 3 hands x 5 = 180 trials).
 #   graspsim experiment run experiments/sah_synergies.yaml -o results/ --jobs 2
 #   graspsim experiment report results/ -o report/
-# The SAH uses its shipped searched plans (models/sah/plans/); the synergy hands have none
-# and take the rule plans, projected onto what their motors reach.
+# plan: rule gives every hand the rule plan (the synergy hands have no shipped plans, so the
+# SAH's are left out to keep the comparison fair); plan: search plans every hand's cases.
 name: sah_synergies
 description: SAH with 13 motors vs 3 vs 2 synergy motors along its PMDs, suited grasp types, 5 seeds
 hands: [sah, sah_pmd3, sah_pmd2]
 objects: all
 grasp_types: suited
 seeds: 5
-plan: default
+plan: rule

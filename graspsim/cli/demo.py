@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from graspsim.cli._inputs import add_grasp_args
 from graspsim.cli._numbers import nonnegative_int, positive_int
 from graspsim.cli.live import LiveViewing, add_live_args
 
@@ -33,6 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("--force", action="store_true",
                    help="replace results.csv / demo.rrd already in the output folder")
     p.add_argument("--quiet", action="store_true", help="no progress output")
+    add_grasp_args(p)
     add_live_args(p)
     p.set_defaults(func=_demo)
 
@@ -47,7 +49,8 @@ def _demo(args: argparse.Namespace) -> int:
                           hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
                           classifier=args.classifier, recordings=args.recordings,
                           rrd=not args.no_rrd, progress=not args.quiet, seed=args.seed,
-                          live=live.target, announce=live.started)
+                          live=live.target, announce=live.started, grasp=args.grasp,
+                          refine_budget=args.refine_budget)
         print(report.table())
         print(f"wrote {report.results_path}"
               + (f" and {report.rrd_path}" if report.rrd_path else ""))

@@ -6,7 +6,7 @@ import argparse
 import contextlib
 
 from graspsim.classify.choice import CONFIDENCE_THRESHOLD
-from graspsim.cli._inputs import add_range_arg
+from graspsim.cli._inputs import add_grasp_args, add_range_arg
 from graspsim.cli._numbers import fraction, nonnegative_int, positive_float, positive_int
 from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.errors import GraspSimError
@@ -59,8 +59,10 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--classifier", default="default", help="classifier name or folder")
     p.add_argument("--threshold", type=fraction, default=CONFIDENCE_THRESHOLD,
                    help="class probability below which the grasp type is 'unknown'")
-    p.add_argument("--closing", choices=("type", "mapped"), default="type",
-                   help="closing posture: the grasp type's (default) or the glove's mapped one")
+    p.add_argument("--closing", choices=("type", "mapped"), default="mapped",
+                   help="closing posture of the glove's grasp: the glove's mapped one "
+                        "(default) or the grasp type's")
+    add_grasp_args(p)
     p.add_argument("--seed", type=nonnegative_int, default=0,
                    help="session seed; each trial's seed derives from it, the recording, the "
                         "grasp's index in it and the hand (default 0)")
@@ -87,7 +89,8 @@ def _session_config(args):
     if dup:
         raise GraspSimError(f"--hands: {dup[0]!r} is named twice")
     return SessionConfig(hands=hands, object=args.object, threshold=args.threshold,
-                         closing=args.closing, seed=args.seed,
+                         closing=args.closing, seed=args.seed, grasp=args.grasp,
+                         refine_budget=args.refine_budget,
                          follow=getattr(args, "follow", "kinematic"),
                          mapping=getattr(args, "mapping", "direct"))
 

@@ -22,16 +22,23 @@ def register(subparsers) -> None:
     p.add_argument("--hand", help="hand name from models/ or a hand.yaml path")
     p.add_argument("--object", help="object name from objects/ or a path")
     p.add_argument("--grasp", help=f"grasp type: {', '.join(GRASP_TYPES)}")
-    p.add_argument("--plan", metavar="FILE",
-                   help="a plan file from `graspsim plan` (gives hand, object and grasp unless "
-                        "named); without it the shipped plan is used when there is one, else "
-                        "the rule-based plan")
-    p.add_argument("--rule", action="store_true",
-                   help="use the rule-based plan even when a shipped plan exists")
+    p.add_argument("--plan", metavar="SOURCE", default="library",
+                   help="where the grasp comes from: rule (the rule-based plan), library (the "
+                        "hand's shipped plan of this object and type when there is one, else "
+                        "rule; the default), search (plan it now: kinematic search + physics "
+                        "verification, seconds to a minute), library+search, or a plan FILE "
+                        "from `graspsim plan` or an experiment's plans/ (it gives hand, object "
+                        "and grasp unless named)")
     p.add_argument("--seed", type=nonnegative_int, default=0,
                    help="seed of the pose jitter (default 0)")
-    p.add_argument("--accel", type=positive_float, default=9.81,
-                   help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp)")
+    p.add_argument("--set", dest="values", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a trial or world parameter, repeatable (e.g. friction_scale=0.5, "
+                        "accel=4.9); names, units and ranges: graspsim trial --parameters")
+    p.add_argument("--accel", type=positive_float,
+                   help="disturbance acceleration in m/s^2 (default 9.81; 0.5 as DRO-Grasp); "
+                        "the same as --set accel=A")
+    p.add_argument("--parameters", action="store_true",
+                   help="list every parameter --set takes (unit, range, default) and exit")
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
     p.add_argument("--rrd", metavar="PATH",
                    help="write the trial to a rerun recording (open with graspsim view PATH)")
@@ -42,17 +49,17 @@ def register(subparsers) -> None:
     p.set_defaults(func=_trial)
 
 
-@claims_outputs("rrd", "png")
-def _trial(args: argparse.Namespace) -> int:
+def _request(args: argparse.Namespace):
+    """The trial request the command line names (plan source, parameters)."""
     from graspsim.errors import GraspSimError, UnknownNameError
-    from graspsim.hands import load_hand
-    from graspsim.scene import load_object
+    from graspsim.sim.parameters import parse_assignment
+    from graspsim.sim.request import TrialRequest, check_plan_source, is_plan_file
 
-    record = None
-    if args.plan:
+    source = check_plan_source(args.plan, "--plan")
+    if is_plan_file(source):
         from graspsim.sim.plan_file import load_plan
 
-        record = load_plan(args.plan)
+        record = load_plan(source)
         args.hand = args.hand or record.hand
         args.object = args.object or record.object
         args.grasp = args.grasp or record.grasp_type
@@ -61,31 +68,53 @@ def _trial(args: argparse.Namespace) -> int:
             raise GraspSimError(f"trial: --{name} is required (or give --plan FILE)")
     if args.grasp not in GRASP_TYPES:
         raise UnknownNameError("grasp type", args.grasp, GRASP_TYPES)
-    hand, obj = load_hand(args.hand), load_object(args.object)
-    plan = None
-    if record is not None:
-        from graspsim.sim.plan_file import load_plan
+    values = dict(parse_assignment(text) for text in args.values)
+    if args.accel is not None:
+        if "accel" in values and values["accel"] != args.accel:
+            raise GraspSimError("trial: --accel and --set accel=... disagree; give one")
+        values["accel"] = args.accel
+    return TrialRequest.with_values(args.hand, args.object, args.grasp, args.seed, values,
+                                    plan=source)
 
-        record = load_plan(args.plan, hand)
-        if record.grasp_type != args.grasp:
-            raise GraspSimError(f"{args.plan}: a {record.grasp_type} plan, not {args.grasp}")
-        plan = record.to_plan(obj.rest_pose)
+
+def parameters_text() -> str:
+    """The table of parameters ``--set`` takes."""
+    from graspsim.sim.parameters import PARAMETERS
+    from graspsim.sim.request import WorldOverrides
+    from graspsim.sim.trial import TrialConfig
+
+    config, world = TrialConfig(), WorldOverrides()
+    lines = [f"{'name':18} {'unit':7} {'range':>18}  {'default':>8}  what it sets"]
+    for name, p in PARAMETERS.items():
+        owner = config if p.target == "trial" else world
+        lines.append(f"{name:18} {p.unit:7} {f'{p.low:g}..{p.high:g}':>18}  "
+                     f"{getattr(owner, name):>8g}  {p.help}")
+    return "\n".join(lines)
+
+
+@claims_outputs("rrd", "png")
+def _trial(args: argparse.Namespace) -> int:
+    if args.parameters:
+        print(parameters_text())
+        return 0
+    request = _request(args)
     with LiveViewing(args) as live:
-        return _trial_with(args, hand, obj, live, plan)
+        return _trial_with(args, request, live)
 
 
-def _trial_with(args: argparse.Namespace, hand, obj, live: LiveViewing, plan) -> int:
-    from graspsim.sim.trial import TrialConfig, TrialRunner
+def _trial_with(args: argparse.Namespace, request, live: LiveViewing) -> int:
+    from graspsim.sim.request import TrialRunner
 
-    with TrialRunner(config=TrialConfig(accel=args.accel),
-                     use_library=not args.rule) as runner:
+    with TrialRunner() as runner:
+        hand, obj = runner.hand(request.hand), runner.object(request.object)
+        resolved = runner.resolve(request)
         recorder = None
         if args.rrd or args.png or live.target is not None:
             from graspsim.sim.trace import TraceRecorder
 
-            recorder = TraceRecorder(runner.world(hand, obj))
-        result = runner.run(hand, obj, args.grasp, seed=args.seed, plan=plan,
-                            observer=recorder.observer() if recorder else None)
+            recorder = TraceRecorder(runner.world(request))
+        result = runner.run(request, observer=recorder.observer() if recorder else None,
+                            resolved=resolved)
     wrote = [str(p) for p in (args.rrd, args.png) if p]
     if args.png:
         from graspsim.sim.render import panel, trial_picture, write_png
@@ -102,6 +131,8 @@ def _trial_with(args: argparse.Namespace, hand, obj, live: LiveViewing, plan) ->
                         announce=live.started)
     if args.json:
         out = result.to_dict()
+        if resolved.path:
+            out["plan_file"] = resolved.path
         if wrote:
             out["wrote"] = wrote
         print(json_text(out))
@@ -115,8 +146,9 @@ def _trial_with(args: argparse.Namespace, hand, obj, live: LiveViewing, plan) ->
 def format_result(result) -> str:
     """A short human-readable table of a TrialResult."""
     verdict = "SUCCESS" if result.success else f"FAILED ({result.reason})"
-    lines = [f"{result.hand} / {result.object} / {result.grasp_type} (seed {result.seed}): "
-             f"{verdict}",
+    plan = f", {result.plan_source} plan {result.plan_id}" if result.plan_source else ""
+    lines = [f"{result.hand} / {result.object} / {result.grasp_type} (seed {result.seed}"
+             f"{plan}): {verdict}",
              f"  lift+hold: {result.lift_displacement * 1000:6.1f} mm  "
              f"{result.lift_rotation:5.1f} deg"]
     for name, d in result.directions.items():

@@ -14,10 +14,10 @@ import signal
 import time
 from collections import deque
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from graspsim.errors import GraspSimError
-from graspsim.experiments.spec import TrialKey, trial_config
+from graspsim.experiments.spec import TrialKey, trial_values
 from graspsim.experiments.store import failed_row, not_supported_row, result_row
 from graspsim.seeds import trial_seed
 
@@ -32,18 +32,28 @@ class Chunk:
     hand: str  # what load_hand is given
     object: str  # what load_object is given
     keys: tuple[TrialKey, ...]
-    trial: tuple[tuple[str, float], ...]  # fixed TrialConfig overrides of the spec
+    trial: tuple[tuple[str, float], ...]  # fixed parameter values of the spec (``trial:``)
     context: tuple[tuple[str, str], ...]  # experiment name and spec hash
-    plan: str = "default"  # the spec's planner (PLANS in experiments/spec.py)
+    plan: str = "rule"  # the spec's plan source (PLANS in experiments/spec.py)
+    plans: str = ""  # the results folder's plans/ (searched plans), for searching sources
 
     def split(self) -> list[Chunk]:
         """One chunk per trial."""
-        return [Chunk(self.hand, self.object, (k,), self.trial, self.context, self.plan)
-                for k in self.keys]
+        return [replace(self, keys=(k,)) for k in self.keys]
+
+    def died_rows(self, error: str) -> list[dict]:
+        """The rows of this chunk when its worker died running it."""
+        return [failed_row(k, trial_seed(k), dict(self.context), error) for k in self.keys]
+
+    def run(self) -> list[dict]:
+        """Run the chunk in this process (the worker's side)."""
+        return run_chunk(self)
 
 
-def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10) -> list[Chunk]:
-    """Group keys by (hand, object), in pieces of at most ``size`` trials."""
+def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10,
+                plans: str | os.PathLike = "") -> list[Chunk]:
+    """Group keys by (hand, object), in pieces of at most ``size`` trials (``plans``: the
+    folder of the experiment's searched plans)."""
     if size < 1:
         raise GraspSimError(f"chunk size: expected >= 1, got {size}")
     groups: dict[tuple[str, str], list[TrialKey]] = {}
@@ -55,83 +65,70 @@ def make_chunks(spec, keys: Iterable[TrialKey], size: int = 10) -> list[Chunk]:
     for (hand, obj), group in groups.items():
         for i in range(0, len(group), size):
             chunks.append(Chunk(spec.hands[hand], spec.objects[obj], tuple(group[i:i + size]),
-                                trial, context, spec.plan))
+                                trial, context, spec.plan, str(plans)))
     return chunks
 
 
 # ---------------------------------------------------------------------- in the worker
 _RUNNER = None
-_SPECS: dict[tuple[str, str], object] = {}
 
 
-def _spec(kind: str, name: str):
-    if (kind, name) not in _SPECS:
-        if kind == "hand":
-            from graspsim.hands import load_hand
+def _runner(plans: str):
+    """This worker's TrialRunner (worlds and specs kept for the next chunk), reading the
+    searched plans of ``plans`` (never searching: the planning phase wrote them)."""
+    global _RUNNER
+    from graspsim.sim.request import PlanBook, TrialRunner
 
-            _SPECS[(kind, name)] = load_hand(name)
-        else:
-            from graspsim.scene import load_object
-
-            _SPECS[(kind, name)] = load_object(name)
-    return _SPECS[(kind, name)]
-
-
-def planned(runner, hand, obj, grasp_type: str, planner: str):
-    """The plan a spec's ``planner`` gives a trial: the shipped one for "library" (when there
-    is one), else None (run_trial then takes the rule-based plan)."""
-    return runner.library_plan(hand, obj, grasp_type) if planner == "library" else None
+    if _RUNNER is None or str(_RUNNER.book.folder or "") != plans:
+        if _RUNNER is not None:
+            _RUNNER.close()
+        _RUNNER = TrialRunner(book=PlanBook(plans or None, search=False))
+    return _RUNNER
 
 
-def run_key(runner, hand, obj, key: TrialKey, fixed: dict, context: dict,
-            planner: str = "default") -> dict:
-    """Run one trial in the runner's world for (hand, object); always returns a row.
+def key_request(hand: str, obj: str, key: TrialKey, fixed: dict, plan: str):
+    """The trial request of one experiment key (``hand``/``obj``: what the loaders get)."""
+    from graspsim.sim.request import TrialRequest
 
-    ``planner`` "library" takes the hand's shipped plan of (object, type) when there is one;
-    otherwise, and for "default", the rule-based plan of ``sim.planner``.
-    """
-    from graspsim.sim.trial import run_trial
+    return TrialRequest.with_values(hand, obj, key.grasp_type, trial_seed(key),
+                                    trial_values(fixed, key.params), plan=plan)
 
-    seed = trial_seed(key)
-    if key.grasp_type not in hand.grasps:
-        return not_supported_row(key, seed, context)
+
+def run_key(runner, chunk: Chunk, key: TrialKey) -> dict:
+    """Run one trial of a chunk through the runner (the trial request's door); always a row."""
+    context, seed = dict(chunk.context), trial_seed(key)
     start = time.perf_counter()
     try:
-        world = runner.world(hand, obj)
-        scale = key.param("friction_scale")
-        if scale is not None:
-            lateral, spinning, rolling = obj.friction
-            world.set_object_friction((lateral * scale, spinning, rolling))
-        try:
-            config = trial_config(fixed, key.params)
-            plan = planned(runner, hand, obj, key.grasp_type, planner)
-            result = run_trial(world, key.grasp_type, plan=plan, config=config, seed=seed)
-        finally:
-            if scale is not None:
-                world.set_object_friction(obj.friction)
+        hand = runner.hand(chunk.hand)
+        if key.grasp_type not in hand.grasps:
+            return not_supported_row(key, seed, context)
+        request = key_request(chunk.hand, chunk.object, key, dict(chunk.trial), chunk.plan)
+        resolved = runner.resolve(request)
+        result = runner.run(request, resolved=resolved)
     except Exception as exc:  # noqa: BLE001 - any error of one trial becomes its failed row
         runner.close()  # the world may be in any state: rebuild it for the next trial
         return failed_row(key, seed, context, f"{type(exc).__name__}: {exc}",
                           time.perf_counter() - start)
+    replay = replace(request, plan=resolved.path or request.plan).replay_command()
     return result_row(key, seed, context, result, hand, time.perf_counter() - start,
-                      world.settings.timestep)
+                      runner.world(request).settings.timestep,
+                      plan_file=resolved.path, replay=replay)
 
 
 def run_chunk(chunk: Chunk) -> list[dict]:
     """Run every trial of a chunk in this process (worlds kept for the next chunk)."""
-    global _RUNNER
-    from graspsim.sim.trial import TrialRunner
-
-    if _RUNNER is None:
-        _RUNNER = TrialRunner()
-    context = dict(chunk.context)
+    runner = _runner(chunk.plans)
     try:
-        hand, obj = _spec("hand", chunk.hand), _spec("object", chunk.object)
+        runner.hand(chunk.hand), runner.object(chunk.object)
     except Exception as exc:  # noqa: BLE001 - a file that no longer loads fails its trials
-        return [failed_row(k, trial_seed(k), context, f"{type(exc).__name__}: {exc}")
+        return [failed_row(k, trial_seed(k), dict(chunk.context), f"{type(exc).__name__}: {exc}")
                 for k in chunk.keys]
-    fixed = dict(chunk.trial)
-    return [run_key(_RUNNER, hand, obj, key, fixed, context, chunk.plan) for key in chunk.keys]
+    return [run_key(runner, chunk, key) for key in chunk.keys]
+
+
+def _run(chunk) -> list[dict]:
+    """What a pool worker or a Ray task runs: any chunk kind (trials, planning)."""
+    return chunk.run()
 
 
 def _worker_init() -> None:
@@ -189,11 +186,11 @@ class _Scheduler:
                     inflight.clear()
                 self._recover()
                 for chunk in lost:
-                    if len(chunk.keys) == 1 and chunk in self._suspected:
-                        key = chunk.keys[0]
-                        yield chunk, [failed_row(key, trial_seed(key), dict(chunk.context), DIED)]
+                    singles = chunk.split()
+                    if singles == [chunk] and chunk in self._suspected:
+                        yield chunk, chunk.died_rows(DIED)
                     else:
-                        for single in chunk.split():
+                        for single in singles:
                             self._suspected.add(single)
                             suspects.append(single)
 
@@ -228,7 +225,7 @@ class LocalPool(_Scheduler):
         return self._pool
 
     def _submit(self, chunk):
-        return self._ensure().submit(run_chunk, chunk)
+        return self._ensure().submit(_run, chunk)
 
     def _wait(self, handles):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -284,7 +281,7 @@ class RayExecutor(_Scheduler):
         self.jobs = jobs
         self.depth = jobs + 1
         self._suspected: set[Chunk] = set()
-        self._task = ray.remote(max_retries=0, num_cpus=1)(run_chunk)
+        self._task = ray.remote(max_retries=0, num_cpus=1)(_run)
 
     def _submit(self, chunk):
         return self._task.remote(chunk)

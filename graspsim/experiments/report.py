@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
+from graspsim.experiments.spec import TrialKey
 from graspsim.experiments.store import FolderLock, read_manifest, read_results
 from graspsim.types import GRASP_TYPES
 
@@ -305,8 +306,57 @@ def plot_sweep(frame, param: str, path: Path) -> Path:
 
 
 # ---------------------------------------------------------------------- the report
-def build_sections(frame, manifest: dict, out: Path, files: list[Path]) -> tuple[
-        list[Section], dict, list]:
+def planning_section(frame, results: Path) -> Section | None:
+    """Where the plans came from and, for searched cases, what planning cost and gave."""
+    if "plan_source" not in frame.columns:
+        return None
+    ran = frame[frame["status"] == "ok"]
+    text = []
+    for h in _hands_in(ran):
+        counts = ran[ran["hand"] == h]["plan_source"].value_counts().to_dict()
+        text.append(f"{h}: " + ", ".join(f"{n} trials with {src} plans"
+                                        for src, n in sorted(counts.items())))
+    rows = []
+    for path in sorted((results / "plans").glob("*.json")):
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        info = data.get("search", {})
+        part = ran[ran["plan_file"] == str(path)] if "plan_file" in ran.columns else ran[:0]
+        held = _rate(part)
+        rule = info.get("rule_success")
+        rows.append([data.get("hand", "?"), data.get("object", "?"), data.get("grasp_type", "?"),
+                     f"{info.get('stage1_s', 0) + info.get('stage2_s', 0):.1f}",
+                     str(info.get("evaluations", "?")),
+                     f"{data.get('success', 0):.2f}", "–" if rule is None else f"{rule:.2f}",
+                     held.cell() if held.n else "–"])
+    if rows:
+        text.append("Searched cases: planning seconds and stage-1 candidates; stage-2 success "
+                    "(verification seeds) of the chosen plan and of the rule plan; success of "
+                    "the experiment's trials with the plan.")
+    return Section("Plans", text, header=["hand", "object", "grasp type", "planning s",
+                                          "candidates", "stage 2 plan", "stage 2 rule",
+                                          "trials"] if rows else None, rows=rows)
+
+
+def replay_section(frame, limit: int = 20) -> Section | None:
+    """The one command that re-runs each failing trial (the first ``limit`` by key)."""
+    if "replay" not in frame.columns:
+        return None
+    ran = frame[(frame["status"] == "ok") & (~frame["success"].astype(bool))]
+    ran = ran[ran["replay"].fillna("") != ""].sort_values("key")
+    if not len(ran):
+        return None
+    lines = [f"{len(ran)} failing trials; each replays exactly with its command"
+             + (f" (first {limit} shown; all are in the `replay` column)" if len(ran) > limit
+                else "") + ":"]
+    lines += [f"`{r['replay']}`  ({r['reason']})" for _, r in ran.head(limit).iterrows()]
+    return Section("Replaying failing trials", lines)
+
+
+def build_sections(frame, manifest: dict, out: Path, files: list[Path],
+                   results: Path | None = None) -> tuple[list[Section], dict, list]:
     """Compute every section (and write its plots into ``out``)."""
     sections = []
     statuses = frame["status"].value_counts().to_dict()
@@ -386,56 +436,59 @@ def build_sections(frame, manifest: dict, out: Path, files: list[Path]) -> tuple
     sections.append(Section(
         "Ranking of hands", _overlap_notes(ranking), header=["rank", "hand", "success"],
         rows=[[str(k + 1), h, r.cell()] for k, (h, r) in enumerate(ranking)]))
+    for extra in (planning_section(frame, results) if results is not None else None,
+                  replay_section(frame)):
+        if extra is not None:
+            sections.append(extra)
     return sections, rates, ranking
+
+
+def row_key(row) -> TrialKey:
+    """The TrialKey of a stored row (its ``key`` column)."""
+    params = tuple((n, float(v)) for n, v in json.loads(row["key"])[4])
+    return TrialKey(row["hand"], row["object"], row["grasp_type"], int(row["seed_index"]),
+                    params)
+
+
+def row_request(row, manifest: dict):
+    """The trial request that re-runs a stored row exactly (its plan file when it has one)."""
+    from graspsim.experiments.executors import key_request
+    from graspsim.seeds import trial_seed
+
+    spec = manifest.get("spec", {})
+    key = row_key(row)
+    if trial_seed(key) != int(row["seed"]):
+        raise GraspSimError(f"{row['key']}: stored seed {row['seed']} is not this "
+                            f"graspsim's key seed (results of another version?)")
+    plan = row.get("plan_file") or spec.get("plan", "rule")
+    return key_request(spec.get("hands", {}).get(row["hand"], row["hand"]),
+                       spec.get("objects", {}).get(row["object"], row["object"]), key,
+                       spec.get("trial", {}), plan)
 
 
 def rerun_failures(frame, manifest: dict, out: Path, k: int) -> list[dict]:
     """Re-run the first ``k`` failing trials (by key) with a rerun recording each."""
-    from graspsim.experiments.executors import planned
-    from graspsim.experiments.spec import TrialKey, trial_config
-    from graspsim.hands import load_hand
     from graspsim.log.trial import write_trial_rrd
-    from graspsim.scene import load_object
-    from graspsim.seeds import trial_seed
+    from graspsim.sim.request import TrialRunner
     from graspsim.sim.trace import TraceRecorder
-    from graspsim.sim.trial import TrialRunner, run_trial
 
-    spec = manifest.get("spec", {})
     fails = frame[(frame["status"] == "ok") & (~frame["success"].astype(bool))]
     fails = fails.sort_values("key").head(k)
     folder = out / "failures"
     folder.mkdir(exist_ok=True)
     done = []
     for _, row in fails.iterrows():
-        hand_ref = spec.get("hands", {}).get(row["hand"], row["hand"])
-        obj_ref = spec.get("objects", {}).get(row["object"], row["object"])
-        params = tuple((n, float(v)) for n, v in json.loads(row["key"])[4])
-        key = TrialKey(row["hand"], row["object"], row["grasp_type"], int(row["seed_index"]),
-                       params)
-        if trial_seed(key) != int(row["seed"]):
-            raise GraspSimError(f"{row['key']}: stored seed {row['seed']} is not this "
-                                f"graspsim's key seed (results of another version?)")
-        hand, obj = load_hand(hand_ref), load_object(obj_ref)
-        config = trial_config(spec.get("trial", {}), params)
+        request = row_request(row, manifest)
+        key = row_key(row)
         name = f"{row['hand']}_{row['object']}_{row['grasp_type']}_s{row['seed_index']}"
-        if params:
-            name += "_" + "_".join(f"{n}{v:g}" for n, v in params)
+        if key.params:
+            name += "_" + "_".join(f"{n}{v:g}" for n, v in key.params)
         path = folder / f"{name}.rrd"
         with TrialRunner() as runner:
-            world = runner.world(hand, obj)
-            scale = dict(params).get("friction_scale")
-            if scale is not None:
-                lat, spin, roll = obj.friction
-                world.set_object_friction((lat * scale, spin, roll))
-            recorder = TraceRecorder(world)
-            world.on_step = recorder.observer()
-            plan = planned(runner, hand, obj, row["grasp_type"], spec.get("plan", "default"))
-            try:
-                result = run_trial(world, row["grasp_type"], plan=plan, config=config,
-                                   seed=int(row["seed"]))
-            finally:
-                world.on_step = None
-            write_trial_rrd(path, hand, recorder.trace(), result, obj)
+            recorder = TraceRecorder(runner.world(request))
+            result = runner.run(request, observer=recorder.observer())
+            write_trial_rrd(path, runner.hand(request.hand), recorder.trace(), result,
+                            runner.object(request.object))
         done.append({"key": row["key"], "rrd": str(path), "stored_reason": row["reason"],
                      "rerun_reason": result.reason or "",
                      "reproduced": (result.reason or "") == row["reason"]})
@@ -456,7 +509,7 @@ def write_report(results: str | os.PathLike, out: str | os.PathLike, rrd_failure
     out.mkdir(parents=True, exist_ok=True)
     with FolderLock(out):
         files: list[Path] = []
-        sections, rates, ranking = build_sections(frame, manifest, out, files)
+        sections, rates, ranking = build_sections(frame, manifest, out, files, results)
         failures = []
         if rrd_failures:
             failures = rerun_failures(frame, manifest, out, rrd_failures)

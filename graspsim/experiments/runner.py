@@ -16,6 +16,7 @@ from pathlib import Path
 from graspsim import __version__
 from graspsim.errors import GraspSimError
 from graspsim.experiments.executors import make_chunks, make_executor
+from graspsim.experiments.planning import PLANS_DIR, plan_chunks
 from graspsim.experiments.spec import ExperimentSpec, expand
 from graspsim.experiments.store import ResultsStore, schema
 
@@ -39,6 +40,9 @@ class RunSummary:
     failed: int  # of those, failed rows
     seconds: float
     interrupted: str | None = None  # the signal's name
+    planned: int = 0  # cases planned by this run (searching plan sources)
+    plan_failed: int = 0  # of those, cases whose planning raised
+    planning_s: float = 0.0
 
     @property
     def stored(self) -> int:
@@ -53,8 +57,12 @@ class RunSummary:
     def text(self) -> str:
         """One line for the user."""
         head = (f"interrupted by {self.interrupted}: " if self.interrupted else "")
-        line = (f"{head}{self.ran} trials run ({self.failed} failed), {self.skipped} already "
-                f"stored; {self.stored}/{self.total} in {self.folder} "
+        plans = ""
+        if self.planned:
+            plans = (f"{self.planned} cases planned in {self.planning_s:.1f} s"
+                     + (f" ({self.plan_failed} failed)" if self.plan_failed else "") + "; ")
+        line = (f"{head}{plans}{self.ran} trials run ({self.failed} failed), {self.skipped} "
+                f"already stored; {self.stored}/{self.total} in {self.folder} "
                 f"({self.seconds:.1f} s, {self.rate:.2f} trials/s)")
         if self.stored < self.total:
             line += f"; run the same command again to finish the other {self.total - self.stored}"
@@ -71,13 +79,13 @@ def manifest(spec: ExperimentSpec) -> dict:
 class _Progress:
     """Trials done, trials/s and ETA on stderr (tqdm), off when quiet or not a TTY."""
 
-    def __init__(self, total: int, initial: int, quiet: bool):
+    def __init__(self, total: int, initial: int, quiet: bool, unit: str = "trial"):
         self.bar = None
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
 
             tqdm.monitor_interval = 0  # no monitor thread: the pool forks its workers later
-            self.bar = tqdm(total=total, initial=initial, unit="trial", dynamic_ncols=True,
+            self.bar = tqdm(total=total, initial=initial, unit=unit, dynamic_ncols=True,
                             smoothing=0.1, file=sys.stderr)
 
     def update(self, n: int, failed: int) -> None:
@@ -89,6 +97,24 @@ class _Progress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+def _plan_cases(spec: ExperimentSpec, todo, out: Path, executor, summary: RunSummary,
+                quiet: bool) -> None:
+    """The planning phase: every case still to search, planned on the executor."""
+    chunks = plan_chunks(spec, todo, out)
+    if not chunks:
+        return
+    start = time.perf_counter()
+    bar = _Progress(len(chunks), 0, quiet, unit="case")
+    try:
+        for _chunk, outcomes in executor.run(chunks):
+            summary.planned += 1
+            summary.plan_failed += sum(bool(o.get("error")) for o in outcomes)
+            bar.update(1, summary.plan_failed)
+    finally:
+        bar.close()
+        summary.planning_s = time.perf_counter() - start
 
 
 def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend: str = "local",
@@ -120,7 +146,9 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend
         progress = _Progress(len(keys), summary.skipped, quiet)
         if todo:
             executor = make_executor(backend, jobs, address)
-            for _chunk, rows in executor.run(make_chunks(spec, todo, chunk_size)):
+            _plan_cases(spec, todo, out, executor, summary, quiet)
+            plans = out / PLANS_DIR
+            for _chunk, rows in executor.run(make_chunks(spec, todo, chunk_size, plans)):
                 store.commit(rows)
                 failed = sum(r["status"] == "failed" for r in rows)
                 summary.ran += len(rows)

@@ -13,8 +13,15 @@ values). The schema::
       accel: [4.9, 9.81]         # TrialConfig fields (effort_scale, max_displacement, ...)
       friction_scale: [0.5, 1.0] # multiplies the object's lateral friction
     trial: {hold_time: 0.5}      # optional fixed TrialConfig overrides
-    plan: default                # default: rule plans; library: the hand's shipped plans
-                                 # (models/<hand>/plans/) where they exist, rules elsewhere
+    plan: rule                   # rule | library | search | library+search (sim/request.py):
+                                 # library: the hand's shipped plans (models/<hand>/plans/)
+                                 # where they exist, rules elsewhere; search: every case
+                                 # planned once in the results folder's plans/; library+search:
+                                 # shipped plans where they exist, searched elsewhere
+    search: {budget: 480}        # optional SearchConfig overrides of the planning
+
+Parameters (``sweep:`` and ``trial:``), their units and ranges are the table of
+``sim/parameters.py``.
 """
 
 from __future__ import annotations
@@ -23,24 +30,21 @@ import hashlib
 import itertools
 import json
 import os
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.model.fields import read_yaml_mapping
+from graspsim.sim.parameters import PARAMETERS, TRIAL_PARAMETERS, check_values, split_values
 from graspsim.sim.trial import TrialConfig
 from graspsim.types import GRASP_TYPES
 
 _TOP_KEYS = ("name", "description", "hands", "objects", "grasp_types", "seeds", "sweep",
-             "trial", "plan")
-#: Numeric TrialConfig fields a sweep or ``trial:`` may set.
-TRIAL_PARAMETERS: tuple[str, ...] = tuple(
-    f.name for f in fields(TrialConfig) if f.type in ("float", "int"))
-#: Parameters applied to the world rather than to TrialConfig.
-WORLD_PARAMETERS: tuple[str, ...] = ("friction_scale",)
-PARAMETERS: tuple[str, ...] = (*TRIAL_PARAMETERS, *WORLD_PARAMETERS)
-#: Planners a spec may name: rule-based plans, or shipped plans first (issue 12).
-PLANS: tuple[str, ...] = ("default", "library")
+             "trial", "plan", "search")
+#: Plan sources a spec may name (sim/request.py; ``glove`` needs a glove, files a case each).
+PLANS: tuple[str, ...] = ("rule", "library", "search", "library+search")
+#: SearchConfig fields a spec's ``search:`` may set (positive integers).
+SEARCH_FIELDS: tuple[str, ...] = ("budget", "population", "top_k", "seeds")
 
 
 @dataclass(frozen=True)
@@ -76,16 +80,26 @@ class ExperimentSpec:
     seeds: tuple[int, ...]
     sweep: dict[str, tuple[float, ...]] = field(default_factory=dict)
     trial: dict[str, float] = field(default_factory=dict)
-    plan: str = "default"
+    plan: str = "rule"
     description: str = ""
+    search: dict[str, int] = field(default_factory=dict)  # SearchConfig overrides
 
     def to_dict(self) -> dict:
         """The spec as plain JSON (what its hash covers)."""
-        return {"name": self.name, "hands": dict(self.hands), "objects": dict(self.objects),
-                "grasp_types": None if self.grasp_types is None else list(self.grasp_types),
-                "seeds": list(self.seeds),
-                "sweep": {k: list(v) for k, v in sorted(self.sweep.items())},
-                "trial": dict(sorted(self.trial.items())), "plan": self.plan}
+        out = {"name": self.name, "hands": dict(self.hands), "objects": dict(self.objects),
+               "grasp_types": None if self.grasp_types is None else list(self.grasp_types),
+               "seeds": list(self.seeds),
+               "sweep": {k: list(v) for k, v in sorted(self.sweep.items())},
+               "trial": dict(sorted(self.trial.items())), "plan": self.plan}
+        if self.search:
+            out["search"] = dict(sorted(self.search.items()))
+        return out
+
+    def search_config(self):
+        """The SearchConfig of the experiment's planning (defaults, then ``search:``)."""
+        from graspsim.sim.search import SearchConfig
+
+        return SearchConfig(**self.search)
 
     @property
     def hash(self) -> str:
@@ -98,12 +112,16 @@ class ExperimentSpec:
         return trial_config(self.trial, key.params)
 
 
+def trial_values(fixed: dict, params: tuple[tuple[str, float], ...] = ()) -> dict:
+    """The parameter values of one trial: ``fixed`` (a spec's ``trial:``), then swept ``params``,
+    checked and typed by the table of sim/parameters.py."""
+    return check_values({**fixed, **dict(params)})
+
+
 def trial_config(fixed: dict, params: tuple[tuple[str, float], ...] = ()) -> TrialConfig:
     """TrialConfig defaults replaced by ``fixed`` values, then by swept ``params``."""
-    values = {**fixed, **{k: v for k, v in params if k in TRIAL_PARAMETERS}}
-    typed = {f.name: (int(values[f.name]) if f.type == "int" else float(values[f.name]))
-             for f in fields(TrialConfig) if f.name in values}
-    return TrialConfig(**typed)
+    trial, _ = split_values(trial_values(fixed, params))
+    return TrialConfig(**trial)
 
 
 def _names(source: Path, value, where: str, kind: str) -> tuple[str, ...]:
@@ -186,12 +204,12 @@ def _seeds(source: Path, value) -> tuple[int, ...]:
     raise SpecError(source, "seeds", "expected a count or a non-empty list of seed indices")
 
 
-def _number(source: Path, value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SpecError(source, where, f"expected a number, got {value!r}")
-    if not value >= 0:
-        raise SpecError(source, where, f"expected a number >= 0, got {value!r}")
-    return float(value)
+def _number(source: Path, value, where: str, name: str) -> float:
+    """A parameter value checked against its declared unit and range."""
+    try:
+        return float(PARAMETERS[name].check(value))
+    except GraspSimError as exc:
+        raise SpecError(source, where, str(exc).split(": ", 1)[-1]) from None
 
 
 def _parameters(source: Path, value, where: str, sweep: bool) -> dict:
@@ -209,12 +227,29 @@ def _parameters(source: Path, value, where: str, sweep: bool) -> dict:
             values = v if isinstance(v, list) else [v]
             if not values:
                 raise SpecError(source, f"{where}.{name}", "expected a non-empty list of values")
-            nums = tuple(_number(source, x, f"{where}.{name}[{k}]") for k, x in enumerate(values))
+            nums = tuple(_number(source, x, f"{where}.{name}[{k}]", name)
+                         for k, x in enumerate(values))
             if len(set(nums)) != len(nums):
                 raise SpecError(source, f"{where}.{name}", "values repeat")
             out[name] = nums
         else:
-            out[name] = _number(source, v, f"{where}.{name}")
+            out[name] = _number(source, v, f"{where}.{name}", name)
+    return out
+
+
+def _search(source: Path, value) -> dict[str, int]:
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise SpecError(source, "search", "expected a mapping (budget, population, top_k, seeds)")
+    out = {}
+    for name, v in value.items():
+        if name not in SEARCH_FIELDS:
+            raise SpecError(source, f"search.{name}",
+                            f"unknown field (allowed: {', '.join(SEARCH_FIELDS)})")
+        if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 100_000:
+            raise SpecError(source, f"search.{name}", f"expected an integer 1..100000, got {v!r}")
+        out[name] = v
     return out
 
 
@@ -242,14 +277,18 @@ def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
     both = sorted(set(sweep) & set(trial))
     if both:
         raise SpecError(source, f"trial.{both[0]}", "also swept; give it in one place only")
-    plan = data.get("plan", "default")
+    plan = data.get("plan", "rule")
+    if plan == "default":
+        raise SpecError(source, "plan", "'default' is now called 'rule' (the rule-based plans)")
     if plan not in PLANS:
-        raise SpecError(source, "plan", f"unknown planner {plan!r} (known: {', '.join(PLANS)})")
+        raise SpecError(source, "plan", f"unknown plan source {plan!r} (known: "
+                                        f"{', '.join(PLANS)})")
+    search = _search(source, data.get("search"))
     description = data.get("description", "")
     if not isinstance(description, str):
         raise SpecError(source, "description", "expected a string")
     spec = ExperimentSpec(name, source, hands, objects, grasp_types, seeds, sweep, trial, plan,
-                          description)
+                          description, search)
     try:
         spec.trial_config(TrialKey("", "", "", 0, tuple((k, v[0]) for k, v in sweep.items())))
     except (TypeError, ValueError) as exc:

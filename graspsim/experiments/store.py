@@ -27,12 +27,17 @@ Schema (one row per trial; units in the column names):
 ``<d>_displacement_mm``,              per disturbance direction d in px mx py my pz mz
 ``<d>_rotation_deg``, ``<d>_held``    (null when the test did not run)
 ``epsilon``, ``gws_volume``,          analytic quality at the end of closing (null without
-``force_closure``, ``contact_points``   contacts)
+``force_closure``, ``contact_points``   contacts; epsilon also null without force closure,
+                                      where no wrench-space margin exists)
 ``contacts_per_finger``               JSON object finger -> contact points (palm included)
 ``total_normal_force_n``              sum of contact normal forces at the end of closing
 ``accel_m_s2``                        disturbance acceleration used
 ``steps``, ``sim_time_s``,            physics steps, simulated and wall-clock seconds
 ``wall_time_s``
+``plan_source``, ``plan_id``,         where the trial's plan came from (rule, library,
+``plan_file``                         search; sim/request.py), its content hash and its file
+                                      (a library plan, or a searched one in ``plans/``)
+``replay``                            the one ``graspsim trial`` command that re-runs the row
 ``error``                             error text of a failed row, else ``""``
 ====================================  ======================================================
 """
@@ -73,7 +78,8 @@ _RESULT_FIELDS: list[tuple[str, pa.DataType]] = [
     ("contact_points", pa.int64()), ("contacts_per_finger", pa.string()),
     ("total_normal_force_n", pa.float64()), ("accel_m_s2", pa.float64()),
     ("steps", pa.int64()), ("sim_time_s", pa.float64()), ("wall_time_s", pa.float64()),
-    ("error", pa.string()),
+    ("plan_source", pa.string()), ("plan_id", pa.string()), ("plan_file", pa.string()),
+    ("replay", pa.string()), ("error", pa.string()),
 ]
 
 
@@ -95,8 +101,9 @@ def key_columns(key, seed: int, context: dict) -> dict:
 
 
 def result_row(key, seed: int, context: dict, result, hand, wall_time: float,
-               timestep: float) -> dict:
-    """One stored row from a TrialResult (``hand``: its HandSpec, to group links by finger)."""
+               timestep: float, plan_file: str = "", replay: str = "") -> dict:
+    """One stored row from a TrialResult (``hand``: its HandSpec, to group links by finger;
+    ``plan_file`` and ``replay``: the plan's file and the command that re-runs the row)."""
     row = key_columns(key, seed, context)
     finger_of = {}
     for finger in hand.fingers:
@@ -113,7 +120,7 @@ def result_row(key, seed: int, context: dict, result, hand, wall_time: float,
         "status": "ok", "success": bool(result.success), "reason": result.reason or "",
         "lift_displacement_mm": result.lift_displacement * 1000.0,
         "lift_rotation_deg": float(result.lift_rotation),
-        "epsilon": None if q is None else q.epsilon,
+        "epsilon": None if q is None or not q.force_closure else q.epsilon,
         "gws_volume": None if q is None else q.volume,
         "force_closure": None if q is None else q.force_closure,
         "contact_points": None if q is None else q.n_contacts,
@@ -121,6 +128,8 @@ def result_row(key, seed: int, context: dict, result, hand, wall_time: float,
         "total_normal_force_n": float(sum(result.normal_force_per_link.values())),
         "accel_m_s2": float(result.accel), "steps": int(result.steps),
         "sim_time_s": result.steps * timestep, "wall_time_s": float(wall_time),
+        "plan_source": result.plan_source, "plan_id": result.plan_id, "plan_file": plan_file,
+        "replay": replay,
     })
     for direction, col in DIRECTION_COLUMNS.items():
         d = result.directions.get(direction)
@@ -249,7 +258,8 @@ class ResultsStore:
         return self
 
     def _clear(self) -> None:
-        for p in [*self.parts(), self.root / MANIFEST]:
+        plans = sorted((self.root / "plans").glob("*.json"))  # searched plans of the old run
+        for p in [*self.parts(), *plans, self.root / MANIFEST]:
             p.unlink(missing_ok=True)
 
     def _lock(self) -> None:

@@ -22,7 +22,7 @@ import numpy as np
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.spec import HandSpec
 from graspsim.log.live import LiveTarget
-from graspsim.log.rerun_writer import RerunWriter
+from graspsim.log.rerun_writer import RerunWriter, entity_part
 from graspsim.log.trial import log_trace
 from graspsim.pipeline.events import (
     FrameProcessed,
@@ -151,6 +151,7 @@ class RerunSink:
             why = outcome.skipped or "not traced"
             self.writer.text(f"{outcome.hand}: no trial ({why})", level="WARN")
             return
+        self._log_grasp_postures(outcome, start_step, start_clock)
         trace = event.trace
         new_object = self._scene_object.get(outcome.hand) != trace.object  # mesh once per change
         self._scene_object[outcome.hand] = trace.object
@@ -163,6 +164,20 @@ class RerunSink:
             for image in trace.images:
                 self.video.write(image)
         self.trial_log_seconds += time.perf_counter() - t0
+
+    def _log_grasp_postures(self, outcome, start_step: int, start_clock: float) -> None:
+        """The glove's mapped grasp and the tried one: verdicts (text), closed postures."""
+        self.writer.set_time(start_step, start_clock)
+        r = outcome.result
+        tried = "held" if r.success else r.reason
+        if outcome.mapped is not None:
+            m = outcome.mapped
+            self.writer.text(f"{outcome.hand}: mapped grasp {'held' if m.success else m.reason}"
+                             f"; refined ({r.plan_source} plan {r.plan_id}) {tried}")
+        for label, posture in (("mapped", outcome.mapped_closed), ("tried", outcome.closed)):
+            for joint, value in sorted((posture or {}).items()):
+                self.writer.scalar(f"grasp_postures/{entity_part(outcome.hand)}/{label}/"
+                                   f"{entity_part(joint)}", float(value))
 
     def end(self, event: SessionEnded | None = None) -> None:
         """Send what is buffered and finish the file (and the video); idempotent."""

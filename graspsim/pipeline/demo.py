@@ -44,7 +44,8 @@ def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Pat
 def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "bh3", "sah"),
              classifier: str = "default", recordings: str | Path | None = None,
              rrd: bool = True, progress: bool = True, seed: int = 0, live=None,
-             announce: Callable[[object], None] | None = None) -> Report:
+             announce: Callable[[object], None] | None = None, grasp: str = "glove",
+             refine_budget: int = 96) -> Report:
     """Replay shipped recordings through the pipeline; write results.csv and demo.rrd.
 
     ``live`` (a graspsim.log.live.LiveTarget) also streams the recording to a viewer.
@@ -52,7 +53,7 @@ def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "b
     files = demo_recordings(per_type, recordings)
     out.mkdir(parents=True, exist_ok=True)
     rrd_path = out / "demo.rrd" if rrd else None
-    config = SessionConfig(hands=hands, seed=seed)
+    config = SessionConfig(hands=hands, seed=seed, grasp=grasp, refine_budget=refine_budget)
     sources = (replay_source(f) for f in files)
     return run_sources(sources, config, classifier, rrd=rrd_path, progress=progress,
                        total=len(files), results=out / "results.csv", live=live,

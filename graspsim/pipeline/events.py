@@ -79,6 +79,11 @@ class HandOutcome:
     object: str | None
     result: TrialResult | None
     skipped: str = ""
+    #: the glove's mapped grasp tried unrefined (``--grasp glove``), beside ``result``
+    mapped: TrialResult | None = None
+    preshape: Mapping[str, float] | None = None  # postures of the plan ``result`` tried
+    closed: Mapping[str, float] | None = None
+    mapped_closed: Mapping[str, float] | None = None  # the glove's closed posture (mapped)
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,8 @@ from graspsim.pipeline.events import GraspEvent, GraspRecognised, HandOutcome, T
 #: Columns of results.csv, one row per (grasp, hand).
 RESULT_COLUMNS = ("grasp", "source", "true_type", "recognised", "probability", "chosen",
                   "hand", "object", "seed", "success", "reason", "lift_displacement_mm",
-                  "epsilon", "force_closure", "steps", "trial_seconds")
+                  "epsilon", "force_closure", "steps", "trial_seconds", "plan_source", "plan_id",
+                  "mapped_success", "mapped_reason")
 
 
 @dataclass
@@ -50,6 +51,16 @@ class Report:
             return None
         return sum(e.prediction.label == e.true_label for e in known) / len(known)
 
+    def mapped_success_rates(self) -> dict[str, float]:
+        """Per hand: share of the glove's mapped grasps (unrefined) that held; {} without."""
+        out = {}
+        for hand in self.hands:
+            ran = [o.mapped.success for e in self.events for o in e.outcomes
+                   if o.hand == hand and o.mapped is not None]
+            if ran:
+                out[hand] = sum(ran) / len(ran)
+        return out
+
     def success_rates(self) -> dict[str, float]:
         """Per hand: share of its trials that succeeded."""
         out = {}
@@ -82,6 +93,10 @@ class Report:
                      + ("n/a" if acc is None else f"{acc * 100:.0f} %")
                      + "   success: " + ", ".join(f"{h} {r * 100:.0f} %" for h, r in
                                                   rates.items()))
+        mapped = self.mapped_success_rates()
+        if mapped:
+            lines.append("the glove's mapped grasps before refining: " + ", ".join(
+                f"{h} {r * 100:.0f} %" for h, r in mapped.items()))
         lines.append(f"frames: {self.frames} (dropped {self.dropped})   "
                      f"wall time: {self.seconds:.1f} s")
         return "\n".join(lines)
@@ -90,7 +105,9 @@ class Report:
         """JSON-ready summary with one row per (grasp, hand)."""
         return {"grasps": len(self.events), "frames": self.frames, "dropped": self.dropped,
                 "recognition_accuracy": self.recognition_accuracy(),
-                "success_rates": self.success_rates(), "seconds": round(self.seconds, 3),
+                "success_rates": self.success_rates(),
+                "mapped_success_rates": self.mapped_success_rates(),
+                "seconds": round(self.seconds, 3),
                 "rows": self.rows()}
 
 
@@ -111,6 +128,10 @@ def outcome_row(grasp: GraspRecognised | GraspEvent, o: HandOutcome) -> dict:
         "force_closure": "" if q is None else bool(q.force_closure),
         "steps": "" if r is None else r.steps,
         "trial_seconds": "" if r is None else round(r.seconds, 4),
+        "plan_source": "" if r is None else r.plan_source,
+        "plan_id": "" if r is None else r.plan_id,
+        "mapped_success": "" if o.mapped is None else bool(o.mapped.success),
+        "mapped_reason": "" if o.mapped is None else (o.mapped.reason or ""),
     }
 
 

@@ -47,6 +47,9 @@ def recording_key(source: str) -> str:
     return "/".join(PurePath(source).parts[-2:]) if source else ""
 
 
+#: Where a session's trials take their grasp from (plan sources of sim/request.py).
+GRASP_SOURCES: tuple[str, ...] = ("glove", "rule", "library", "search")
+
 #: Hands a session drives when none are named.
 DEFAULT_HANDS: tuple[str, ...] = ("human", "bh3", "sah")
 
@@ -58,7 +61,13 @@ class SessionConfig:
     hands: tuple[str, ...] = DEFAULT_HANDS
     object: str | None = None  # None: the recording's object, else the type's default object
     threshold: float = CONFIDENCE_THRESHOLD  # below this class probability: ``unknown``
-    closing: str = "type"  # closing posture: the type's closed posture, or "mapped" from the glove
+    #: closing posture of the glove's grasp: "mapped" from the glove (the preliminary grasp of
+    #: direct joint mapping), or the grasp "type"'s closed posture
+    closing: str = "mapped"
+    #: where each trial's grasp comes from (sim/request.py): "glove" (the mapped grasp, refined
+    #: by a short search around it; both verdicts are reported), "rule", "library", "search"
+    grasp: str = "glove"
+    refine_budget: int = 96  # stage-1 candidates of the glove grasp's refining search
     accel: float = 9.81
     seed: int = 0
     #: how a hand follows the glove in its world: "kinematic" sets its joints to the mapped
@@ -81,6 +90,11 @@ class SessionConfig:
             raise GraspSimError(f"follow: expected 'kinematic' or 'physics', got {self.follow!r}")
         if self.closing not in ("type", "mapped"):
             raise GraspSimError(f"closing: expected 'type' or 'mapped', got {self.closing!r}")
+        if self.grasp not in GRASP_SOURCES:
+            raise GraspSimError(f"grasp: expected one of {', '.join(GRASP_SOURCES)}, got "
+                                f"{self.grasp!r}")
+        if self.refine_budget < 1:
+            raise GraspSimError(f"refine budget: expected >= 1, got {self.refine_budget}")
         if not 0.0 <= self.threshold <= 1.0:
             raise GraspSimError(f"threshold: expected a probability in [0, 1], got "
                                 f"{self.threshold}")
@@ -106,17 +120,29 @@ def default_object_for(grasp_type: str) -> str:
     return names[0]
 
 
+@dataclass(frozen=True)
+class HandTrial:
+    """What one hand did at one grasp: the trial, its trace, and the glove's own grasp."""
+
+    result: object  # TrialResult of the grasp the session's source gave
+    trace: object | None
+    mapped: object | None = None  # TrialResult of the mapped grasp unrefined ("glove" only)
+    preshape: dict[str, float] | None = None  # the tried plan's postures
+    closed: dict[str, float] | None = None
+
+
 class HandDriver:
-    """One hand in its own world, following mapped glove postures; trials via a TrialRunner."""
+    """One hand in its own world, following mapped glove postures; trials via the request door."""
 
     def __init__(self, hand: HandSpec, mapping: JointMapping, config: SessionConfig):
-        from graspsim.sim.trial import TrialConfig, TrialRunner
+        from graspsim.sim.request import TrialRunner
         from graspsim.sim.world import World
 
         self.hand, self.mapping, self.config = hand, mapping, config
         self.world = World()
         self.world.add_hand(hand)
-        self.runner = TrialRunner(config=TrialConfig(accel=config.accel))
+        self.runner = TrialRunner()
+        self.runner.adopt(hand)
         self.targets = np.zeros(len(hand.joint_names))
 
     def follow(self, human22: np.ndarray) -> np.ndarray:
@@ -137,27 +163,55 @@ class HandDriver:
         """World from the hand's base link in its following world."""
         return self.world.palm_matrix() @ np.linalg.inv(transform(*self.hand.palm_frame))
 
-    def trial(self, grasp_type: str, obj, preshape: dict[str, float],
-              closed: dict[str, float] | None, seed: int):
-        """Run the physics trial; returns (result, trace).
+    def request(self, grasp_type: str, obj, preshape: dict[str, float],
+                closed: dict[str, float] | None, seed: int, source: str):
+        """The trial request of one grasp: the glove's postures, the session's plan source."""
+        from graspsim.sim.request import TrialRequest
+        from graspsim.sim.search import SearchConfig
+        from graspsim.sim.trial import TrialConfig
 
-        A shipped plan of (hand, object, type) (models/<hand>/plans/, issue 12) is used whole:
-        its palm pose was searched for its own pre-shape. Without one, the rule-based plan
-        takes the caller-given (glove-mapped) pre-shape and closed posture.
+        self.runner.adopt(obj)
+        search = None
+        if source == "glove":
+            search = SearchConfig(budget=self.config.refine_budget, population=32, top_k=2,
+                                  seeds=1)
+        return TrialRequest(self.hand.name, obj.name, grasp_type, seed, plan=source,
+                            preshape=preshape, closed=closed,
+                            config=TrialConfig(accel=self.config.accel), search=search,
+                            search_seed=seed % (2 ** 31))
+
+    def trial(self, grasp_type: str, obj, preshape: dict[str, float],
+              closed: dict[str, float] | None, seed: int) -> HandTrial:
+        """Run the grasp's trial with the session's plan source (SessionConfig.grasp).
+
+        ``glove``: the mapped grasp (the rule's palm pose with the glove's pre-shape and closed
+        posture) is tried as it is, then refined by a short search around it, whose plan is
+        the trial; ``rule``/``library``/``search`` ignore the glove's postures.
         """
         from graspsim.sim.trace import TraceRecorder
 
-        plan = self.runner.library_plan(self.hand, obj, grasp_type)
-        if plan is None:
-            plan = self.runner.plan(self.hand, obj, grasp_type)
-            plan = replace(plan, preshape=dict(preshape), closed=dict(closed or plan.closed))
+        source = self.config.grasp
+        mapped = None
+        if source == "glove":
+            as_mapped = self.request(grasp_type, obj, preshape, closed, seed, "rule")
+            mapped_plan = self.runner.resolve(as_mapped)
+            mapped = self.runner.run(as_mapped, resolved=mapped_plan)
+        glove = source == "glove"
+        request = self.request(grasp_type, obj, preshape if glove else None,
+                               closed if glove else None, seed, source)
+        resolved = self.runner.resolve(request)
         recorder = None
         if self.config.trace_every > 0:
-            recorder = TraceRecorder(self.runner.world(self.hand, obj), self.config.trace_every,
+            recorder = TraceRecorder(self.runner.world(request), self.config.trace_every,
                                      render_every=self.config.render_every)
-        result = self.runner.run(self.hand, obj, grasp_type, plan=plan, seed=seed,
-                                 observer=recorder.observer() if recorder else None)
-        return result, (recorder.trace() if recorder else None)
+        if (mapped is not None and recorder is None
+                and resolved.plan_id == mapped_plan.plan_id):
+            result = replace(mapped, plan_source=resolved.source)  # the same trial again
+        else:
+            result = self.runner.run(request, observer=recorder.observer() if recorder else None,
+                                     resolved=resolved)
+        return HandTrial(result, recorder.trace() if recorder else None, mapped,
+                         dict(resolved.plan.preshape), dict(resolved.plan.closed))
 
     def close(self) -> None:
         """Close every world of this hand."""
@@ -305,10 +359,13 @@ class Session:
         closed = mapped if self.config.closing == "mapped" else None
         try:
             spec = self._object(obj)
-            result, trace = driver.trial(grasp_type, spec, preshape, closed, seed)
+            done = driver.trial(grasp_type, spec, preshape, closed, seed)
         except GraspSimError as exc:
             return HandOutcome(name, grasp_type, obj, None, str(exc)), None, None
-        return HandOutcome(name, grasp_type, obj, result), trace, spec
+        return (HandOutcome(name, grasp_type, obj, done.result, mapped=done.mapped,
+                            preshape=done.preshape, closed=done.closed,
+                            mapped_closed=None if done.mapped is None else closed or None),
+                done.trace, spec)
 
     # ------------------------------------------------------------------ streams
     def run(self, frames: Iterable[GloveFrame], realtime: bool = False,

@@ -7,10 +7,10 @@ object is suited to and the hand has postures for.
 
 from __future__ import annotations
 
-import numpy as np
-
-from graspsim.sim.plan_file import PlanRecord, record_from_plan
-from graspsim.sim.search import SearchConfig, search_grasp
+from graspsim.sim.plan_file import PlanRecord
+from graspsim.sim.request import TrialRequest, search_case, stage2_trials
+from graspsim.sim.search import SearchConfig
+from graspsim.sim.trial import TrialConfig
 from graspsim.sim.world import World
 
 #: the hands whose plans ship (the other models are variants of these)
@@ -18,12 +18,13 @@ LIBRARY_HANDS = ("human", "sah", "bh3")
 
 
 def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
-              seed: int = 0, world: World | None = None,
-              space=None) -> tuple[PlanRecord, dict]:
+              seed: int = 0, world: World | None = None, space=None,
+              trial_config: TrialConfig | None = None) -> tuple[PlanRecord, dict]:
     """Search one case; returns the record (palm pose in the object frame) and statistics.
 
-    ``space``: a built :class:`~graspsim.mapping.posture_space.PostureSpace` to search in
-    (default: ``config.posture_space``).
+    Stage 2 runs through the trial request (sim/request.py). ``space``: a built
+    :class:`~graspsim.mapping.posture_space.PostureSpace` to search in (default:
+    ``config.posture_space``).
     """
     cfg = config or SearchConfig()
     own = world is None
@@ -32,22 +33,12 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
         world.add_hand(hand)
         world.add_object(obj)
     try:
-        best, top, stats = search_grasp(world, grasp_type, cfg, seed=seed, space=space)
+        request = TrialRequest(hand.name, obj.name, grasp_type, seed, plan="search",
+                               config=trial_config or TrialConfig(), search=cfg, search_seed=seed)
+        return search_case(world, request, cfg, seed, stage2_trials(request, world), space)
     finally:
         if own:
             world.close()
-    info = {"seed": seed, "budget": cfg.budget, "top_k": cfg.top_k,
-            "stage1_s": round(stats["stage1_s"], 3), "stage2_s": round(stats["stage2_s"], 3),
-            "candidates": [round(c.success, 3) for c in top],
-            "source": "rule" if bool(np.isnan(best.x).all()) else "search"}
-    if stats["posture_space"] != "rule":  # rule-space records stay as issue 12 wrote them
-        info["posture_space"] = stats["posture_space"]
-    score = round(best.score, 6) if np.isfinite(best.score) else -100.0  # -100: the rule's plan
-    record = record_from_plan(best.plan, hand.name, obj.name, grasp_type, obj.rest_pose,
-                              stage1_score=score, epsilon=round(best.epsilon, 6),
-                              touching=best.touching, success=best.success, seeds=cfg.seeds,
-                              search=info)
-    return record, stats
 
 
 def library_cases(hands=LIBRARY_HANDS) -> list[tuple[str, str, str]]:

@@ -21,6 +21,8 @@ from graspsim.sim.planner import GraspPlan
 from graspsim.types import GRASP_TYPES
 
 FORMAT_TAG = "graspsim-plan 1"
+#: rad a plan's posture may lie outside a joint's limits (rounding of a posture at its limit)
+LIMIT_SLACK = 1e-3
 GRIPS = ("position", "force")
 
 
@@ -84,7 +86,12 @@ def save_plan(record: PlanRecord, path: str | os.PathLike, force: bool = False) 
     if path.exists() and not force:
         raise GraspSimError(f"{path}: exists (use --force to overwrite)")
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(record.to_dict(), indent=1, sort_keys=True) + "\n")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")  # whole or absent after a kill
+    with open(tmp, "w") as f:
+        f.write(json.dumps(record.to_dict(), indent=1, sort_keys=True) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
     return path
 
 
@@ -173,6 +180,12 @@ def load_plan(path: str | os.PathLike, hand=None) -> PlanRecord:
             if unknown:
                 raise SpecError(path, f"{key}.{unknown[0]}",
                                 f"not an independent joint of {hand.name}")
+            for name, value in getattr(record, key).items():
+                joint = hand.joint(name)
+                if not joint.lower - LIMIT_SLACK <= value <= joint.upper + LIMIT_SLACK:
+                    raise SpecError(path, f"{key}.{name}",
+                                    f"{value:g} rad is outside the joint's limits "
+                                    f"{joint.lower:g}..{joint.upper:g} rad of {hand.name}")
     return record
 
 

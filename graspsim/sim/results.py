@@ -61,6 +61,8 @@ class TrialResult:
     phases: dict[str, PhaseStats]
     accel: float
     detail: str = ""
+    plan_source: str = ""  # rule, library, search, glove, file or given (sim/request.py)
+    plan_id: str = ""  # content hash of the plan (of its file for library and file plans)
 
     @property
     def steps(self) -> int:

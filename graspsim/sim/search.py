@@ -29,6 +29,7 @@ jittered seeds; the plan is the candidate with the highest success rate (ties: e
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -90,6 +91,7 @@ class Candidate:
     plan: GraspPlan | None
     success: float = -1.0  # stage-2 success rate (-1: not verified)
     outcomes: list = field(default_factory=list)
+    source: str = "search"  # "search" (a stage-1 candidate) or "rule" (the prior's own plan)
 
 
 def posture_basis(hand, m: int) -> np.ndarray:
@@ -122,13 +124,13 @@ class KinematicScorer:
     """Stage 1 on a World: place, cast, auto-grasp and score candidates (no physics steps)."""
 
     def __init__(self, world: World, grasp_type: str, config: SearchConfig,
-                 space: PostureSpace | None = None):
+                 space: PostureSpace | None = None, prior: tuple[dict, dict] | None = None):
         self.world, self.grasp_type, self.cfg = world, grasp_type, config
         hand = world.hand
+        pre, closed = prior if prior is not None else default_postures(hand, grasp_type)
         world.reset()
-        self.prior = plan_grasp(world, grasp_type)
+        self.prior = plan_grasp(world, grasp_type, pre, closed)
         world.reset()
-        pre, closed = default_postures(hand, grasp_type)
         names = hand.independent_joints
         self.pre0 = np.array([pre.get(n, 0.0) for n in names])
         self.closed0 = np.array([closed.get(n, 0.0) for n in names])
@@ -332,35 +334,38 @@ def cross_entropy(scorer: KinematicScorer, rng: np.random.Generator) -> list[Can
     return sorted(everything, key=lambda c: (-c.score, -c.epsilon))
 
 
-def verify(world: World, grasp_type: str, candidates: list[Candidate], seeds: int,
-           seed: int, config=None) -> list[Candidate]:
-    """Stage 2: run each candidate's plan through the trial protocol on ``seeds`` seeds."""
-    from graspsim.sim.trial import run_trial
-
+def verify(candidates: list[Candidate], seeds: int, seed: int,
+           trial: Callable[[GraspPlan, int], object]) -> list[Candidate]:
+    """Stage 2: run each candidate's plan on ``seeds`` seeds through ``trial(plan, seed)``
+    (the trial request's door, sim/request.py)."""
     for c in candidates:
         if c.plan is None:
             continue
-        c.outcomes = [run_trial(world, grasp_type, plan=c.plan, config=config,
-                                seed=seed * 1000 + s) for s in range(seeds)]
+        c.outcomes = [trial(c.plan, seed * 1000 + s) for s in range(seeds)]
         c.success = sum(r.success for r in c.outcomes) / seeds
     return candidates
 
 
 def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = None,
-                 seed: int = 0, trial_config=None, space: PostureSpace | None = None,
+                 seed: int = 0, *, trial: Callable[[GraspPlan, int], object],
+                 space: PostureSpace | None = None, prior: tuple[dict, dict] | None = None,
+                 extra: tuple[tuple[str, GraspPlan], ...] = (),
                  ) -> tuple[Candidate, list[Candidate], dict]:
     """Plan one (hand, object, grasp type): stage 1 then stage 2; same seed, same plan.
 
     Returns the chosen candidate, the verified ones and statistics (evaluations, seconds).
-    ``space`` overrides ``config.posture_space`` with a built space. The rule's own plan
-    competes in stage 2 only when its postures lie in the space (``rule`` and ``joints``).
+    ``trial(plan, seed)`` runs one stage-2 trial (the request door). ``space`` overrides
+    ``config.posture_space`` with a built space; ``prior`` (pre-shape, closed) replaces the
+    grasp type's postures as the search's centre (a glove-mapped grasp); ``extra`` (source,
+    plan) pairs compete in stage 2 as they are (a shipped plan of the case). The rule's own
+    plan competes in stage 2 only when its postures lie in the space (``rule`` and ``joints``).
     """
     import time
 
     cfg = config or SearchConfig()
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
-    scorer = KinematicScorer(world, grasp_type, cfg, space)
+    scorer = KinematicScorer(world, grasp_type, cfg, space, prior)
     ranked = cross_entropy(scorer, rng)
     t1 = time.perf_counter()
     top: list[Candidate] = []
@@ -375,12 +380,14 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
     in_space = scorer.space is None or scorer.space.kind == "joints"
     # the rule's own plan competes too: a plan is never worse than it
     if cfg.include_rule and in_space:
-        top.append(Candidate(np.full(scorer.dims, np.nan), -np.inf, -1.0, (),
-                             scorer.prior))
+        top.append(Candidate(np.zeros(scorer.dims), -np.inf, -1.0, (), scorer.prior,
+                             source="rule"))
+    for label, plan in extra:
+        top.append(Candidate(np.zeros(scorer.dims), -np.inf, -1.0, (), plan, source=label))
     if not top:
         raise SimulationError(f"no collision-free candidate for {world.hand.name} "
                               f"{grasp_type} on {world.object.name}")
-    verify(world, grasp_type, top, cfg.seeds, seed, trial_config)
+    verify(top, cfg.seeds, seed, trial)
     t2 = time.perf_counter()
     best = max(top, key=lambda c: (c.success, c.epsilon, c.score))
     stats = {"evaluations": scorer.evaluations, "stage1_s": t1 - t0, "stage2_s": t2 - t1,

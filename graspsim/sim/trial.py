@@ -1,15 +1,14 @@
 """The grasp-trial protocol: reset, place, pre-shape, approach, close, squeeze, lift, hold, disturb.
 
 ``run_trial`` receives a World that already holds a hand and an object (it never builds
-one), so a caller reuses one world across many trials; ``TrialRunner`` keeps one world per
-(hand, object) pair for callers that do not want to manage worlds.
+one) and the plan to run (it never chooses one): callers go through the trial request of
+``sim/request.py``, which chooses the plan, applies world overrides and keeps the worlds.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -18,11 +17,12 @@ from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
 from graspsim.sim.grip import regulated_squeeze
-from graspsim.sim.planner import GraspPlan, plan_grasp
+from graspsim.sim.parameters import PARAMETERS
+from graspsim.sim.planner import GraspPlan
 from graspsim.sim.results import PhaseStats, Quality, TrialResult
 from graspsim.sim.symmetry import NO_SYMMETRY, symmetry_of
 from graspsim.sim.verdict import disturbance_verdict, lift_verdict
-from graspsim.sim.world import PhysicsSettings, World
+from graspsim.sim.world import World
 from graspsim.types import GRASP_TYPES
 
 GRIP_MODES = ("plan", "force", "position")
@@ -64,6 +64,13 @@ class TrialConfig:
     #: rotation about an object's axis of symmetry does not count (sim/symmetry.py)
     symmetric_rotation: bool = True
 
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if f.name in PARAMETERS:  # every numeric field is declared in sim/parameters.py
+                PARAMETERS[f.name].check(getattr(self, f.name), "trial config")
+        if self.grip not in GRIP_MODES:
+            raise UnknownNameError("grip control", self.grip, GRIP_MODES)
+
 
 def _phase(world: World, start_steps: int, start_time: float) -> PhaseStats:
     return PhaseStats(world.steps - start_steps, time.perf_counter() - start_time)
@@ -90,20 +97,19 @@ def _quality(world: World, contacts, mu: float) -> Quality | None:
     return Quality(float(q.epsilon), float(q.volume), bool(q.force_closure), int(q.n_contacts))
 
 
-def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
+def run_trial(world: World, grasp_type: str, plan: GraspPlan, *,
               config: TrialConfig | None = None, rng: np.random.Generator | None = None,
-              seed: int | None = None, plans: dict[str, GraspPlan] | None = None) -> TrialResult:
-    """Run one full grasp trial in ``world`` and report what happened.
+              seed: int | None = None) -> TrialResult:
+    """Run one full grasp trial of ``plan`` in ``world`` and report what happened.
 
-    ``plan`` gives the pre-shape, closed posture and palm pose (default: ``plan_grasp``,
-    taken from and stored in the caller's ``plans`` cache of this world when given);
-    ``rng`` drives the object pose jitter (default: ``np.random.default_rng(seed)``).
+    ``plan`` gives the pre-shape, closed posture and palm pose (``sim/request.py`` chooses
+    it); ``rng`` drives the object pose jitter (default: ``np.random.default_rng(seed)``).
     """
     if grasp_type not in GRASP_TYPES:
         raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
+    if not isinstance(plan, GraspPlan):
+        raise TypeError(f"run_trial needs a GraspPlan, got {type(plan).__name__}")
     cfg = config or TrialConfig()
-    if cfg.grip not in GRIP_MODES:
-        raise UnknownNameError("grip control", cfg.grip, GRIP_MODES)
     symmetry = symmetry_of(world.object) if cfg.symmetric_rotation else NO_SYMMETRY
     rng = rng if rng is not None else np.random.default_rng(seed)
     dt = world.settings.timestep
@@ -122,12 +128,6 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
     try:
         s0, t0 = world.steps, time.perf_counter()
         world.reset()
-        if plan is None:
-            plan = plans.get(grasp_type) if plans is not None else None
-        if plan is None:
-            plan = plan_grasp(world, grasp_type)
-            if plans is not None:
-                plans[grasp_type] = plan
         phases["reset"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
@@ -210,76 +210,3 @@ def run_trial(world: World, grasp_type: str, *, plan: GraspPlan | None = None,
     except DivergenceError as exc:
         world.set_gravity(True)
         return finish(False, "diverged", str(exc))
-
-
-class TrialRunner:
-    """Keeps one World per (hand, object) and runs trials in it."""
-
-    def __init__(self, settings: PhysicsSettings | None = None,
-                 config: TrialConfig | None = None, use_library: bool = True):
-        self.settings = settings
-        self.config = config or TrialConfig()
-        #: take a (hand, object, type)'s shipped plan (models/<hand>/plans/) when there is one
-        self.use_library = use_library
-        self._library_plans: dict[tuple[str, str, str], GraspPlan | None] = {}
-        self._worlds: dict[tuple[str, str], World] = {}
-        self._plans: dict[tuple[str, str], dict[str, GraspPlan]] = {}  # default plans per world
-
-    def world(self, hand, obj) -> World:
-        """The world holding this hand and object (built on first use)."""
-        key = (str(hand.source), str(obj.source))
-        if key not in self._worlds:
-            world = World(self.settings)
-            world.add_hand(hand)
-            world.add_object(obj)
-            self._worlds[key] = world
-            self._plans[key] = {}
-        return self._worlds[key]
-
-    def plan(self, hand, obj, grasp_type: str) -> GraspPlan:
-        """The plan this runner uses: the shipped one when present, else the rule's."""
-        found = self.library_plan(hand, obj, grasp_type)
-        if found is not None:
-            return found
-        world = self.world(hand, obj)
-        world.reset()
-        return plan_grasp(world, grasp_type)
-
-    def library_plan(self, hand, obj, grasp_type: str) -> GraspPlan | None:
-        """The shipped plan of (hand, object, type) when there is one (and use_library)."""
-        if not self.use_library:
-            return None
-        from graspsim.sim.plan_file import library_plan
-
-        key = (str(hand.source), str(obj.source), grasp_type)
-        if key not in self._library_plans:
-            self._library_plans[key] = library_plan(hand, obj, grasp_type)
-        return self._library_plans[key]
-
-    def run(self, hand, obj, grasp_type: str, seed: int | None = None,
-            plan: GraspPlan | None = None, rng: np.random.Generator | None = None,
-            observer: Callable[[World], None] | None = None, **overrides) -> TrialResult:
-        """One trial; ``observer`` watches every step; overrides replace TrialConfig fields."""
-        cfg = replace(self.config, **overrides) if overrides else self.config
-        world = self.world(hand, obj)
-        if plan is None:
-            plan = self.library_plan(hand, obj, grasp_type)
-        world.on_step = observer
-        try:
-            return run_trial(world, grasp_type, plan=plan, config=cfg, rng=rng, seed=seed,
-                             plans=self._plans[(str(hand.source), str(obj.source))])
-        finally:
-            world.on_step = None
-
-    def close(self) -> None:
-        """Close every world."""
-        for world in self._worlds.values():
-            world.close()
-        self._worlds.clear()
-        self._plans.clear()
-
-    def __enter__(self) -> TrialRunner:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()

@@ -79,19 +79,21 @@ def test_raising_and_dying_trials_become_failed_rows(spec_file, tmp_path, monkey
 
     original = trial.run_trial
 
-    def flaky(world, grasp_type, *, seed=None, **kw):
+    def flaky(world, grasp_type, plan, *, seed=None, **kw):
         if seed == bad_seeds["raise"]:
             raise RuntimeError("solver exploded")
         if seed == bad_seeds["die"]:
             os._exit(3)  # the worker process dies
-        return original(world, grasp_type, seed=seed, **kw)
+        return original(world, grasp_type, plan, seed=seed, **kw)
 
     spec = load_experiment(spec_file(seeds=4))
     keys = expand(spec)
     from graspsim.seeds import trial_seed
 
     bad_seeds = {"raise": trial_seed(keys[1]), "die": trial_seed(keys[2])}
-    monkeypatch.setattr(trial, "run_trial", flaky)  # forked workers inherit it
+    import graspsim.sim.request as request
+
+    monkeypatch.setattr(request, "run_trial", flaky)  # forked workers inherit it
     summary = run_experiment(spec, tmp_path / "r", jobs=2, chunk_size=4, quiet=True)
     rows = read_results(tmp_path / "r").set_index("seed_index")
     assert summary.ran == 4 and summary.failed == 2
@@ -106,7 +108,11 @@ def test_hand_without_the_grasp_type_gives_not_supported(spec_file):
     hand = copy.copy(load_hand("bh3"))
     hand.grasps = {k: v for k, v in hand.grasps.items() if k != "hook"}
     key = TrialKey("bh3", "handle_bar", "hook", 0)
-    row = executors.run_key(None, hand, None, key, {}, {"experiment": "e", "spec_hash": "h"})
+    from graspsim.sim.request import TrialRunner
+
+    runner = TrialRunner()
+    runner.adopt(hand)
+    row = executors.run_key(runner, _chunk("bh3", "handle_bar", key), key)
     assert (row["status"], row["reason"], row["success"]) == ("not_supported", "not_supported",
                                                               False)
 
@@ -149,37 +155,38 @@ def test_experiment_reports_not_supported_for_a_hand_without_the_type(spec_file,
     assert rows["steps"].isna().all()  # nothing was simulated
 
 
-def test_friction_scale_reaches_the_object_and_is_undone():
-    from graspsim.hands import load_hand
-    from graspsim.scene import load_object
-    from graspsim.sim.trial import TrialRunner
+def _chunk(hand, obj, key, plan="rule"):
+    return executors.Chunk(hand, obj, (key,), (), (("experiment", "e"), ("spec_hash", "h")),
+                           plan)
 
-    hand, obj = load_hand("bh3"), load_object("can_66")
-    ctx = {"experiment": "e", "spec_hash": "h"}
+
+def test_friction_scale_reaches_the_object_and_is_undone():
+    from graspsim.sim.request import TrialRunner
+
     rows = {}
     with TrialRunner() as runner:
         for scale in (0.05, 1.0):
             key = TrialKey("bh3", "can_66", "cylindrical", 0, (("friction_scale", scale),))
-            rows[scale] = executors.run_key(runner, hand, obj, key, {}, ctx)
-            assert runner.world(hand, obj).object_friction == obj.friction
+            rows[scale] = executors.run_key(runner, _chunk("bh3", "can_66", key), key)
+            world = runner._worlds[next(iter(runner._worlds))]
+            assert world.object_friction == runner.object("can_66").friction
     assert rows[1.0]["status"] == rows[0.05]["status"] == "ok"
     assert rows[1.0]["success"] and not rows[0.05]["success"]  # a can as slippery as ice
+    assert "--set friction_scale=0.05" in rows[0.05]["replay"]
 
 
-def test_library_planner_takes_the_shipped_plan_and_default_the_rule():
+def test_library_plan_source_takes_the_shipped_plan_and_rule_the_rule():
     """sah pen_cap chuck: the shipped plan holds where the rule plan does not (issue 12)."""
-    from graspsim.hands import load_hand
-    from graspsim.scene import load_object
-    from graspsim.sim.trial import TrialRunner
+    from graspsim.sim.request import TrialRunner
 
-    hand, obj = load_hand("sah"), load_object("pen_cap")
-    ctx = {"experiment": "e", "spec_hash": "h"}
     key = TrialKey("sah", "pen_cap", "chuck", 0)
     with TrialRunner() as runner:
-        rows = {p: executors.run_key(runner, hand, obj, key, {}, ctx, p)
-                for p in ("default", "library")}
-    assert rows["library"]["status"] == rows["default"]["status"] == "ok"
-    assert rows["library"]["success"] and not rows["default"]["success"], rows
+        rows = {p: executors.run_key(runner, _chunk("sah", "pen_cap", key, p), key)
+                for p in ("rule", "library")}
+    assert rows["library"]["status"] == rows["rule"]["status"] == "ok"
+    assert rows["library"]["success"] and not rows["rule"]["success"], rows
+    assert rows["library"]["plan_source"] == "library" and rows["rule"]["plan_source"] == "rule"
+    assert rows["library"]["plan_file"].endswith("pen_cap__chuck.json")
 
 
 def test_spec_plan_reaches_every_chunk(spec_file):

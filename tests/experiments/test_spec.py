@@ -62,7 +62,7 @@ def test_objects_by_type(spec_file):
     ({"sweep": {"accel": []}}, "sweep.accel", "non-empty list"),
     ({"trial": {"friction_scale": 0.5}}, "trial.friction_scale", "unknown parameter"),
     ({"trial": {"accel": 1.0}, "sweep": {"accel": [2.0]}}, "trial.accel", "one place"),
-    ({"plan": "fancy"}, "plan", "unknown planner"),
+    ({"plan": "fancy"}, "plan", "unknown plan source"),
     ({"colour": "red"}, "colour", "unknown field"),
 ])
 def test_bad_specs_name_file_and_field(spec_file, fields, where, words):

@@ -22,10 +22,14 @@ def test_demo_matches_its_golden_results(tmp_path, capsys):
              for h in ("human", "bh3", "sah")}
     summary = ", ".join(f"{h} {round(100 * v)} %" for h, v in rates.items())
     assert f"recognised correctly: 100 %   success: {summary}" in out
+    assert "the glove's mapped grasps before refining: human" in out
     with open(tmp_path / "results.csv", newline="") as f:
         full = list(csv.DictReader(f))
     for row in full:  # a trial ran for every row, with a stated verdict
         assert int(row["steps"]) > 0
         assert (row["success"] == "True") == (row["reason"] == "")
+        # the default grasp is the glove's: its mapped grasp was tried too, then refined
+        assert row["plan_source"] == "glove" and row["mapped_success"] in ("True", "False")
+        assert (row["mapped_success"] == "True") == (row["mapped_reason"] == "")
     assert set(COLUMNS) <= set(full[0])
     assert (tmp_path / "demo.rrd").stat().st_size > 100_000

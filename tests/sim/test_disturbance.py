@@ -7,8 +7,9 @@ from scipy.spatial.transform import Rotation
 from graspsim.hands import load_hand
 from graspsim.scene import load_object
 from graspsim.sim.disturbance import disturbance_test, push, push_vector
+from graspsim.sim.request import trial_in
 from graspsim.sim.results import DIRECTIONS
-from graspsim.sim.trial import TrialConfig, run_trial
+from graspsim.sim.trial import TrialConfig
 from graspsim.sim.world import World
 
 AXES = {"+x": [1, 0, 0], "-x": [-1, 0, 0], "+y": [0, 1, 0], "-y": [0, -1, 0],
@@ -67,7 +68,7 @@ def test_a_grasp_that_survives_the_lift_is_lost_under_a_ten_g_push():
         world.add_hand(load_hand("bh3"))
         world.add_object(load_object("can_66"))
         for seed in range(10):
-            raw = run_trial(world, "cylindrical", seed=seed,
+            raw = trial_in(world, "cylindrical", "rule", seed=seed,
                             config=TrialConfig(accel=98.1, symmetric_rotation=False))
             counted.append(raw.reason)
             lifts.append(raw.lift_displacement)
@@ -75,7 +76,8 @@ def test_a_grasp_that_survives_the_lift_is_lost_under_a_ten_g_push():
                 minus, plus = raw.directions["-x"], raw.directions["+x"]
                 assert not minus.held and (minus.rotation >= 15 or minus.displacement >= 0.02)
                 assert plus.held  # the other side of the same grasp withstands it
-            result = run_trial(world, "cylindrical", seed=seed, config=TrialConfig(accel=98.1))
+            result = trial_in(world, "cylindrical", "rule", seed=seed,
+                              config=TrialConfig(accel=98.1))
             symmetric.append(result.reason)
             minus = result.directions["-x"]
             assert minus.displacement > 0.015  # pushed well out in every seed

@@ -3,15 +3,15 @@
 import dataclasses
 import json
 
-import numpy as np
 import pytest
 
 from graspsim.cli import main
 from graspsim.hands import load_hand
 from graspsim.scene import load_object
 from graspsim.sim.planner import plan_grasp
+from graspsim.sim.request import trial_in
 from graspsim.sim.results import FAILURE_REASONS, TrialResult
-from graspsim.sim.trial import TrialConfig, run_trial
+from graspsim.sim.trial import TrialConfig
 from graspsim.sim.world import World
 
 #: (hand, grasp type, object) triples that must hold in physics at seed 0 (each held for seeds
@@ -40,7 +40,7 @@ def test_matching_grasp_holds(hand, grasp, obj):
     with World() as world:
         world.add_hand(load_hand(hand))
         world.add_object(load_object(obj))
-        result = run_trial(world, grasp, seed=0)
+        result = trial_in(world, grasp, "rule", seed=0)
     assert result.success, (result.reason, result.detail)
     assert result.reason is None
     assert result.lift_displacement < 0.02 and result.lift_rotation < 15.0
@@ -74,11 +74,11 @@ def _outcomes(hand, obj, grasp, seeds=range(10), friction=None, open_fingers=Fal
     with World() as world:
         world.add_hand(load_hand(hand))
         world.add_object(load_object(obj), friction=friction)
-        plan = None
+        plan = "rule"
         if open_fingers:
             plan = plan_grasp(world, grasp)
             plan = dataclasses.replace(plan, closed=plan.preshape)
-        return [run_trial(world, grasp, plan=plan, seed=s, config=TrialConfig(**config))
+        return [trial_in(world, grasp, plan, seed=s, config=TrialConfig(**config))
                 for s in seeds]
 
 
@@ -123,8 +123,8 @@ def test_a_weaker_push_moves_the_object_less():
     with World() as world:
         world.add_hand(load_hand("bh3"))
         world.add_object(load_object("can_66"))
-        strong = run_trial(world, "cylindrical", seed=3)
-        weak = run_trial(world, "cylindrical", seed=3, config=TrialConfig(accel=0.5))
+        strong = trial_in(world, "cylindrical", "rule", seed=3)
+        weak = trial_in(world, "cylindrical", "rule", seed=3, config=TrialConfig(accel=0.5))
     assert strong.success and weak.success
     push = [d.displacement for d in strong.directions.values()]
     assert sum(d.displacement for d in weak.directions.values()) < sum(push)
@@ -135,24 +135,25 @@ def test_hook_without_fingers_curling_slips():
         world.add_hand(load_hand("sah"))
         world.add_object(load_object("handle_bar"))
         plan = plan_grasp(world, "hook")
-        result = run_trial(world, "hook", plan=dataclasses.replace(plan, closed=plan.preshape),
+        result = trial_in(world, "hook", dataclasses.replace(plan, closed=plan.preshape),
                            seed=0)
     assert not result.success and result.reason == "slipped_in_lift"
 
 
 def test_weak_motors_fail(bh3_can):
-    result = run_trial(bh3_can, "cylindrical", seed=0, config=TrialConfig(effort_scale=0.02))
+    result = trial_in(bh3_can, "cylindrical", "rule", seed=0, config=TrialConfig(effort_scale=0.02))
     assert not result.success and result.reason in FAILURE_REASONS
 
 
 def test_effort_scale_limits_every_motor_command_of_the_trial(bh3_can):
     """From the pre-shape to the last push, no motor is allowed more than scale x its limit."""
-    full = run_trial(bh3_can, "cylindrical", seed=0)  # sends the hand's own limits
+    full = trial_in(bh3_can, "cylindrical", "rule", seed=0)  # sends the hand's own limits
     limit = bh3_can.joint_forces.copy()
     seen = []
     bh3_can.on_step = lambda world: seen.append(world.joint_forces.max() / limit.max())
     try:
-        weak = run_trial(bh3_can, "cylindrical", seed=0, config=TrialConfig(effort_scale=0.2))
+        weak = trial_in(bh3_can, "cylindrical", "rule", seed=0,
+                        config=TrialConfig(effort_scale=0.2))
     finally:
         bh3_can.on_step = None
     assert full.success and len(seen) >= 20  # once per batch of steps
@@ -162,20 +163,20 @@ def test_effort_scale_limits_every_motor_command_of_the_trial(bh3_can):
 
 
 def test_same_seed_same_result_across_reuse_and_worlds(bh3_can):
-    first = run_trial(bh3_can, "cylindrical", seed=7)
-    run_trial(bh3_can, "power", seed=1)  # something else in between
-    again = run_trial(bh3_can, "cylindrical", seed=7)
+    first = trial_in(bh3_can, "cylindrical", "rule", seed=7)
+    trial_in(bh3_can, "power", "rule", seed=1)  # something else in between
+    again = trial_in(bh3_can, "cylindrical", "rule", seed=7)
     assert first == again
     with World() as fresh:
         fresh.add_hand(load_hand("bh3"))
         fresh.add_object(load_object("can_66"))
-        assert run_trial(fresh, "cylindrical", seed=7) == first
-    other = run_trial(bh3_can, "cylindrical", rng=np.random.default_rng(8), seed=8)
+        assert trial_in(fresh, "cylindrical", "rule", seed=7) == first
+    other = trial_in(bh3_can, "cylindrical", "rule", seed=8)
     assert other.lift_displacement != first.lift_displacement
 
 
 def test_result_round_trips_through_json(bh3_can):
-    result = run_trial(bh3_can, "cylindrical", seed=2, config=TrialConfig(accel=0.5))
+    result = trial_in(bh3_can, "cylindrical", "rule", seed=2, config=TrialConfig(accel=0.5))
     data = json.loads(result.to_json())
     assert data["accel"] == 0.5 and data["seed"] == 2 and data["steps"] == result.steps
     assert TrialResult.from_dict(data) == result
@@ -183,7 +184,7 @@ def test_result_round_trips_through_json(bh3_can):
 
 def test_cli_trial_json_and_errors(capsys):
     assert main(["trial", "--hand", "bh3", "--object", "can_66", "--grasp", "cylindrical",
-                 "--seed", "1", "--json"]) == 0
+                 "--seed", "1", "--plan", "rule", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["success"] is True and data["hand"] == "bh3" and data["seed"] == 1
     for args in (["--hand", "nohand", "--object", "can_66", "--grasp", "power"],

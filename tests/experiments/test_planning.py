@@ -1,0 +1,134 @@
+"""Planning in experiments: plan once per case, keep plans in the folder, replay every row."""
+
+import json
+import os
+import shlex
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from graspsim.cli import main
+from graspsim.errors import SpecError
+from graspsim.experiments.report import write_report
+from graspsim.experiments.runner import run_experiment
+from graspsim.experiments.spec import load_experiment
+from graspsim.experiments.store import read_results
+
+TINY = {"budget": 8, "population": 8, "top_k": 1, "seeds": 1}
+
+
+def test_search_plans_each_case_once_and_every_row_uses_it(spec_file, tmp_path):
+    spec = load_experiment(spec_file(plan="search", search=TINY,
+                                     sweep={"friction_scale": [0.5, 1.0]}))
+    out = tmp_path / "r"
+    summary = run_experiment(spec, out, quiet=True)
+    assert summary.planned == 1 and summary.plan_failed == 0 and summary.ran == 4
+    assert "1 cases planned" in summary.text()
+    plans = sorted((out / "plans").glob("*.json"))
+    assert [p.name for p in plans] == ["bh3__can_66__cylindrical.json"]
+    rows = read_results(out)
+    assert set(rows["plan_source"]) == {"search"}
+    assert set(rows["plan_file"]) == {str(plans[0])} and rows["plan_id"].nunique() == 1
+    again = run_experiment(spec, out, quiet=True)
+    assert again.planned == 0 and again.ran == 0
+    report = write_report(out, tmp_path / "rep")
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert "## Plans" in text and "search plans" in text
+    assert report.name == "tiny"
+
+
+def test_library_plus_search_searches_only_where_no_shipped_plan_exists(spec_file, tmp_path):
+    spec = load_experiment(spec_file(hands=["sah"], objects=["pen_cap", "sphere_25"],
+                                     grasp_types=["chuck"], seeds=1, plan="library+search",
+                                     search=TINY))
+    from graspsim.hands import load_hand
+    from graspsim.sim.plan_file import plan_path
+
+    shipped = {o: plan_path(load_hand("sah"), o, "chuck").exists()
+               for o in ("pen_cap", "sphere_25")}
+    out = tmp_path / "r"
+    summary = run_experiment(spec, out, quiet=True)
+    assert summary.planned == sum(not v for v in shipped.values())
+    rows = read_results(out).set_index("object")
+    for obj, has in shipped.items():
+        assert rows.loc[obj, "plan_source"] == ("library" if has else "search")
+
+
+def test_rows_of_every_plan_source_replay_with_their_command(spec_file, tmp_path, capsys):
+    """Issue 20 item 4: same verdict and lift displacement from each row's one command."""
+    checked = 0
+    for source in ("rule", "library", "search"):
+        spec = load_experiment(spec_file(name=f"e_{source.replace('+', '_')}", plan=source,
+                                         search=TINY, seeds=1,
+                                         sweep={"friction_scale": [0.3, 1.0]},
+                                         trial={"accel": 19.62}))
+        out = tmp_path / source
+        run_experiment(spec, out, quiet=True)
+        for _, row in read_results(out).iterrows():
+            words = shlex.split(row["replay"])
+            assert words[:2] == ["graspsim", "trial"] and "--set" in words
+            assert main([*words[1:], "--json"]) == 0
+            got = json.loads(capsys.readouterr().out)
+            assert got["success"] == row["success"], (source, row["replay"])
+            assert (got["reason"] or "") == row["reason"]
+            assert abs(got["lift_displacement"] * 1000 - row["lift_displacement_mm"]) < 1e-9
+            assert got["plan_id"] == row["plan_id"]
+            checked += 1
+    assert checked == 6
+
+
+def test_a_failing_row_command_is_in_the_report(spec_file, tmp_path):
+    spec = load_experiment(spec_file(seeds=1, sweep={"friction_scale": [0.05]}))
+    out = tmp_path / "r"
+    run_experiment(spec, out, quiet=True)
+    row = read_results(out).iloc[0]
+    assert not row["success"]
+    write_report(out, tmp_path / "rep")
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert "## Replaying failing trials" in text and row["replay"] in text
+
+
+@pytest.mark.parametrize("plan, message", [("default", "now called 'rule'"),
+                                           ("glove", "unknown plan source")])
+def test_spec_plan_vocabulary(spec_file, plan, message):
+    with pytest.raises(SpecError, match=message):
+        load_experiment(spec_file(plan=plan))
+
+
+def test_spec_search_block_is_checked(spec_file):
+    with pytest.raises(SpecError, match="search.budget"):
+        load_experiment(spec_file(plan="search", search={"budget": 0}))
+    with pytest.raises(SpecError, match="search.speed"):
+        load_experiment(spec_file(plan="search", search={"speed": 1}))
+    a = load_experiment(spec_file(plan="search", search={"budget": 8}))
+    b = load_experiment(spec_file(plan="search", search={"budget": 16}))
+    assert a.hash != b.hash and a.search_config().budget == 8
+
+
+def test_planning_resumes_after_kill_without_replanning_finished_cases(spec_file, tmp_path):
+    path = spec_file(objects=["can_66", "bottle_60", "box_70"], grasp_types=["power"],
+                     seeds=1, plan="search", search={**TINY, "budget": 16})
+    out = tmp_path / "r"
+    cmd = [sys.executable, "-m", "graspsim", "experiment", "run", str(path), "-o", str(out),
+           "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    plans = out / "plans"
+    try:
+        deadline = time.monotonic() + 240
+        while not list(plans.glob("*.json")):  # synchronised on what the run has written
+            assert proc.poll() is None, "the run ended before planning one case"
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    kept = {p.name: p.stat().st_mtime_ns for p in plans.glob("*.json")}
+    assert 1 <= len(kept) < 3
+    summary = run_experiment(load_experiment(path), out, quiet=True)
+    assert summary.planned == 3 - len(kept)
+    assert {p.name: p.stat().st_mtime_ns for p in plans.glob("*.json") if p.name in kept} == kept
+    assert len(list(plans.glob("*.json"))) == 3 and summary.stored == 3
