@@ -392,6 +392,7 @@ def make_object(kind: str, rng: np.random.Generator, name: str | None = None) ->
     build, types = KINDS[kind]
     drawn = build(rng)
     vertices, faces = hs.concatenate(drawn.shells)
+    vertices = vertices - [0.0, 0.0, vertices[:, 2].min()]  # resting on z = 0
     return HouseholdObject(name or drawn.variant, kind, drawn.variant, types,
                            round(drawn.mass, 4), {k: float(v) for k, v in drawn.dims.items()},
                            vertices, faces, drawn.max_noise, drawn.description)

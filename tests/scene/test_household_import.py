@@ -1,0 +1,80 @@
+"""A generated household set imports with `graspsim objects import` and loads, object by object."""
+
+import contextlib
+import io
+import json
+
+import numpy as np
+import pytest
+
+from graspsim.cli import main
+from graspsim.scene import load_object
+from graspsim.scene.household import KINDS, household_set
+from graspsim.scene.household_files import PACKAGINGS, import_argv, write_household_set
+
+
+def _import(entry, files, objects):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(import_argv(entry, files, objects, decompose="none"))
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def imported(tmp_path_factory):
+    """One object of every kind, the packagings cycled, each imported."""
+    root = tmp_path_factory.mktemp("household")
+    rng = np.random.default_rng(2026)
+    manifest = write_household_set(root / "files", household_set(rng, len(KINDS)), rng)
+    results = {e["name"]: (e, *_import(e, root / "files", root / "objects"))
+               for e in manifest["objects"]}
+    return root, results
+
+
+def test_the_set_uses_every_packaging(imported):
+    _, results = imported
+    assert {e["packaging"] for e, *_ in results.values()} == set(PACKAGINGS)
+
+
+@pytest.mark.parametrize("index", range(len(KINDS)))
+def test_every_object_imports_and_loads_as_written(imported, index):
+    root, results = imported
+    entry, code, out, err = list(results.values())[index]
+    assert code == 0, err
+    notes = json.loads(out)["notes"]
+    assert any("filled" in n for n in notes)  # the cracks were found and closed
+    if entry["packaging"] in ("obj", "urdf_inertial", "urdf_mm"):  # UVs keep seams open
+        assert any("duplicate vertices" in n for n in notes), notes
+    spec = load_object(root / "objects" / entry["name"])
+    assert spec.mass == pytest.approx(entry["mass_kg"], rel=1e-4)
+    assert spec.grasp_types == tuple(entry["grasp_types"])
+    assert np.allclose(spec.size, entry["size_m"], atol=0.0005)  # units and scale honoured
+    assert np.allclose(spec.com, 0.0)  # the importer's frame is the centroid, the file's is not
+    assert np.linalg.norm(entry["centroid_in_file_m"]) > 0.0025
+
+
+def _pending(tmp_path, packaging):
+    rng = np.random.default_rng(77)
+    manifest = write_household_set(tmp_path / "files", household_set(rng, 1, kinds=("bottle",)),
+                                   rng, (packaging,))
+    entry = manifest["objects"][0]
+    return entry, _import(entry, tmp_path / "files", tmp_path / "objects")
+
+
+@pytest.mark.xfail(strict=True, reason="objects import refuses a non-uniform URDF mesh scale "
+                   "(scene/urdf_import.py); remove this mark once it is taken")
+def test_non_uniform_urdf_scale_imports_at_its_true_size(tmp_path):
+    entry, (code, _, err) = _pending(tmp_path, "urdf_nonuniform")
+    assert code == 0, err
+    spec = load_object(tmp_path / "objects" / entry["name"])
+    assert np.allclose(spec.size, entry["size_m"], atol=0.0005)
+
+
+@pytest.mark.xfail(strict=True, reason="objects import ignores the URDF geometry's origin rpy "
+                   "(scene/urdf_import.py): a y-up mesh turned upright by its URDF lies on "
+                   "its side; remove this mark once the origin is applied")
+def test_urdf_origin_rpy_is_applied(tmp_path):
+    entry, (code, _, err) = _pending(tmp_path, "urdf_rpy")
+    assert code == 0, err
+    spec = load_object(tmp_path / "objects" / entry["name"])
+    assert np.allclose(spec.size, entry["size_m"], atol=0.0005)
