@@ -160,6 +160,14 @@ def _lumps(rng: np.random.Generator, count: int, amplitude: float, width: float)
     return lumps
 
 
+_Z = np.array([[0.0, 0.0, 1.0]])
+
+
+def _seated(radius_of, depth: float):
+    """A star surface cut flat at z = -depth: where a scanned round thing sat on the turntable."""
+    return lambda u: np.minimum(radius_of(u), depth / np.maximum(-u[:, 2], 1e-6))
+
+
 def _ellipsoid_radius(a: float, b: float, c: float):
     return lambda u: 1.0 / np.sqrt((u[:, 0] / a) ** 2 + (u[:, 1] / b) ** 2 + (u[:, 2] / c) ** 2)
 
@@ -183,7 +191,7 @@ def _fruit(rng: np.random.Generator) -> _Drawn:
             dimple = 1.0 - depth * np.exp(-(1.0 - u[:, 2]) ** 2 / 0.01) \
                 - 0.5 * depth * np.exp(-(1.0 + u[:, 2]) ** 2 / 0.01)
             return base(u) * lumps(u) * pores(u) * dimple
-    v, f = hs.star_surface(radius_of, 4)
+    v, f = hs.star_surface(_seated(radius_of, _u(rng, 0.88, 0.94) * float(base(-_Z)[0])), 4)
     v = v - [0, 0, v[:, 2].min()]
     extents = v.max(axis=0) - v.min(axis=0)
     shell = (v, f)
@@ -361,7 +369,8 @@ def _small_sphere(rng: np.random.Generator) -> _Drawn:
     squash = 1.0 if variant != "glass_bead" else _u(rng, 0.8, 0.9)
     lumps = _lumps(rng, 6, 0.01 if variant == "glass_bead" else 0.003, 0.6)
     base = _ellipsoid_radius(a, a, a * squash)
-    v, f = hs.star_surface(lambda u: base(u) * lumps(u), 3)
+    seat = _u(rng, 0.92, 0.96) * a * squash
+    v, f = hs.star_surface(_seated(lambda u: base(u) * lumps(u), seat), 3)
     shell = (v - [0, 0, v[:, 2].min()], f)
     density = {"marble": (2500.0, 2700.0), "steel_ball": (7700.0, 7900.0),
                "glass_bead": (2400.0, 2600.0)}[variant]

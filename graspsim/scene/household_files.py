@@ -196,3 +196,30 @@ def import_argv(entry: dict, folder: str | Path, out_dir: str | Path,
     file, *rest = entry["import_args"]
     return ["objects", "import", str(Path(folder) / file), *rest, "-o",
             str(Path(out_dir) / entry["name"]), "--decompose", decompose, "--json"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m graspsim.scene.household_files OUT [--count N] [--seed S]``: write a set."""
+    import argparse
+    import shlex
+
+    from graspsim.scene.household import KINDS, household_set
+
+    p = argparse.ArgumentParser(description="Write a seeded set of scanned-style household "
+                                "objects (OBJ/STL/PLY/URDF + manifest.json) and print the "
+                                "graspsim objects import command of each.")
+    p.add_argument("out", help="folder to write (files and manifest.json)")
+    p.add_argument("--count", type=int, default=len(KINDS), help="objects (default one a kind)")
+    p.add_argument("--seed", type=int, default=0, help="generator seed (same seed, same files)")
+    p.add_argument("--prefix", default="", help="prefix of every object name")
+    args = p.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    manifest = write_household_set(args.out, household_set(rng, args.count, prefix=args.prefix),
+                                   rng)
+    for entry in manifest["objects"]:
+        print("graspsim " + shlex.join(import_argv(entry, args.out, "objects")[:-1]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -78,3 +78,31 @@ def test_urdf_origin_rpy_is_applied(tmp_path):
     assert code == 0, err
     spec = load_object(tmp_path / "objects" / entry["name"])
     assert np.allclose(spec.size, entry["size_m"], atol=0.0005)
+
+
+@pytest.mark.parametrize("index", range(len(KINDS)))
+def test_every_object_comes_to_rest_on_the_table(imported, index):
+    from graspsim.sim.bullet import connect_direct
+    from graspsim.sim.bullet import pybullet as p
+
+    root, results = imported
+    entry = list(results.values())[index][0]
+    obj = load_object(root / "objects" / entry["name"])
+    client = connect_direct()
+    try:
+        p.setGravity(0, 0, -9.81, physicsClientId=client)
+        p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client),
+                          physicsClientId=client)
+        xyz, quat = obj.rest_pose
+        body = p.loadURDF(str(obj.urdf_path), xyz, quat, physicsClientId=client)
+        for _ in range(480):  # 2 s at 240 Hz
+            p.stepSimulation(physicsClientId=client)
+        pos, q = p.getBasePositionAndOrientation(body, physicsClientId=client)
+        lin, _ = p.getBaseVelocity(body, physicsClientId=client)
+    finally:
+        p.disconnect(client)
+    angle = np.degrees(2 * np.arccos(min(1.0, abs(float(np.dot(q, quat))))))
+    assert np.linalg.norm(lin) < 0.01  # at rest, not rolling away
+    round_ = entry["kind"] in ("fruit", "small_sphere")  # a scanned ball settles on its facet
+    assert angle < (20.0 if round_ else 2.0), angle
+    assert np.linalg.norm(np.subtract(pos, xyz)) < (0.008 if round_ else 0.003)
