@@ -36,6 +36,7 @@ from graspsim.scene.household import household_set
 from graspsim.scene.household_files import (
     PENDING_PACKAGINGS,
     import_argv,
+    write_framed_object,
     write_household_set,
 )
 
@@ -145,6 +146,9 @@ def main() -> int:
     p.add_argument("--hands", default=",".join(HANDS))
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--decompose", default="vhacd", choices=("none", "vhacd", "coacd"))
+    p.add_argument("--frames", choices=("centroid", "file"), default="centroid",
+                   help="centroid: the imported objects (origin at the centre of mass); file: "
+                   "each again as an object.yaml over a URDF in its scan file's frame")
     p.add_argument("--tolerance", type=float, default=10.0, help="points (default 10)")
     p.add_argument("--out", help="working folder (default: a temporary one)")
     p.add_argument("--library-results", help="results folder of the library run to read "
@@ -161,6 +165,10 @@ def main() -> int:
                           args.decompose) if args.train_objects else None)
         pending = pending_cases(out, args.heldout_seed, args.decompose)
         folders = [f"heldout/objects/{n}" for n in held["imported"]]
+        if args.frames == "file":
+            for n in held["imported"]:
+                write_framed_object(out / "heldout" / "objects" / n, out / "heldout" / "framed" / n)
+            folders = [f"heldout/framed/{n}" for n in held["imported"]]
         spec = write_spec(out / "heldout.yaml", "heldout", hands, folders, args.seeds, args.plan)
         started = time.perf_counter()
         run_experiment(spec, out / "results_heldout", args.jobs)
@@ -196,6 +204,7 @@ def report(args, held, train, pending, held_rates, lib_rates, hands, held_s, out
                  else f"refused: {row['error']}")
         print(f"  pending {row['packaging']:<16} {row['name']}: {state}")
     print(f"\nplan: {args.plan} (held-out), {args.library_plan} (library); {args.seeds} seeds; "
+          f"object frames: {args.frames}; "
           f"held-out run {held_s:.0f} s")
     print(f"{'hand':<6} {'library':>16} {'held-out':>16} {'diff (pts)':>11}  within "
           f"{args.tolerance:g}")
@@ -213,7 +222,8 @@ def report(args, held, train, pending, held_rates, lib_rates, hands, held_s, out
         lib = lib_rates["types"].get(key)
         ref = f"  (library {100 * lib['rate']:.0f} %)" if lib else ""
         print(f"  {key:<22} {100 * v['rate']:5.1f} % of {v['n']:>3}{ref}")
-    line = {"bench": "heldout_objects", "plan": args.plan, "library_plan": args.library_plan,
+    line = {"bench": "heldout_objects", "plan": args.plan, "frames": args.frames,
+            "library_plan": args.library_plan,
             "seeds": args.seeds, "objects": len(held["imported"]),
             "heldout_seed": args.heldout_seed, "train_seed": args.train_seed,
             "heldout": {h: round(v["rate"], 4) for h, v in held_rates["hands"].items()},

@@ -198,6 +198,52 @@ def import_argv(entry: dict, folder: str | Path, out_dir: str | Path,
             str(Path(out_dir) / entry["name"]), "--decompose", decompose, "--json"]
 
 
+def write_framed_object(imported: str | Path, folder: str | Path) -> Path:
+    """An imported object again in its file's frame: object.yaml referencing a URDF.
+
+    ``objects import`` moves an object's origin to its centre of mass; a user who points an
+    object.yaml at a public set's URDF keeps the file's origin (at the base, a corner, ...).
+    This writes that second kind from an imported folder (same meshes and collision parts,
+    origin where the scan file had it), so a planner can be tested on frames it cannot assume.
+    """
+    import shutil
+
+    import yaml
+
+    from graspsim.scene.spec import load_object
+
+    spec = load_object(imported)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    com = -np.asarray(spec.visual[0].xyz, float)  # the import shifted the file frame by -com
+    files = {g.filename for g in (*spec.visual, *spec.collision)}
+    for name in sorted(files):
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(spec.folder / name, folder / name)
+    i = spec.inertia
+    lines = ['<?xml version="1.0"?>', f'<robot name="{spec.name}">', '  <link name="object">',
+             "    <contact>", f'      <lateral_friction value="{spec.friction[0]:.6g}"/>',
+             f'      <spinning_friction value="{spec.friction[1]:.6g}"/>',
+             f'      <rolling_friction value="{spec.friction[2]:.6g}"/>', "    </contact>",
+             "    <inertial>", f'      <origin xyz="{_fmt(com)}" rpy="0 0 0"/>',
+             f'      <mass value="{spec.mass:.6g}"/>',
+             f'      <inertia ixx="{i[0, 0]:.6g}" ixy="{i[0, 1]:.6g}" ixz="{i[0, 2]:.6g}" '
+             f'iyy="{i[1, 1]:.6g}" iyz="{i[1, 2]:.6g}" izz="{i[2, 2]:.6g}"/>', "    </inertial>"]
+    for tag, geoms in (("visual", spec.visual), ("collision", spec.collision)):
+        for g in geoms:
+            lines += [f"    <{tag}>", '      <origin xyz="0 0 0" rpy="0 0 0"/>',
+                      f'      <geometry><mesh filename="{g.filename}" scale="1 1 1"/></geometry>',
+                      f"    </{tag}>"]
+    (folder / "object.urdf").write_text("\n".join([*lines, "  </link>", "</robot>", ""]))
+    data = {"name": spec.name, "description": spec.description + " (file frame kept)",
+            "shape": {"type": "urdf", "file": "object.urdf"},
+            "friction": dict(zip(("lateral", "spinning", "rolling"), spec.friction,
+                                 strict=True)),
+            "grasp_types": list(spec.grasp_types), "color": list(spec.color)}
+    (folder / "object.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    return folder / "object.yaml"
+
+
 def main(argv: list[str] | None = None) -> int:
     """``python -m graspsim.scene.household_files OUT [--count N] [--seed S]``: write a set."""
     import argparse

@@ -106,3 +106,17 @@ def test_every_object_comes_to_rest_on_the_table(imported, index):
     round_ = entry["kind"] in ("fruit", "small_sphere")  # a scanned ball settles on its facet
     assert angle < (20.0 if round_ else 2.0), angle
     assert np.linalg.norm(np.subtract(pos, xyz)) < (0.008 if round_ else 0.003)
+
+
+@pytest.mark.parametrize("index", [0, 4, 7])
+def test_a_framed_copy_keeps_the_scan_files_origin(imported, index, tmp_path):
+    from graspsim.scene.household_files import write_framed_object
+
+    root, results = imported
+    entry = list(results.values())[index][0]
+    centred = load_object(root / "objects" / entry["name"])
+    framed = load_object(write_framed_object(centred.folder, tmp_path / entry["name"]))
+    assert framed.shape_type == "urdf" and framed.mass == centred.mass
+    assert framed.grasp_types == centred.grasp_types
+    assert np.allclose(framed.com, entry["centroid_in_file_m"], atol=0.001)
+    assert np.linalg.norm(framed.com) > 0.0025
