@@ -2,8 +2,9 @@
 
 A plan is the pre-shape, the closed posture and the palm pose at the end of the approach,
 plus the approach direction and stand-off. The per-type choices live in the ``APPROACH``
-table below; everything else is derived from the hand's pre-shape geometry (as pybullet
-sees it) and the object's collision mesh at its resting pose.
+table below; everything else is derived from the hand's pre-shape geometry (numpy forward
+kinematics, graspsim.hands.kinematics) and the object's mesh at its resting pose, in the
+object's own axes (graspsim.scene.geometry), so no simulator is needed.
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from graspsim.errors import SimulationError, UnknownNameError
+from graspsim.hands.kinematics import HandKinematics
+from graspsim.scene.geometry import rest_geometry
 from graspsim.types import GRASP_TYPES
 
 
@@ -156,54 +159,91 @@ def approach_rule(hand, grasp_type: str) -> ApproachRule:
 
 def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
                closed: dict | None = None) -> GraspPlan:
-    """Default plan for the world's hand and object (object at its resting pose).
+    """The rule plan for the world's hand and object (``rule_plan``; the world is not moved)."""
+    return rule_plan(world.hand, world.object, grasp_type, preshape, closed)
 
-    Leaves the hand's joints at the pre-shape; a trial resets the world afterwards.
+
+@dataclass(frozen=True)
+class _HandShape:
+    """What the rule reads from the hand, in its palm frame (at the pre-shape unless named)."""
+
+    tips: np.ndarray  # (n_fingers, 3) pre-shape fingertips
+    loops: np.ndarray  # (n_fingers, 3) per finger: mean of its joints' child links and its tip, closed
+    fingers: list[int]  # the fingers that move between pre-shape and closed posture
+    thumb: int
+    others: list[int]  # moving fingers but the thumb (all but the thumb if only it moves)
+    approach: np.ndarray  # a: the hand's approach axis
+    reach: np.ndarray  # f: the direction the pre-shaped fingers reach out in, normal to a
+    spread: np.ndarray  # w = a x f: the line the finger bases spread along
+    squeeze: np.ndarray  # from the thumb tip to the other moving tips (pre-shape)
+
+
+def _hand_shape(hand, preshape: dict, closed: dict) -> _HandShape:
+    """The hand's geometry in its palm frame from the numpy kinematics."""
+    kin = HandKinematics(hand)
+    palm_from_link = np.linalg.inv(kin.palm_frame())
+
+    def poses(posture: dict) -> dict[str, np.ndarray]:
+        return {n: palm_from_link @ m for n, m in kin.link_poses(hand.expand(posture)).items()}
+
+    def tips_of(link_poses: dict[str, np.ndarray]) -> np.ndarray:
+        return np.array([(link_poses[f.tip_link] @ [*f.tip_point, 1.0])[:3]
+                         for f in hand.fingers])
+
+    # link frames (URDF link origins), as pybullet's getLinkState reports them
+    shut = poses(closed)
+    closed_tips = tips_of(shut)
+    loops = np.array([np.mean([shut[hand.joint(j).child][:3, 3] for j in f.joints]
+                              + [closed_tips[k]], axis=0) for k, f in enumerate(hand.fingers)])
+    fingers = moving_fingers(hand, preshape, closed)
+    thumb = _thumb_index(hand)
+    tips = tips_of(poses(preshape))
+    if fingers == [thumb]:  # only the thumb closes (a key pinch): where the straight fingers point
+        straight = tips_of(poses(hand.poses["zero"]))
+        centroid = np.delete(straight, thumb, axis=0).mean(axis=0)
+    else:  # where the moving pre-shaped fingers reach out
+        centroid = tips[fingers].mean(axis=0)
+    a = _unit(np.asarray(hand.approach_axis, dtype=float))
+    f = centroid - a * (centroid @ a)
+    if np.linalg.norm(f) < 1e-6:
+        f = tips.mean(axis=0) - a * (tips.mean(axis=0) @ a)
+    f = _unit(f)
+    w = np.cross(a, f)
+    others = [k for k in fingers if k != thumb] or [k for k in range(len(tips)) if k != thumb]
+    squeeze = tips[others].mean(axis=0) - tips[thumb] if others else w
+    return _HandShape(tips, loops, fingers, thumb, others, a, f, w, squeeze)
+
+
+def _first(values: np.ndarray, best: float, tol: float = 1e-9) -> int:
+    """Index of the first value within tol of best (equal extents: the lower axis wins)."""
+    return int(np.flatnonzero(np.abs(values - best) <= tol)[0])
+
+
+def rule_plan(hand, obj, grasp_type: str, preshape: dict | None = None,
+              closed: dict | None = None) -> GraspPlan:
+    """The rule's plan for a hand and an object at its resting pose (no simulator).
+
+    The hand's shape comes from the numpy kinematics; the object's from its mesh at rest
+    (``graspsim.scene.geometry``: centroid, horizontal axes of its footprint, extents), so the
+    plan does not depend on where the object's file put its origin or which way it yawed it.
     """
-    hand, obj = world.hand, world.object
     if grasp_type not in APPROACH:
         raise UnknownNameError("grasp type", grasp_type, GRASP_TYPES)
     d_pre, d_closed = default_postures(hand, grasp_type)
     preshape = d_pre if preshape is None else dict(preshape)
     closed = d_closed if closed is None else dict(closed)
     rule = approach_rule(hand, grasp_type)
+    h = _hand_shape(hand, preshape, closed)
+    a, f, w, tips, thumb, others = h.approach, h.reach, h.spread, h.tips, h.thumb, h.others
 
-    # hand geometry in the palm frame at the pre-shape
-    world.teleport_hand(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
-    world.set_joint_positions(preshape)
-    world.set_joint_positions(closed)
-    closed_tips = np.array(list(world.fingertip_positions().values()))  # palm frame = world
-    links = world.link_positions()
-    loops = np.array([np.mean([links[hand.joint(j).child] for j in f.joints] + [closed_tips[k]],
-                              axis=0) for k, f in enumerate(hand.fingers)])
-    fingers = moving_fingers(hand, preshape, closed)
-    thumb = _thumb_index(hand)
-    if fingers == [thumb]:  # only the thumb closes (a key pinch): where the straight fingers point
-        world.set_joint_positions(hand.poses["zero"])
-        straight = np.array(list(world.fingertip_positions().values()))
-        centroid = np.delete(straight, thumb, axis=0).mean(axis=0)
-    world.set_joint_positions(preshape)
-    tips = np.array(list(world.fingertip_positions().values()))
-    if fingers != [thumb]:  # where the moving pre-shaped fingers reach out
-        centroid = tips[fingers].mean(axis=0)
-    a = _unit(np.asarray(hand.approach_axis, dtype=float))
-    f = centroid - a * (centroid @ a)  # the direction the pre-shaped fingers reach out in
-    if np.linalg.norm(f) < 1e-6:
-        f = tips.mean(axis=0) - a * (tips.mean(axis=0) @ a)
-    f = _unit(f)
-    w = np.cross(a, f)  # the line the finger bases spread along
-    others = [k for k in fingers if k != thumb] or [k for k in range(len(tips)) if k != thumb]
-    squeeze = tips[others].mean(axis=0) - tips[thumb] if others else w
-
-    # object geometry at rest (world frame)
-    rest_xyz, rest_quat = obj.rest_pose
-    verts = Rotation.from_quat(rest_quat).apply(obj.trimesh().vertices) + np.asarray(rest_xyz)
-    lo, hi = verts.min(axis=0), verts.max(axis=0)
+    # the object at rest, in coordinates along its own axes (z stays the world's)
+    geo = rest_geometry(obj)
+    lo, hi = geo.lo, geo.hi
     ext = hi - lo
     centre = (lo + hi) / 2.0
-    com = Rotation.from_quat(rest_quat).apply(np.asarray(obj.com)) + np.asarray(rest_xyz)
-    long_axis = np.eye(3)[int(np.argmax(ext))]
-    thin_h = np.eye(3)[int(np.argmin(ext[:2]))]
+    com = geo.local(geo.centroid)
+    long_axis = np.eye(3)[_first(ext, ext.max())]
+    thin_h = np.eye(3)[_first(ext[:2], ext[:2].min())]
     side = rule.side
     if side == "auto":
         side = "side" if ext[2] > 1.3 * max(ext[0], ext[1]) else "top"
@@ -212,7 +252,7 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     else:
         horiz = long_axis.copy()
         horiz[2] = 0.0
-        if np.linalg.norm(horiz) < 1e-6:  # standing object: come from +x
+        if np.linalg.norm(horiz) < 1e-6:  # standing object: come from its first axis
             d = np.array([-1.0, 0.0, 0.0])
         else:
             d = -_unit(np.cross([0.0, 0.0, 1.0], horiz))
@@ -226,7 +266,7 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     elif rule.orient == "fingers_down":
         rot = _align(a, f, d, np.array([0.0, 0.0, -1.0]))
     elif rule.orient == "squeeze_thin":
-        rot = _align(a, squeeze, d, thin_h)
+        rot = _align(a, h.squeeze, d, thin_h)
     elif rule.orient == "palm_up":
         across = np.cross([0.0, 0.0, 1.0], long_axis)
         if np.linalg.norm(across) < 1e-6:
@@ -245,22 +285,24 @@ def plan_grasp(world, grasp_type: str, preshape: dict | None = None,
     # where the target point sits in the palm frame: for tips reach, midway between the
     # thumb tip and the other pre-shaped tips; for palm reach, the centre of the loop the
     # wrapping (non-thumb) fingers make at the closed posture, scaled by along_fingers
-    if rule.reach == "tips" and thumb in fingers and others:
+    if rule.reach == "tips" and thumb in h.fingers and others:
         middle = 0.5 * (tips[thumb] + tips[others].mean(axis=0))
     else:
-        middle = rule.along_fingers * 2.0 * loops[others].mean(axis=0)
+        middle = rule.along_fingers * 2.0 * h.loops[others].mean(axis=0)
     if rule.reach == "tips":
         depth = float(middle @ a) + rule.clearance
-    else:
-        half = 0.5 * float(np.abs(ext) @ np.abs(d)) if rule.target == "com" else 0.0
+    else:  # com target: from the target to the face the hand comes at, along d
+        face = lo @ np.maximum(d, 0.0) - hi @ np.maximum(-d, 0.0)  # min over the mesh of v @ d
+        half = float(target @ d) - face if rule.target == "com" else 0.0
         depth = half + rule.clearance
     in_palm = middle - a * float(middle @ a) + a * depth
     if rule.offset is not None:
         in_palm = np.asarray(rule.offset, dtype=float)
     palm = target - rot @ in_palm
-    quat = Rotation.from_matrix(rot).as_quat()
     if rule.move == "down":
         d = np.array([0.0, 0.0, -1.0])
     elif rule.move == "fingers":
         d = _unit(rot @ f)
-    return GraspPlan(preshape, closed, palm, quat, d, rule.standoff)
+    axes = geo.axes  # back to the world
+    quat = Rotation.from_matrix(axes @ rot).as_quat()
+    return GraspPlan(preshape, closed, axes @ palm, quat, axes @ d, rule.standoff)
