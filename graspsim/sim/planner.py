@@ -168,7 +168,7 @@ class _HandShape:
     """What the rule reads from the hand, in its palm frame (at the pre-shape unless named)."""
 
     tips: np.ndarray  # (n_fingers, 3) pre-shape fingertips
-    loops: np.ndarray  # (n_fingers, 3) per finger: mean of its joints' child links and its tip, closed
+    loops: np.ndarray  # (n_fingers, 3) closed: mean of a finger's joint child links and tip
     fingers: list[int]  # the fingers that move between pre-shape and closed posture
     thumb: int
     others: list[int]  # moving fingers but the thumb (all but the thumb if only it moves)
