@@ -279,7 +279,9 @@ def rule_plan(hand, obj, grasp_type: str, preshape: dict | None = None,
     if rule.tilt:
         rot = Rotation.from_rotvec(rule.tilt * (rot @ w)).as_matrix() @ rot
 
-    target = com.copy() if rule.target == "com" else centre.copy()
+    # com target: the centroid across the approach, the middle of the object along it (so the
+    # palm keeps its distance from the face it comes at, whatever the centroid's depth)
+    target = com + d * float((centre - com) @ d) if rule.target == "com" else centre.copy()
     if rule.target == "top":
         target[2] = hi[2] - min(rule.top_depth, ext[2] / 2.0)
     # where the target point sits in the palm frame: for tips reach, midway between the
@@ -291,9 +293,8 @@ def rule_plan(hand, obj, grasp_type: str, preshape: dict | None = None,
         middle = rule.along_fingers * 2.0 * h.loops[others].mean(axis=0)
     if rule.reach == "tips":
         depth = float(middle @ a) + rule.clearance
-    else:  # com target: from the target to the face the hand comes at, along d
-        face = lo @ np.maximum(d, 0.0) - hi @ np.maximum(-d, 0.0)  # min over the mesh of v @ d
-        half = float(target @ d) - face if rule.target == "com" else 0.0
+    else:  # com target: half the object's size along d from the face the hand comes at
+        half = 0.5 * float(np.abs(ext) @ np.abs(d)) if rule.target == "com" else 0.0
         depth = half + rule.clearance
     in_palm = middle - a * float(middle @ a) + a * depth
     if rule.offset is not None:
