@@ -36,7 +36,9 @@ class ApproachRule:
       ``tips`` (pre-shape fingertip centroid at the target point, ``clearance`` beyond it).
     along_fingers: for ``palm`` reach, 0.5 puts the target at the centre of the loop the
       closed fingers make (``tips`` reach: midway between thumb and fingers).
-    target: ``com`` or ``top`` (``top_depth`` below the object's top, capped at half height).
+    target: ``com`` (the object's centroid across the approach, its middle along it) or ``top``
+      (``top_depth`` below the object's top, capped at half height, over its middle). Axes,
+      extents and centroid are the object's own (graspsim.scene.geometry), not its file's.
     offset: when given, the palm-frame point (m) where the target point ends up, instead of
       the ``reach`` derivation.
     flip: turn the hand 180 deg about the approach direction.

@@ -1,5 +1,9 @@
 """rule_plan (numpy kinematics) against the world-based plan it replaced, on every shipped case."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -188,3 +192,15 @@ def test_unknown_grasp_type_is_refused():
     with pytest.raises(UnknownNameError):
         rule_plan(load_hand("bh3"), load_object("can_66"), "tripod")
     assert "tripod" not in APPROACH
+
+
+def test_rule_plan_needs_no_simulator():
+    code = ("import sys\n"
+            "from graspsim.hands import load_hand\n"
+            "from graspsim.scene import load_object\n"
+            "from graspsim.sim.planner import rule_plan\n"
+            "rule_plan(load_hand('bh3'), load_object('can_66'), 'cylindrical')\n"
+            "assert 'pybullet' not in sys.modules, 'pybullet imported'\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert done.returncode == 0, done.stderr
