@@ -6,7 +6,10 @@
   with a message instead of interleaving bytes into the same file.
 * :func:`interrupt_signals` turns SIGTERM and SIGHUP into the same :class:`KeyboardInterrupt`
   as Ctrl-C, so every writer's ``finally`` / ``with`` closes its file (CSV flushed, rerun
-  footer written) whichever way the process is asked to stop.
+  footer written) whichever way the process is asked to stop. Only the first signal is raised:
+  a second one (``kill`` sent twice) cannot cut that closing short and leave a lock behind.
+  :func:`exit_code` is the conventional status of a command ended so: 128 + the signal's
+  number (SIGINT 130, SIGTERM 143, SIGHUP 129).
 * :class:`Interrupted` is that interrupt with a note of what was kept, raised again by the
   code that knows ("kept 4 grasps in results.csv; demo.rrd finalised").
 """
@@ -18,7 +21,8 @@ import fcntl
 import os
 import signal
 import threading
-from collections.abc import Iterator, Sequence
+import time
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
@@ -64,23 +68,54 @@ def with_kept(exc: KeyboardInterrupt, kept: str) -> Interrupted:
     return Interrupted(kept, signal_name(exc))
 
 
+def exit_code(exc: BaseException) -> int:
+    """The exit status of a command stopped by ``exc``: 128 + its signal's number."""
+    try:
+        return 128 + int(signal.Signals[signal_name(exc)])
+    except KeyError:
+        return 128 + int(signal.SIGINT)
+
+
+#: Set once a stop signal has been raised: later ones are ignored (the stop is under way).
+_STOPPING: list[str] = []
+_DEPTH = [0]
+
+
+def _signalled(signum: int) -> KeyboardInterrupt:
+    return _Signalled(signal.Signals(signum).name)
+
+
 @contextlib.contextmanager
-def interrupt_signals() -> Iterator[None]:
-    """While active, SIGTERM and SIGHUP raise KeyboardInterrupt like SIGINT (main thread only)."""
+def interrupt_signals(signals: Sequence[int] = (signal.SIGTERM, signal.SIGHUP),
+                      make: Callable[[int], BaseException] = _signalled) -> Iterator[None]:
+    """While active, ``signals`` (SIGTERM and SIGHUP) raise KeyboardInterrupt like SIGINT
+    (main thread only); ``make(signum)`` gives another exception to raise instead.
+
+    Only the first stop signal is raised; any later one, here or in a nested block, is
+    ignored, so a signal sent twice cannot interrupt the clean-up the first one started.
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+    if _DEPTH[0] == 0:
+        _STOPPING.clear()
+
     def handler(signum, _frame):
-        raise _Signalled(signal.Signals(signum).name)
+        if _STOPPING:
+            return
+        _STOPPING.append(signal.Signals(signum).name)
+        raise make(signum)
 
     old = {}
-    for sig in (signal.SIGTERM, signal.SIGHUP):
-        old[sig] = signal.signal(sig, handler)
+    _DEPTH[0] += 1
     try:
+        for sig in signals:
+            old[sig] = signal.signal(sig, handler)
         yield
     finally:
         for sig, h in old.items():
             signal.signal(sig, h)
+        _DEPTH[0] -= 1
 
 
 @contextlib.contextmanager
@@ -94,10 +129,13 @@ def interrupts_deferred() -> Iterator[list[KeyboardInterrupt]]:
     if threading.current_thread() is not threading.main_thread():
         yield late
         return
+    if _DEPTH[0] == 0:
+        _STOPPING.clear()
 
     def handler(signum, _frame):
-        if not late:
+        if not late and not _STOPPING:
             name = signal.Signals(signum).name
+            _STOPPING.append(name)
             late.append(KeyboardInterrupt() if signum == signal.SIGINT else _Signalled(name))
 
     old = {}
@@ -123,8 +161,17 @@ def check_output_file(path: str | os.PathLike, force: bool = False, what: str = 
     return path
 
 
+def cannot_write(path: str | os.PathLike, exc: OSError) -> OutputError:
+    """The one-line error for an output the system refuses (read-only folder, no space)."""
+    reason = exc.strerror or type(exc).__name__
+    return OutputError(f"{path}: cannot write here ({reason}); choose another output")
+
+
 def _lock(lock_path: Path, target: Path):
-    fh = open(lock_path, "a+")  # noqa: SIM115 - kept open while the lock is held
+    try:
+        fh = open(lock_path, "a+")  # noqa: SIM115 - kept open while the lock is held
+    except OSError as exc:
+        raise cannot_write(target, exc) from None
     try:
         fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
@@ -138,6 +185,31 @@ def _lock(lock_path: Path, target: Path):
     fh.write(f"{os.getpid()}\n")
     fh.flush()
     return fh
+
+
+#: A writer fills its lock file at once; an empty one older than this was left by a kill.
+STALE_EMPTY_LOCK_S = 10.0
+
+
+def remove_stale_empty_lock(path: str | os.PathLike, min_age: float = STALE_EMPTY_LOCK_S) -> bool:
+    """Remove a lock file that holds no writer's id (empty or unreadable) and is older than
+    ``min_age`` seconds: its writer was killed between creating and filling it. True if
+    removed; a fresh or filled lock is left alone."""
+    path = Path(path)
+    try:
+        info = path.stat()
+        text = path.read_text(errors="replace").strip()
+    except OSError:  # gone, or not ours to judge
+        return False
+    if text and text.split()[0].isdigit():
+        return False
+    if time.time() - info.st_mtime < min_age:
+        return False
+    try:
+        path.unlink()
+    except OSError:
+        return False
+    return True
 
 
 @contextlib.contextmanager
@@ -157,7 +229,10 @@ def claim_output(path: str | os.PathLike, force: bool = False, folder: bool = Fa
             raise OutputError(f"{path}: is a file; give a folder for the outputs")
         if not path.parent.is_dir():
             raise OutputError(f"{path}: folder {path.parent} does not exist")
-        path.mkdir(exist_ok=True)
+        try:
+            path.mkdir(exist_ok=True)
+        except OSError as exc:
+            raise cannot_write(path, exc) from None
         lock_path = path / FOLDER_LOCK
     else:
         check_output_file(path, force=True)

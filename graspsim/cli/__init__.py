@@ -2,7 +2,9 @@
 
 Every sub-command's argparse lives in this package, one module per command group with a
 ``register(subparsers)`` function; this file only wires them together and turns user
-mistakes (``GraspSimError``) into one line on stderr and exit code 2. Nothing else in
+mistakes (``GraspSimError``) and refusals of the system (a read-only folder, a full disk:
+``OSError``) into one line on stderr and exit code 2. A command stopped by a signal exits
+with 128 + the signal's number (Ctrl-C 130, SIGTERM 143, SIGHUP 129). Nothing else in
 graspsim imports this package (only ``__main__`` and the console script).
 """
 
@@ -67,28 +69,51 @@ def main(argv: list[str] | None = None) -> int:
         argv = ["map-tune", *argv[2:]]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
+        _group_parser(parser, args).print_help()
         return 2
     if getattr(args, "engine_verbose", False):
         os.environ["GRASPSIM_VERBOSE"] = "1"
-    from graspsim.safety import interrupt_signals, signal_name
+    from graspsim.safety import exit_code, interrupt_signals, signal_name
 
-    try:
-        with interrupt_signals():  # SIGTERM and SIGHUP end as cleanly as Ctrl-C
+    with interrupt_signals():  # SIGTERM and SIGHUP end as cleanly as Ctrl-C (the first one)
+        try:
             result = args.func(args)
             sys.stdout.flush()
-    except GraspSimError as exc:
-        print(f"graspsim: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt as exc:
-        kept = getattr(exc, "kept", "")
-        print(f"graspsim: interrupted ({signal_name(exc)})" + (f"; {kept}" if kept else ""),
-              file=sys.stderr)
-        return 130
-    except BrokenPipeError:  # ``graspsim ... | head`` closed our stdout: quietly stop
-        _silence_stdout()
-        return 0
+        except GraspSimError as exc:
+            print(f"graspsim: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt as exc:
+            kept = getattr(exc, "kept", "")
+            print(f"graspsim: interrupted ({signal_name(exc)})" + (f"; {kept}" if kept else ""),
+                  file=sys.stderr)
+            return exit_code(exc)
+        except BrokenPipeError:  # ``graspsim ... | head`` closed our stdout: quietly stop
+            _silence_stdout()
+            return 0
+        except OSError as exc:  # the system refused: read-only folder, disk full, no such path
+            print(f"graspsim: error: {os_error_text(exc)}", file=sys.stderr)
+            return 2
     return int(result or 0)
+
+
+def os_error_text(exc: OSError) -> str:
+    """One line for an OSError: the file it concerns and the system's reason."""
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    where = exc.filename if exc.filename is not None else ""
+    if exc.filename2 is not None:
+        where = f"{where} -> {exc.filename2}"
+    return f"{where}: {reason}" if where else reason
+
+
+def _group_parser(parser: argparse.ArgumentParser,
+                  args: argparse.Namespace) -> argparse.ArgumentParser:
+    """The parser of the command group named without a sub-command (``graspsim experiment``),
+    else the top-level one."""
+    command = getattr(args, "command", None)
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and command in action.choices:
+            return action.choices[command]
+    return parser
 
 
 def _silence_stdout() -> None:

@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import sys
+from collections.abc import Iterator
+from pathlib import Path
 
 from graspsim.cli._numbers import nonnegative_int, positive_int
+from graspsim.errors import GraspSimError
 from graspsim.experiments.executors import BACKENDS
 
 
@@ -26,7 +31,8 @@ def register(subparsers) -> None:
     q.add_argument("spec", help="experiment YAML, or a shipped one by name (hands = "
                                 "experiments/hands.yaml)")
     q.add_argument("-o", "--output", required=True, metavar="OUT", help="results folder")
-    q.add_argument("--jobs", type=positive_int, default=1, help="worker processes (default 1)")
+    q.add_argument("--jobs", type=positive_int, default=1,
+                   help="worker processes (default 1; a local run is capped at the CPU count)")
     q.add_argument("--backend", choices=BACKENDS, default="local",
                    help="local process pool (default) or ray")
     q.add_argument("--address", help="Ray cluster address (default: start a local Ray)")
@@ -56,14 +62,90 @@ def register(subparsers) -> None:
     q.set_defaults(func=_report)
 
 
-def _run(args: argparse.Namespace) -> int:
-    from graspsim.experiments.runner import run_experiment
-    from graspsim.experiments.spec import load_experiment
+def _cpus() -> int:
+    """CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
 
+
+def _jobs(args: argparse.Namespace) -> int:
+    """--jobs, capped at the CPU count for a local run (a note says so); a Ray cluster
+    (--address) is not capped: its CPUs are not this machine's."""
+    cpus = _cpus()
+    if args.jobs <= cpus or (args.backend == "ray" and args.address):
+        return args.jobs
+    print(f"note: --jobs {args.jobs} is more than the {cpus} CPU(s) here; using {cpus}",
+          file=sys.stderr)
+    return cpus
+
+
+def _folder_arg(path: str, flag: str) -> Path:
+    """An output folder argument: refused in one line when it names a file."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise GraspSimError(f"{folder}: is a file; {flag} takes a folder")
+    return folder
+
+
+def _check_results_folder(folder: Path) -> None:
+    """Refuse, in one line, a results folder whose manifest or parts graspsim did not write."""
+    from graspsim.experiments.store import MANIFEST, PART_GLOB, read_manifest
+
+    if not folder.is_dir():
+        return
+    if (folder / MANIFEST).is_file():
+        read_manifest(folder)  # a truncated _experiment.json is one line, naming the file
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    for part in sorted(folder.glob(PART_GLOB)):
+        try:
+            names = pq.read_schema(part).names
+        except (pa.ArrowException, OSError):
+            continue  # an unreadable part is the store's to handle (or the one-line backstop)
+        if "key" not in names:
+            raise GraspSimError(f"{part}: not a part written by 'graspsim experiment run' (no "
+                                f"'key' column); move it out of {folder}")
+
+
+@contextlib.contextmanager
+def _readable_results(folder: Path) -> Iterator[None]:
+    """Turn a results file pyarrow or json cannot read into one line naming the folder."""
+    import pyarrow as pa
+
+    try:
+        yield
+    except (pa.ArrowException, json.JSONDecodeError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise GraspSimError(f"{folder}: a stored file cannot be read ({first}); move the "
+                            "damaged file out of the folder and run again") from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    import signal
+
+    from graspsim.experiments.runner import Interrupted, run_experiment
+    from graspsim.experiments.spec import load_experiment
+    from graspsim.experiments.store import LOCK
+    from graspsim.safety import interrupt_signals, remove_stale_empty_lock
+
+    out = _folder_arg(args.output, "-o/--output")
     spec = load_experiment(args.spec)
-    summary = run_experiment(spec, args.output, jobs=args.jobs, backend=args.backend,
-                             address=args.address, force=args.force,
-                             quiet=args.quiet or args.json, chunk_size=args.chunk)
+    jobs = _jobs(args)
+    _check_results_folder(out)
+    if remove_stale_empty_lock(out / LOCK):
+        print(f"note: {out / LOCK} named no writer and is old: removed it (a run killed while "
+              "taking the lock left it)", file=sys.stderr)
+    # the first Ctrl-C/SIGTERM/SIGHUP stops the run cleanly; a second one cannot cut short the
+    # closing of the workers and the store (which releases the lock)
+    with interrupt_signals((signal.SIGINT, signal.SIGTERM, signal.SIGHUP), Interrupted), \
+            _readable_results(out):
+        summary = run_experiment(spec, out, jobs=jobs, backend=args.backend,
+                                 address=args.address, force=args.force,
+                                 quiet=args.quiet or args.json, chunk_size=args.chunk,
+                                 handle_signals=False)
     if args.json:
         print(json.dumps({"folder": str(summary.folder), "total": summary.total,
                           "skipped": summary.skipped, "ran": summary.ran,
@@ -73,10 +155,38 @@ def _run(args: argparse.Namespace) -> int:
     else:
         print(summary.text(), file=sys.stderr if summary.interrupted else sys.stdout)
     if summary.interrupted:
-        import signal
-
         return 128 + int(signal.Signals[summary.interrupted])
     return 0
+
+
+def _names(mapping: dict[str, str]) -> str:
+    """``a, b, mine (models/mine)``: names, with the folder where it is not the name."""
+    return ", ".join(k if v == k else f"{k} ({v})" for k, v in mapping.items()) or "none"
+
+
+def _numbers(values) -> str:
+    return ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in values)
+
+
+def show_lines(info: dict) -> list[str]:
+    """The spec as readable lines (``experiment show``): names, counts, settings."""
+    seeds = info["seeds"]
+    consecutive = seeds == list(range(seeds[0], seeds[0] + len(seeds))) if seeds else False
+    types = info["grasp_types"]
+    lines = [
+        f"  {'hands':<12} {_names(info['hands'])}",
+        f"  {'objects':<12} {_names(info['objects'])}",
+        f"  {'grasp types':<12} " + ("suited (each object's own grasp types)" if types is None
+                                      else ", ".join(types)),
+        f"  {'seeds':<12} {len(seeds)}" + (f" ({seeds[0]}..{seeds[-1]})" if consecutive and
+                                            len(seeds) > 1 else f" ({_numbers(seeds)})"),
+        f"  {'sweep':<12} " + ("; ".join(f"{k}: {_numbers(v)}" for k, v in info["sweep"].items())
+                                or "none"),
+        f"  {'trial':<12} " + (", ".join(f"{k} = {_numbers([v])}" for k, v in
+                                          info["trial"].items()) or "defaults"),
+        f"  {'plan':<12} {info['plan']}",
+    ]
+    return lines
 
 
 def _show(args: argparse.Namespace) -> int:
@@ -89,17 +199,18 @@ def _show(args: argparse.Namespace) -> int:
         print(json.dumps(info))
         return 0
     print(f"{spec.name}: {len(keys)} trials (spec hash {spec.hash})")
-    for k, v in info.items():
-        if k not in ("name", "trials", "spec_hash"):
-            print(f"  {k:<12} {v}")
+    print("\n".join(show_lines(info)))
     return 0
 
 
 def _report(args: argparse.Namespace) -> int:
     from graspsim.experiments.report import write_report
 
-    report = write_report(args.results, args.output, rrd_failures=args.rrd_failures,
-                          force=args.force)
+    out = _folder_arg(args.output, "-o/--output")
+    results = Path(args.results)
+    _check_results_folder(results)
+    with _readable_results(results):
+        report = write_report(results, out, rrd_failures=args.rrd_failures, force=args.force)
     if args.json:
         print(json.dumps(report.to_dict()))
     else:
