@@ -140,7 +140,7 @@ def test_demo_killed_keeps_results_and_a_valid_rrd(tmp_path, sig):
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert proc.returncode == 130, err
+    assert proc.returncode == 128 + int(sig), err  # SIGTERM 143, SIGHUP 129, as documented
     name = signal.Signals(sig).name
     rows = _rows(out / "results.csv")
     assert f"interrupted ({name}); kept " in err and f"({len(rows)} row(s))" in err
@@ -172,7 +172,7 @@ def test_record_killed_keeps_every_frame(tmp_path):
         before = rows()  # every one of them was on disk before the signal (flushed per frame)
         rec.send_signal(signal.SIGTERM)
         _, err = rec.communicate(timeout=60)
-        assert rec.returncode == 130, err
+        assert rec.returncode == 143, err
         recording = read_recording(out)
         assert f"interrupted (SIGTERM); kept {len(recording)} frames in {out}" in err
         assert len(recording) >= before > 25
@@ -200,3 +200,92 @@ def test_a_signal_while_outputs_close_is_held_until_they_are_closed():
         assert closed and len(late) == 1 and signal_name(late[0]) == "SIGTERM"
         assert isinstance(late[0], KeyboardInterrupt)
         assert signal.getsignal(signal.SIGTERM) is before  # the handlers are back
+
+
+# ------------------------------------------------------------------ issue 22
+def test_a_second_signal_cannot_cut_the_clean_up_short():
+    import os
+
+    from graspsim.safety import interrupt_signals, signal_name
+
+    cleaned = []
+    with interrupt_signals():
+        with pytest.raises(KeyboardInterrupt) as first:
+            try:
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(1)  # the signal is raised here
+            finally:
+                os.kill(os.getpid(), signal.SIGTERM)  # sent twice: ignored, the clean-up runs
+                os.kill(os.getpid(), signal.SIGHUP)
+                cleaned.append(True)
+    assert cleaned == [True] and signal_name(first.value) == "SIGTERM"
+    with interrupt_signals():  # a new command (block) takes the next signal again
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGHUP)
+            time.sleep(1)
+
+
+def test_exit_codes_are_128_plus_the_signal():
+    from graspsim.safety import Interrupted, exit_code
+
+    assert exit_code(KeyboardInterrupt()) == 130
+    assert exit_code(Interrupted("kept", "SIGTERM")) == 143
+    assert exit_code(Interrupted("", "SIGHUP")) == 129
+
+
+def test_two_sigterms_5_ms_apart_leave_no_lock_and_no_traceback(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("name: sig\nhands: [bh3]\nobjects: [can_66]\ngrasp_types: [cylindrical]\n"
+                    "seeds: 40\n")
+    out = tmp_path / "res"
+    proc = subprocess.Popen([*GRASPSIM, "experiment", "run", str(spec), "-o", str(out),
+                             "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for(lambda: (out / ".lock").exists(), proc, "the results folder's lock")
+        time.sleep(0.5)  # the workers run their first chunk
+        proc.send_signal(signal.SIGTERM)
+        time.sleep(0.005)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and "interrupted by SIGTERM" in err, err
+    assert not (out / ".lock").exists()
+
+
+def test_a_folder_the_system_refuses_is_one_output_error(tmp_path, monkeypatch):
+    import builtins
+
+    real_open = builtins.open
+
+    def read_only(path, mode="r", *args, **kwargs):
+        if str(path).endswith(".lock"):
+            raise OSError(30, "Read-only file system", str(path))
+        return real_open(path, mode, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "open", read_only)
+    with pytest.raises(OutputError, match="cannot write here .Read-only file system"):
+        with claim_output(tmp_path / "x.png"):
+            pass
+
+
+def test_an_empty_lock_left_by_a_killed_writer_is_stale(tmp_path):
+    import os
+
+    from graspsim.safety import remove_stale_empty_lock
+
+    lock = tmp_path / ".lock"
+    lock.write_text("")
+    assert not remove_stale_empty_lock(lock)  # fresh: its writer may be filling it right now
+    old = time.time() - 60
+    os.utime(lock, (old, old))
+    assert remove_stale_empty_lock(lock) and not lock.exists()
+    lock.write_text(f"{os.getpid()} host")  # a writer's id: the store's own check decides
+    os.utime(lock, (old, old))
+    assert not remove_stale_empty_lock(lock) and lock.exists()
+    lock.write_bytes(b"\xff\xfe garbage")  # unreadable as a writer's id, and old
+    os.utime(lock, (old, old))
+    assert remove_stale_empty_lock(lock)
