@@ -50,23 +50,58 @@ def _scale_hint(extent: float) -> str:
     return "use --scale to convert it to metres"
 
 
-def check_mesh(path: str | Path, scale: float = 1.0) -> MeshCheck:
-    """Read and check a mesh (format, units, degenerate faces, watertight); raise SpecError."""
+def _scale_text(scale) -> str:
+    return " x ".join(f"{v:g}" for v in np.atleast_1d(np.asarray(scale, dtype=float)))
+
+
+def _non_finite_vertex(path: Path) -> str | None:
+    """``vertex K of N is (x, y, z)`` for the first vertex of the file that is NaN or inf
+    (read as it is, before any processing could drop it), else None."""
+    try:
+        raw = trimesh.load(str(path), force="mesh", process=False)
+        vertices = np.asarray(raw.vertices, dtype=float)
+    except Exception:  # noqa: BLE001 - unreadable files are refused by the full load next
+        return None
+    bad = np.flatnonzero(~np.isfinite(vertices).all(axis=1))
+    if not len(bad):
+        return None
+    k = int(bad[0])
+    xyz = ", ".join(f"{v:g}" for v in vertices[k])
+    return f"vertex {k + 1} of {len(vertices)} is ({xyz})"
+
+
+def check_mesh(path: str | Path, scale: float | Sequence[float] = 1.0) -> MeshCheck:
+    """Read and check a mesh (format, units, degenerate faces, watertight); raise SpecError.
+
+    ``scale`` is one factor to metres, or one per axis (x, y, z: a URDF's non-uniform
+    ``<mesh scale>``).
+    """
     path = Path(path)
     if path.suffix.lower() not in MESH_SUFFIXES:
         raise SpecError(path, None, f"unsupported mesh format (use {', '.join(MESH_SUFFIXES)})")
     if not path.is_file():
         raise SpecError(path, None, "no such file")
-    if not (np.isfinite(scale) and scale > 0):
-        raise SpecError(path, "scale", f"must be > 0, got {scale:g}")
+    factors = np.atleast_1d(np.asarray(scale, dtype=float))
+    if factors.shape not in ((1,), (3,)) or not (np.all(np.isfinite(factors))
+                                                 and np.all(factors > 0)):
+        raise SpecError(path, "scale", f"must be > 0 (one factor or one per axis), got "
+                        f"{_scale_text(factors)}")
+    bad = _non_finite_vertex(path)
+    if bad:
+        raise SpecError(path, "vertices", f"{bad}: every coordinate must be a finite number "
+                        "(fix or delete that vertex in a mesh editor)")
     try:
         mesh = load_mesh_file(path)
     except ValueError as exc:
         raise SpecError(path, None, str(exc)) from exc
     if not np.all(np.isfinite(mesh.vertices)):
         raise SpecError(path, "vertices", "non-finite vertex coordinates")
-    mesh.apply_scale(scale)
     notes = []
+    if len(factors) == 3 and not np.allclose(factors, factors[0]):
+        mesh.apply_transform(np.diag([*factors, 1.0]))
+        notes.append(f"scaled {_scale_text(factors)} (x, y, z)")
+    else:
+        mesh.apply_scale(float(factors[0]))
     extent = float(np.max(mesh.extents))
     if extent > MAX_EXTENT:
         raise SpecError(path, "scale", f"bounding box is {extent:.3g} m across, too large for a "
@@ -110,7 +145,7 @@ def import_mesh(
     path: str | Path,
     name: str,
     mass: float,
-    scale: float = 1.0,
+    scale: float | Sequence[float] = 1.0,
     out_dir: str | Path | None = None,
     grasp_types: tuple[str, ...] = (),
     friction: tuple[float, float, float] = DEFAULT_FRICTION,
@@ -135,6 +170,11 @@ def import_mesh(
         if g not in GRASP_TYPES:
             known = ", ".join(GRASP_TYPES)
             raise SpecError("--grasp-type", None, f"unknown {g!r} (known: {known})")
+    shipped = data_dir("objects") / name / MARKER
+    if shipped.is_file() and not overwrite:
+        raise SpecError("--name", None, f"{name!r} is a shipped object: an import of that name "
+                        "would hide it wherever this folder is searched; choose another --name "
+                        "(or --force to shadow the shipped one on purpose)")
     checked = check_mesh(path, scale)
     folder = Path(out_dir) if out_dir else data_dir("objects") / name
     if (folder / MARKER).exists() and not overwrite:

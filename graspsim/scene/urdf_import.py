@@ -64,10 +64,7 @@ def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
     if not shapes:
         raise SpecError(path, f"link {link.name}", "no mesh collision or visual shape to import")
     geom = shapes[0].geometry
-    scale = np.asarray(geom.scale, dtype=float)
-    if not np.allclose(scale, scale[0]):
-        raise SpecError(path, f"link {link.name}.mesh.scale", f"non-uniform scale {list(scale)} "
-                        "is not supported")
+    scale = np.asarray(geom.scale, dtype=float)  # per axis: the mesh is scaled on import
     notes = []
     if mass is None:
         if link.inertial is None:
@@ -78,7 +75,7 @@ def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
     friction, found = _friction(path, link.name)
     if found:
         notes.append("friction from the URDF")
-    spec, mesh_notes = import_mesh(geom.mesh_path, name, mass, scale=float(scale[0]),
+    spec, mesh_notes = import_mesh(geom.mesh_path, name, mass, scale=tuple(float(v) for v in scale),
                                    out_dir=out_dir, grasp_types=grasp_types, friction=friction,
                                    description=f"imported from {path.name}",
                                    overwrite=overwrite, decompose=decompose,
