@@ -37,14 +37,41 @@ def register(subparsers) -> None:
     p.set_defaults(func=_demo)
 
 
+def _hands(text: str) -> tuple[str, ...]:
+    """--hands as names: at least one, none twice."""
+    from graspsim.errors import GraspSimError
+
+    hands = tuple(h.strip() for h in text.split(",") if h.strip())
+    if not hands:
+        raise GraspSimError(f"--hands {text!r}: name at least one hand (e.g. human,bh3,sah)")
+    dup = sorted({h for h in hands if hands.count(h) > 1})
+    if dup:
+        raise GraspSimError(f"--hands: {dup[0]!r} is named twice")
+    return hands
+
+
+def _per_type(args: argparse.Namespace) -> int:
+    """--per-type, capped at the recordings there are (a note says so): none is replayed twice."""
+    import sys
+
+    from graspsim.pipeline.demo import recordings_per_type
+
+    most = max(recordings_per_type(args.recordings).values(), default=0)
+    if 0 < most < args.per_type:
+        print(f"note: --per-type {args.per_type}: the demo recordings hold at most {most} per "
+              f"grasp type; replaying {most} of each", file=sys.stderr)
+        return most
+    return args.per_type
+
+
 def _demo(args: argparse.Namespace) -> int:
     from graspsim.pipeline.demo import run_demo
     from graspsim.safety import claim_output
 
+    hands, per_type = _hands(args.hands), _per_type(args)
     with claim_output(args.out, force=args.force, folder=True,
                       outputs=("results.csv", "demo.rrd")), LiveViewing(args) as live:
-        report = run_demo(out=Path(args.out), per_type=args.per_type,
-                          hands=tuple(h.strip() for h in args.hands.split(",") if h.strip()),
+        report = run_demo(out=Path(args.out), per_type=per_type, hands=hands,
                           classifier=args.classifier, recordings=args.recordings,
                           rrd=not args.no_rrd, progress=not args.quiet, seed=args.seed,
                           live=live.target, announce=live.started)

@@ -18,16 +18,42 @@ def _inspect():
     return inspect
 
 
-def _list(args: argparse.Namespace) -> int:
+def list_rows() -> list[dict]:
+    """One row per hand on the search path, by the name it is found by: its summary, or
+    ``error`` for a hand.yaml that does not load (listed, not fatal), and ``declared_name``
+    when its hand.yaml names it otherwise (``./models/dup`` saying ``name: bh3``)."""
+    from graspsim.errors import GraspSimError
     from graspsim.hands import list_hands, load_hand
 
-    rows = [load_hand(n).summary() for n in list_hands()]
+    rows = []
+    for name in list_hands():
+        try:
+            row = load_hand(name).summary()
+        except GraspSimError as exc:
+            rows.append({"name": name, "error": str(exc)})
+            continue
+        declared = row["name"]
+        row["name"] = name
+        if declared != name:
+            row["declared_name"] = declared
+        rows.append(row)
+    return rows
+
+
+def _list(args: argparse.Namespace) -> int:
+    rows = list_rows()
     if args.json:
         print(json_text(rows))
         return 0
     print(f"{'name':<12} {'dof':>4} {'joints':>7}  fingers")
     for r in rows:
-        print(f"{r['name']:<12} {r['dof']:>4} {r['joints']:>7}  {', '.join(r['fingers'])}")
+        if "error" in r:
+            print(f"{r['name']:<12} {'-':>4} {'-':>7}  broken: {r['error']}")
+            continue
+        line = f"{r['name']:<12} {r['dof']:>4} {r['joints']:>7}  {', '.join(r['fingers'])}"
+        if "declared_name" in r:
+            line += f"  (its hand.yaml says name: {r['declared_name']})"
+        print(line)
     return 0
 
 

@@ -196,6 +196,19 @@ def render_html(name: str, sections: list[Section]) -> str:
 
 
 # ---------------------------------------------------------------------- plots
+#: Figures are written at this resolution (the sizes below are inches: about 1,100 px wide).
+DPI = 150
+#: Units of the sweepable parameters, for the sweep plots' x axis ("" = a pure number).
+PARAMETER_UNITS = {"accel": "m/s²", "lift_speed": "m/s", "lift_height": "m", "hold_time": "s",
+                   "approach_speed": "m/s", "close_max_time": "s", "disturbance_time": "s",
+                   "max_displacement": "m", "max_rotation_deg": "°", "jitter_xy": "m",
+                   "jitter_yaw_deg": "°", "squeeze": "rad", "stall_velocity": "rad/s",
+                   "grip_overshoot": "rad", "effort_scale": "× the motor torque limits",
+                   "friction_scale": "× the object's friction", "grip_safety": "×",
+                   "settle_steps": "steps", "squeeze_steps": "steps", "check_every": "steps"}
+SUCCESS_AXIS = "success rate (%)"
+
+
 def _plt():
     import matplotlib
 
@@ -203,6 +216,18 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _legend_outside(ax, title: str) -> None:
+    """The legend to the right of the plot, never over the data."""
+    ax.legend(title=title, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+              frameon=False)
+
+
+def _save(fig, path: Path) -> Path:
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")  # "tight": the outside legend is kept
+    _plt().close(fig)
+    return path
 
 
 def plot_heatmap(rates: dict[str, dict[str, Rate]], path: Path) -> Path:
@@ -214,21 +239,22 @@ def plot_heatmap(rates: dict[str, dict[str, Rate]], path: Path) -> Path:
     types = [t for t in GRASP_TYPES if any(t in v for v in rates.values())]
     grid = np.array([[rates[h][t].value if t in rates[h] else np.nan for t in types]
                      for h in hands], dtype=float)
-    fig, ax = plt.subplots(figsize=(1.6 * len(types) + 2, 0.8 * len(hands) + 1.5))
+    fig, ax = plt.subplots(figsize=(max(7.5, 1.6 * len(types) + 3), max(4.0, 0.9 * len(hands)
+                                                                         + 2)))
     im = ax.imshow(grid * 100, vmin=0, vmax=100, cmap="RdYlGn", aspect="auto")
     ax.set_xticks(range(len(types)), types, rotation=20)
     ax.set_yticks(range(len(hands)), hands)
+    ax.set_xlabel("grasp type")
+    ax.set_ylabel("hand")
     for i, h in enumerate(hands):
         for j, t in enumerate(types):
             r = rates[h].get(t)
             label = "n/a" if r is None or not r.n else f"{100 * r.value:.0f} %\nn={r.n}"
-            ax.text(j, i, label, ha="center", va="center", fontsize=9)
-    fig.colorbar(im, ax=ax, label="success %")
+            ax.text(j, i, label, ha="center", va="center", fontsize=10)
+    fig.colorbar(im, ax=ax, label=SUCCESS_AXIS)
     ax.set_title("success rate per hand and grasp type")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_bars(rates: dict[str, dict[str, Rate]], path: Path) -> Path:
@@ -239,7 +265,7 @@ def plot_bars(rates: dict[str, dict[str, Rate]], path: Path) -> Path:
     hands = list(rates)
     types = [t for t in GRASP_TYPES if any(t in v for v in rates.values())]
     width = 0.8 / max(1, len(hands))
-    fig, ax = plt.subplots(figsize=(1.5 * len(types) + 2, 3.6))
+    fig, ax = plt.subplots(figsize=(max(7.5, 1.6 * len(types) + 3), 4.8))
     for k, h in enumerate(hands):
         vals, lo, hi = [], [], []
         for t in types:
@@ -253,12 +279,12 @@ def plot_bars(rates: dict[str, dict[str, Rate]], path: Path) -> Path:
         ax.bar(x, vals, width, yerr=[lo, hi], capsize=3, label=h)
     ax.set_xticks(range(len(types)), types, rotation=15)
     ax.set_ylim(0, 105)
-    ax.set_ylabel("success % (Wilson 95 %)")
-    ax.legend()
+    ax.set_xlabel("grasp type")
+    ax.set_ylabel(f"{SUCCESS_AXIS}, bars: Wilson 95 % interval")
+    ax.set_title("success rate per grasp type and hand")
+    _legend_outside(ax, "hand")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_epsilon(frame, path: Path) -> Path:
@@ -267,20 +293,20 @@ def plot_epsilon(frame, path: Path) -> Path:
     hands = _hands_in(frame)
     data = [frame[(frame["hand"] == h) & (frame["force_closure"] == True)]["epsilon"]  # noqa: E712
             .dropna().to_numpy() for h in hands]
-    fig, ax = plt.subplots(figsize=(1.2 * len(hands) + 2.5, 3.4))
+    fig, ax = plt.subplots(figsize=(max(6.5, 1.4 * len(hands) + 3), 4.8))
     ax.boxplot([d if len(d) else [float("nan")] for d in data], tick_labels=hands)
-    ax.set_ylabel("epsilon (force-closure trials)")
+    ax.set_xlabel("hand")
+    ax.set_ylabel("epsilon, Ferrari-Canny L1 (dimensionless, unit contact forces)")
+    ax.set_title("grasp quality of the trials with force closure")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_sweep(frame, param: str, path: Path) -> Path:
     """Success vs one swept parameter, one curve per hand, with Wilson 95 % bars."""
     plt = _plt()
     col = f"param_{param}"
-    fig, ax = plt.subplots(figsize=(5, 3.4))
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for h in _hands_in(frame):
         part = frame[frame["hand"] == h]
         xs, ys, lo, hi = [], [], [], []
@@ -294,14 +320,14 @@ def plot_sweep(frame, param: str, path: Path) -> Path:
             lo.append(100 * (r.value - a))
             hi.append(100 * (b - r.value))
         ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=h)
-    ax.set_xlabel(param)
-    ax.set_ylabel("success % (Wilson 95 %)")
+    unit = PARAMETER_UNITS.get(param, "")
+    ax.set_xlabel(f"{param} ({unit})" if unit else param)
+    ax.set_ylabel(f"{SUCCESS_AXIS}, bars: Wilson 95 % interval")
     ax.set_ylim(-5, 105)
-    ax.legend()
+    ax.set_title(f"success rate against {param}")
+    _legend_outside(ax, "hand")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 # ---------------------------------------------------------------------- the report

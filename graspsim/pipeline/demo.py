@@ -35,10 +35,19 @@ def demo_recordings(per_type: int, folder: str | Path | None = None) -> list[Pat
             subject = subjects[i % len(subjects)]
             files = sorted(subject.glob(f"{grasp_type}_*.csv"))
             if files:
-                picked.append(files[(i // len(subjects) + k) % len(files)])
+                chosen = files[(i // len(subjects) + k) % len(files)]
+                if chosen not in picked:  # each recording once, however many are asked for
+                    picked.append(chosen)
     if not picked:
         raise GraspSimError(f"{root}: no <grasp_type>_NN.csv recordings in its subject folders")
     return picked
+
+
+def recordings_per_type(folder: str | Path | None = None) -> dict[str, int]:
+    """How many recordings of each grasp type the demo folder holds (default: recordings/demo)."""
+    root = Path(folder) if folder else assets.data_dir("recordings") / "demo"
+    subjects = sorted(p for p in root.iterdir() if p.is_dir()) if root.is_dir() else []
+    return {t: sum(len(list(s.glob(f"{t}_*.csv"))) for s in subjects) for t in GRASP_TYPES}
 
 
 def run_demo(out: Path, per_type: int = 3, hands: tuple[str, ...] = ("human", "bh3", "sah"),

@@ -80,8 +80,9 @@ class Report:
         rates = self.success_rates()
         lines.append(f"grasps: {len(self.events)}   recognised correctly: "
                      + ("n/a" if acc is None else f"{acc * 100:.0f} %")
-                     + "   success: " + ", ".join(f"{h} {r * 100:.0f} %" for h, r in
-                                                  rates.items()))
+                     + "   success: " + ", ".join(
+                         f"{h} {r * 100:.0f} %" if r == r else f"{h} n/a (no trials)"
+                         for h, r in rates.items()))
         lines.append(f"frames: {self.frames} (dropped {self.dropped})   "
                      f"wall time: {self.seconds:.1f} s")
         return "\n".join(lines)
