@@ -18,8 +18,12 @@ test: $(STAMP)
 	$(PY) -m ruff check graspsim tests bench
 	$(PY) -m pytest -q
 
+# re-runnable: each run replaces demo-out/results.csv and demo-out/demo.rrd (the demo's own
+# folder, nothing else); `graspsim demo --out DIR` keeps results elsewhere
 demo: $(STAMP)
-	$(VENV)/bin/graspsim demo
+	@echo "make demo: replacing demo-out/results.csv and demo-out/demo.rrd (--force)"
+	$(VENV)/bin/graspsim demo --out demo-out --force
+	@echo "graspsim is at $(VENV)/bin/graspsim (or: source $(VENV)/bin/activate)"
 
 bench: $(STAMP)
 	@for f in bench/*.py; do [ $$f = bench/mutations.py ] && continue; echo "== $$f"; $(PY) $$f || exit 1; done
