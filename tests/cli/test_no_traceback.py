@@ -175,3 +175,20 @@ def test_an_os_error_of_any_command_is_one_line(monkeypatch, capsys):
     monkeypatch.setattr(objects, "_list", refuse)
     assert main(["objects", "list"]) == 2
     assert _one_line(capsys) == "graspsim: error: objects/mug/mug.obj: No space left on device"
+
+
+def test_an_old_empty_lock_is_taken_over_a_fresh_one_refused(results, tmp_path, capsys):
+    import time
+
+    folder = _copy(results, tmp_path / "res")
+    lock = folder / ".lock"
+    lock.write_text("")  # a run killed between creating its lock and writing its pid
+    spec = str(results.parent / "tiny.yaml")
+    assert main(["experiment", "run", spec, "-o", str(folder), "--quiet"]) == 2
+    assert "another run" in _one_line(capsys)  # fresh: its writer may be filling it now
+    old = time.time() - 60
+    os.utime(lock, (old, old))
+    assert main(["experiment", "run", spec, "-o", str(folder), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "named no writer and is old: removed it" in err
+    assert not lock.exists()
