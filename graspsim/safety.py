@@ -10,6 +10,10 @@
   a second one (``kill`` sent twice) cannot cut that closing short and leave a lock behind.
   :func:`exit_code` is the conventional status of a command ended so: 128 + the signal's
   number (SIGINT 130, SIGTERM 143, SIGHUP 129).
+* :func:`remove_stale_empty_lock` clears a pid lock file that names no writer and is old (its
+  writer was killed between creating and filling it), which would otherwise refuse forever.
+* :func:`claim_output` turns the system's refusal (read-only folder, full disk) into one
+  :class:`OutputError` line before any work.
 * :class:`Interrupted` is that interrupt with a note of what was kept, raised again by the
   code that knows ("kept 4 grasps in results.csv; demo.rrd finalised").
 """
