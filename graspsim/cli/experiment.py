@@ -110,6 +110,16 @@ def _check_results_folder(folder: Path) -> None:
                                 f"'key' column); move it out of {folder}")
 
 
+def _clear_stale_lock(folder: Path) -> None:
+    """Remove ``FOLDER/.lock`` when it names no writer and is old (a note says so)."""
+    from graspsim.experiments.store import LOCK
+    from graspsim.safety import remove_stale_empty_lock
+
+    if remove_stale_empty_lock(folder / LOCK):
+        print(f"note: {folder / LOCK} named no writer and is old: removed it (a run killed "
+              "while taking the lock left it)", file=sys.stderr)
+
+
 @contextlib.contextmanager
 def _readable_results(folder: Path) -> Iterator[None]:
     """Turn a results file pyarrow or json cannot read into one line naming the folder."""
@@ -128,16 +138,13 @@ def _run(args: argparse.Namespace) -> int:
 
     from graspsim.experiments.runner import Interrupted, run_experiment
     from graspsim.experiments.spec import load_experiment
-    from graspsim.experiments.store import LOCK
-    from graspsim.safety import interrupt_signals, remove_stale_empty_lock
+    from graspsim.safety import interrupt_signals
 
     out = _folder_arg(args.output, "-o/--output")
     spec = load_experiment(args.spec)
     jobs = _jobs(args)
     _check_results_folder(out)
-    if remove_stale_empty_lock(out / LOCK):
-        print(f"note: {out / LOCK} named no writer and is old: removed it (a run killed while "
-              "taking the lock left it)", file=sys.stderr)
+    _clear_stale_lock(out)
     # the first Ctrl-C/SIGTERM/SIGHUP stops the run cleanly; a second one cannot cut short the
     # closing of the workers and the store (which releases the lock)
     with interrupt_signals((signal.SIGINT, signal.SIGTERM, signal.SIGHUP), Interrupted), \
@@ -209,6 +216,7 @@ def _report(args: argparse.Namespace) -> int:
     out = _folder_arg(args.output, "-o/--output")
     results = Path(args.results)
     _check_results_folder(results)
+    _clear_stale_lock(out)
     with _readable_results(results):
         report = write_report(results, out, rrd_failures=args.rrd_failures, force=args.force)
     if args.json:
