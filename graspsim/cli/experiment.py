@@ -149,10 +149,16 @@ def _run(args: argparse.Namespace) -> int:
     # closing of the workers and the store (which releases the lock)
     with interrupt_signals((signal.SIGINT, signal.SIGTERM, signal.SIGHUP), Interrupted), \
             _readable_results(out):
-        summary = run_experiment(spec, out, jobs=jobs, backend=args.backend,
-                                 address=args.address, force=args.force,
-                                 quiet=args.quiet or args.json, chunk_size=args.chunk,
-                                 handle_signals=False)
+        try:
+            summary = run_experiment(spec, out, jobs=jobs, backend=args.backend,
+                                     address=args.address, force=args.force,
+                                     quiet=args.quiet or args.json, chunk_size=args.chunk,
+                                     handle_signals=False)
+        except Interrupted as exc:  # while the folder was being opened, before any trial
+            from graspsim.safety import Interrupted as Stopped
+
+            raise Stopped(f"no trial run; {out} as it was",
+                          signal.Signals(exc.signum).name) from None
     if args.json:
         print(json.dumps({"folder": str(summary.folder), "total": summary.total,
                           "skipped": summary.skipped, "ran": summary.ran,

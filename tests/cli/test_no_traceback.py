@@ -192,3 +192,23 @@ def test_an_old_empty_lock_is_taken_over_a_fresh_one_refused(results, tmp_path, 
     err = capsys.readouterr().err
     assert "named no writer and is old: removed it" in err
     assert not lock.exists()
+
+
+def test_a_signal_while_the_results_folder_opens_is_one_line(results, tmp_path, monkeypatch,
+                                                             capsys):
+    import signal
+
+    import graspsim.experiments.runner as runner
+
+    real_open = runner.ResultsStore.open
+
+    def open_then_signalled(self, force=False):
+        os.kill(os.getpid(), signal.SIGTERM)  # arrives before the run's own try block
+        return real_open(self, force)
+
+    monkeypatch.setattr(runner.ResultsStore, "open", open_then_signalled)
+    folder = tmp_path / "res"
+    assert main(["experiment", "run", str(results.parent / "tiny.yaml"), "-o", str(folder),
+                 "--quiet"]) == 143
+    assert _one_line(capsys).startswith("graspsim: interrupted (SIGTERM); no trial run")
+    assert not (folder / ".lock").exists()
