@@ -91,8 +91,9 @@ class Report:
         rates = self.success_rates()
         lines.append(f"grasps: {len(self.events)}   recognised correctly: "
                      + ("n/a" if acc is None else f"{acc * 100:.0f} %")
-                     + "   success: " + ", ".join(f"{h} {r * 100:.0f} %" for h, r in
-                                                  rates.items()))
+                     + "   success: " + ", ".join(
+                         f"{h} {r * 100:.0f} %" if r == r else f"{h} n/a (no trials)"
+                         for h, r in rates.items()))
         mapped = self.mapped_success_rates()
         if mapped:
             lines.append("the glove's mapped grasps before refining: " + ", ".join(
