@@ -200,13 +200,6 @@ def render_html(name: str, sections: list[Section]) -> str:
 #: Figures are written at this resolution (the sizes below are inches: about 1,100 px wide).
 DPI = 150
 #: Units of the sweepable parameters, for the sweep plots' x axis ("" = a pure number).
-PARAMETER_UNITS = {"accel": "m/s²", "lift_speed": "m/s", "lift_height": "m", "hold_time": "s",
-                   "approach_speed": "m/s", "close_max_time": "s", "disturbance_time": "s",
-                   "max_displacement": "m", "max_rotation_deg": "°", "jitter_xy": "m",
-                   "jitter_yaw_deg": "°", "squeeze": "rad", "stall_velocity": "rad/s",
-                   "grip_overshoot": "rad", "effort_scale": "× the motor torque limits",
-                   "friction_scale": "× the object's friction", "grip_safety": "×",
-                   "settle_steps": "steps", "squeeze_steps": "steps", "check_every": "steps"}
 SUCCESS_AXIS = "success rate (%)"
 
 
@@ -321,7 +314,10 @@ def plot_sweep(frame, param: str, path: Path) -> Path:
             lo.append(100 * (r.value - a))
             hi.append(100 * (b - r.value))
         ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=h)
-    unit = PARAMETER_UNITS.get(param, "")
+    from graspsim.sim.parameters import PARAMETERS
+
+    unit = PARAMETERS[param].unit if param in PARAMETERS else ""
+    unit = "" if unit == "1" else unit  # a factor: the name says of what
     ax.set_xlabel(f"{param} ({unit})" if unit else param)
     ax.set_ylabel(f"{SUCCESS_AXIS}, bars: Wilson 95 % interval")
     ax.set_ylim(-5, 105)

@@ -50,7 +50,7 @@ def _p(name, unit, low, high, target="trial", integer=False, help=""):
 #: The table. Ranges keep a trial finite and physical (a 0 m/s lift never ends, a
 #: 0-step check never checks); they are wide enough for any protocol of the seed papers.
 PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
-    _p("accel", "m/s^2", 0.0, 500.0, help="disturbance acceleration: force m*a per direction"),
+    _p("accel", "m/s²", 0.0, 500.0, help="disturbance acceleration: force m*a per direction"),
     _p("max_displacement", "m", 1e-4, 0.5, help="object motion relative to the palm allowed"),
     _p("max_rotation_deg", "deg", 0.1, 180.0, help="object rotation relative to the palm allowed"),
     _p("lift_height", "m", 0.0, 1.0, help="how far the palm lifts the object"),

@@ -140,6 +140,10 @@ def load_plan(path: str | os.PathLike, hand=None) -> PlanRecord:
         data = json.loads(path.read_text())
     except FileNotFoundError as exc:
         raise GraspSimError(f"{path}: no such plan file") from exc
+    except IsADirectoryError as exc:
+        raise GraspSimError(f"{path}: a folder, not a plan file") from exc
+    except UnicodeDecodeError as exc:
+        raise SpecError(path, f"byte {exc.start}", "not a text (JSON) plan file") from exc
     except json.JSONDecodeError as exc:
         raise SpecError(path, f"line {exc.lineno}", f"not valid JSON ({exc.msg})") from exc
     if not isinstance(data, dict):

@@ -318,13 +318,12 @@ def _from_file(path: Path, hand, obj, grasp_type: str, source: str) -> ResolvedP
                         dict(record.search))
 
 
-def _rule(world, request: TrialRequest) -> ResolvedPlan:
-    from graspsim.sim.planner import plan_grasp
+def _rule(hand, obj, request: TrialRequest) -> ResolvedPlan:
+    from graspsim.sim.planner import rule_plan
 
-    plan = plan_grasp(world, request.grasp_type,
-                      None if request.preshape is None else dict(request.preshape),
-                      None if request.closed is None else dict(request.closed))
-    world.reset()
+    plan = rule_plan(hand, obj, request.grasp_type,
+                     None if request.preshape is None else dict(request.preshape),
+                     None if request.closed is None else dict(request.closed))
     return ResolvedPlan(plan, "rule", plan_id(plan))
 
 
@@ -358,13 +357,13 @@ def choose_plan(request: TrialRequest, world, book: PlanBook | None = None) -> R
     if isinstance(source, GraspPlan):
         return ResolvedPlan(source, "given", plan_id(source))
     if source == "rule":
-        return _rule(world, request)
+        return _rule(hand, obj, request)
     if source in ("library", "library+search"):
         found = _library(hand, obj, request.grasp_type)
         if found is not None:
             return found
         if source == "library":
-            return _rule(world, request)
+            return _rule(hand, obj, request)
     if source in SEARCHING:
         book = book if book is not None else PlanBook()
         kind = "glove" if source == "glove" else "search"

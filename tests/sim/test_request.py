@@ -185,7 +185,7 @@ def test_trial_cli_plan_sources_and_set(capsys):
     assert "lift_speed" in capsys.readouterr().err
     assert main(["trial", "--parameters"]) == 0
     table = capsys.readouterr().out
-    assert all(name in table for name in PARAMETERS) and "m/s^2" in table
+    assert all(name in table for name in PARAMETERS) and "m/s²" in table
 
 
 def test_choose_plan_refuses_a_type_the_hand_lacks():
@@ -211,3 +211,12 @@ def test_a_plan_posture_outside_the_joint_limits_is_refused(tmp_path):
         ok = dataclasses.replace(record, closed={**record.closed,
                                                  name: hand.joint(name).upper})
         assert load_plan(save_plan(ok, tmp_path / "ok.json"), hand).closed[name] == ok.closed[name]
+
+
+def test_trial_plan_of_a_binary_file_or_a_folder_is_one_line(tmp_path, capsys):
+    binary = tmp_path / "bin.json"
+    binary.write_bytes(bytes(range(128, 256)) * 3)
+    for plan in (binary, tmp_path):
+        assert main(["trial", "--plan", str(plan)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and str(plan) in err and "Traceback" not in err
