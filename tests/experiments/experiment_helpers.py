@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 
 #: columns that legitimately differ between two runs of the same trials
-VOLATILE = ("wall_time_s", "experiment", "spec_hash")
+VOLATILE = ("wall_time_s", "experiment", "spec_hash", "experiment_hash")
 
 
 def write_spec(folder: Path, name: str = "tiny", **fields) -> Path:

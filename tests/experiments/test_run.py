@@ -51,13 +51,13 @@ def test_rerun_skips_stored_keys_and_another_spec_needs_force(spec_file, tmp_pat
     out = tmp_path / "r"
     first = run_experiment(load_experiment(spec_file(seeds=1)), out, quiet=True)
     parts = sorted(p.name for p in out.glob("part-*.parquet"))
-    grown = load_experiment(spec_file(seeds=2))
+    other = load_experiment(spec_file(seeds=2, trial={"accel": 5.0}))  # not a grown spec
     with pytest.raises(GraspSimError, match="another experiment.*--force"):
-        run_experiment(grown, out, quiet=True)
+        run_experiment(other, out, quiet=True)
     again = run_experiment(load_experiment(spec_file(seeds=1)), out, quiet=True)
     assert (first.ran, again.ran, again.skipped) == (1, 0, 1)
     assert sorted(p.name for p in out.glob("part-*.parquet")) == parts
-    replaced = run_experiment(grown, out, force=True, quiet=True)
+    replaced = run_experiment(other, out, force=True, quiet=True)
     assert replaced.ran == 2 and len(read_results(out)) == 2
 
 
