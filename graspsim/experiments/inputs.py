@@ -21,7 +21,6 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from graspsim import __version__
 from graspsim.errors import GraspSimError
 
 #: Folders of a hand that are not read by every trial of the hand (plans are per key).
@@ -146,11 +145,12 @@ def _row_hash(hand: str, obj: str, plan: str, version: str) -> str:
 class Fingerprints:
     """The input groups of an experiment's keys and each key's ``inputs_hash``."""
 
-    def __init__(self, spec, keys, version: str = __version__):
+    def __init__(self, spec, keys, version: str | None = None):
+        import graspsim
         from graspsim.hands import load_hand
         from graspsim.scene import load_object
 
-        self.version = version
+        self.version = version = version or graspsim.__version__
         self.groups: dict[str, InputGroup] = {}
         self.combos: dict[str, tuple[str, str, str, str]] = {}  # inputs_hash -> group hashes
         self._of_key: dict[str, str] = {}
