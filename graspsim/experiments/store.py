@@ -60,7 +60,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pyarrow as pa
-import pyarrow.parquet as pq
 
 from graspsim import __version__
 from graspsim.errors import GraspSimError
