@@ -6,19 +6,11 @@ import sys
 import time
 
 import pytest
+from store_helpers import alive
 
 from graspsim.experiments.orphans import die_with_parent
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
-
-
-def alive(pid: int) -> bool:
-    """Whether a process runs (a zombie waiting for init to reap it does not count)."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            return f.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
-    except FileNotFoundError:
-        return False
 
 
 def _orphan(**kw) -> tuple[int, int]:

@@ -8,7 +8,7 @@ import sys
 import time
 
 import pytest
-from test_orphans import alive
+from store_helpers import alive
 
 from graspsim.experiments import executors
 
