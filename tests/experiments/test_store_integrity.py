@@ -209,3 +209,21 @@ def test_failed_rows_are_retried_on_the_next_run_and_the_summary_says_so(spec_fi
     assert (second.ran, second.retried, second.failed) == (1, 1, 0)
     assert "1 failed trial(s) of earlier runs retried" in second.text()
     assert (read_results(out)["status"] == "ok").all()
+
+
+# ---------------------------------------------------------------- the folder itself
+def test_an_empty_lock_left_by_a_killed_writer_is_taken_over(spec_file, tmp_path):
+    import os
+
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / ".lock").write_text("")  # killed between creating the lock and writing its pid
+    os.utime(out / ".lock", (1, 1))
+    assert _run(spec_file(seeds=1), out).ran == 1 and not (out / ".lock").exists()
+
+
+def test_an_output_that_is_a_file_is_one_line(spec_file, tmp_path, capsys):
+    target = tmp_path / "results.txt"
+    target.write_text("mine")
+    line = refusal(capsys, ["experiment", "run", str(spec_file(seeds=1)), "-o", str(target)])
+    assert str(target) in line and target.read_text() == "mine"
