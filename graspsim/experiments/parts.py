@@ -35,9 +35,9 @@ class CorruptPart(GraspSimError):
 class ForeignPart(GraspSimError):
     """A readable part that another experiment (or another program) wrote."""
 
-    def __init__(self, path: Path, why: str):
+    def __init__(self, path: Path, why: str, advice: str | None = None):
         self.path = path
-        super().__init__(f"{path}: {why}; move it out of {path.parent}")
+        super().__init__(f"{path}: {why}; {advice or f'move it out of {path.parent}'}")
 
 
 def read_part(path: Path) -> pa.Table:

@@ -390,8 +390,9 @@ class ResultsStore:
                 outside = [k for k in keys if k not in expected]
                 if outside:
                     raise ForeignPart(part, f"holds {len(outside)} trial(s) this spec does not "
-                                            f"list (e.g. {outside[0]}); it belongs to another "
-                                            f"version of this experiment")
+                                            f"list (e.g. {outside[0]})",
+                                      "a larger version of this experiment wrote them: run "
+                                      "that spec, or choose another output folder")
             columns = zip(keys, table.column("inputs_hash").to_pylist(),
                           table.column("status").to_pylist(), strict=True)
             for index, (key, inputs, status) in enumerate(columns):
