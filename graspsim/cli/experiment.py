@@ -40,6 +40,11 @@ def register(subparsers) -> None:
                    help="trials per task, all of one (hand, object) (default 10)")
     q.add_argument("--force", action="store_true",
                    help="replace a results folder holding another experiment")
+    q.add_argument("--rerun-changed", action="store_true",
+                   help="re-run exactly the stored trials whose input files (hand, object, "
+                        "plan files, graspsim version) changed, instead of refusing")
+    q.add_argument("--yes", action="store_true",
+                   help="run a spec of more than 100,000 trials (refused without it)")
     q.add_argument("--quiet", action="store_true", help="no progress bar")
     q.add_argument("--json", action="store_true", help="print the summary as JSON only")
     q.set_defaults(func=_run)
@@ -153,7 +158,8 @@ def _run(args: argparse.Namespace) -> int:
             summary = run_experiment(spec, out, jobs=jobs, backend=args.backend,
                                      address=args.address, force=args.force,
                                      quiet=args.quiet or args.json, chunk_size=args.chunk,
-                                     handle_signals=False)
+                                     handle_signals=False, rerun_changed=args.rerun_changed,
+                                     large=args.yes)
         except Interrupted as exc:  # while the folder was being opened, before any trial
             from graspsim.safety import Interrupted as Stopped
 
@@ -164,7 +170,10 @@ def _run(args: argparse.Namespace) -> int:
                           "skipped": summary.skipped, "ran": summary.ran,
                           "failed": summary.failed, "seconds": round(summary.seconds, 3),
                           "trials_per_s": round(summary.rate, 4),
-                          "interrupted": summary.interrupted}))
+                          "interrupted": summary.interrupted, "retried": summary.retried,
+                          "changed": summary.changed, "notes": summary.notes,
+                          "planned": summary.planned, "plan_failed": summary.plan_failed,
+                          "planning_s": round(summary.planning_s, 3)}))
     else:
         print(summary.text(), file=sys.stderr if summary.interrupted else sys.stdout)
     if summary.interrupted:

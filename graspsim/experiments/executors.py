@@ -132,10 +132,13 @@ def _run(chunk) -> list[dict]:
 
 
 def _worker_init() -> None:
-    """Workers leave signals to the parent, which ends them."""
+    """Workers leave signals to the parent, which ends them, and die with it."""
+    from graspsim.experiments.orphans import die_with_parent
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGHUP, signal.SIG_DFL)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent()
 
 
 # ---------------------------------------------------------------------- executors

@@ -43,6 +43,8 @@ _TOP_KEYS = ("name", "description", "hands", "objects", "grasp_types", "seeds", 
              "trial", "plan", "search")
 #: Plan sources a spec may name (sim/request.py; ``glove`` needs a glove, files a case each).
 PLANS: tuple[str, ...] = ("rule", "library", "search", "library+search")
+#: The most seeds a spec may list (a count beyond it is a typo, not an experiment).
+MAX_SEEDS = 100_000
 #: SearchConfig fields a spec's ``search:`` may set (positive integers).
 SEARCH_FIELDS: tuple[str, ...] = ("budget", "population", "top_k", "seeds")
 
@@ -191,8 +193,8 @@ def _seeds(source: Path, value) -> tuple[int, ...]:
     if isinstance(value, bool):
         raise SpecError(source, "seeds", "expected a count or a list of seed indices")
     if isinstance(value, int):
-        if value < 1:
-            raise SpecError(source, "seeds", f"expected a count >= 1, got {value}")
+        if not 1 <= value <= MAX_SEEDS:
+            raise SpecError(source, "seeds", f"expected a count 1..{MAX_SEEDS}, got {value}")
         return tuple(range(value))
     if isinstance(value, list) and value:
         for k, s in enumerate(value):
@@ -307,6 +309,18 @@ def load_experiment(path: str | os.PathLike) -> ExperimentSpec:
             source = shipped
     source = source.resolve()
     return parse_experiment(read_yaml_mapping(source, "experiment"), source)
+
+
+def trial_count(spec: ExperimentSpec) -> int:
+    """How many trials the spec holds, without listing them."""
+    from graspsim.scene import load_object
+
+    combos = 1
+    for values in spec.sweep.values():
+        combos *= len(values)
+    types = sum(len(spec.grasp_types or load_object(spec.objects[o]).grasp_types)
+                for o in spec.objects)
+    return len(spec.hands) * types * combos * len(spec.seeds)
 
 
 def expand(spec: ExperimentSpec) -> list[TrialKey]:

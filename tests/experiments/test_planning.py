@@ -132,3 +132,14 @@ def test_planning_resumes_after_kill_without_replanning_finished_cases(spec_file
     assert summary.planned == 3 - len(kept)
     assert {p.name: p.stat().st_mtime_ns for p in plans.glob("*.json") if p.name in kept} == kept
     assert len(list(plans.glob("*.json"))) == 3 and summary.stored == 3
+
+
+def test_a_spec_over_the_size_limit_asks_for_yes(spec_file, tmp_path, capsys):
+    from graspsim.experiments.spec import trial_count
+
+    path = spec_file(seeds=100_000, sweep={"accel": [1.0, 2.0]})
+    assert trial_count(load_experiment(path)) == 200_000
+    assert main(["experiment", "run", str(path), "-o", str(tmp_path / "r"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "200,000 trials" in err and "--yes" in err and err.count("\n") == 1
+    assert not (tmp_path / "r").exists() or not list((tmp_path / "r").glob("part-*"))
