@@ -35,7 +35,7 @@ class Chunk:
     trial: tuple[tuple[str, float], ...]  # fixed parameter values of the spec (``trial:``)
     context: tuple[tuple[str, str], ...]  # experiment name and spec hash
     plan: str = "rule"  # the spec's plan source (PLANS in experiments/spec.py)
-    plans: str = ""  # the results folder's plans/ (searched plans), for searching sources
+    plans: str = ""  # the results folder's _plans/ (searched plans), for searching sources
 
     def split(self) -> list[Chunk]:
         """One chunk per trial."""

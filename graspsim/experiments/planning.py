@@ -1,5 +1,6 @@
 """An experiment's planning phase: each (hand, object, grasp type) a searching plan source
-needs is planned once, into the results folder's ``plans/``, before its trials run.
+needs is planned once, into the results folder's ``_plans/``, before its trials run (the
+leading ``_`` keeps ``pandas.read_parquet(FOLDER)`` from reading the plans as data).
 
 A case is planned by the trial request's door (``sim/request.py``: a PlanBook on the folder),
 with the search seed derived from the case's names, on the same pool or Ray cluster as the
@@ -15,8 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from graspsim.experiments.spec import ExperimentSpec, TrialKey
-
-PLANS_DIR = "plans"
+from graspsim.experiments.store import PLANS_DIR
 
 
 @dataclass(frozen=True)
@@ -27,7 +27,7 @@ class PlanChunk:
     object: str  # what load_object is given
     grasp_type: str
     source: str  # the spec's plan source (search or library+search)
-    folder: str  # the results folder's plans/
+    folder: str  # the results folder's _plans/
     search: tuple[tuple[str, int], ...]  # SearchConfig overrides of the spec
     trial: tuple[tuple[str, float], ...]  # fixed parameter values (stage 2 runs with them)
 

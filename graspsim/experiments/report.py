@@ -18,7 +18,7 @@ from pathlib import Path
 
 from graspsim.errors import GraspSimError
 from graspsim.experiments.spec import TrialKey
-from graspsim.experiments.store import FolderLock, read_manifest, read_results
+from graspsim.experiments.store import PLANS_DIR, FolderLock, read_manifest, read_results
 from graspsim.types import GRASP_TYPES
 
 Z95 = 1.959963984540054
@@ -339,7 +339,7 @@ def planning_section(frame, results: Path) -> Section | None:
         text.append(f"{h}: " + ", ".join(f"{n} trials with {src} plans"
                                         for src, n in sorted(counts.items())))
     rows = []
-    for path in sorted((results / "plans").glob("*.json")):
+    for path in sorted((results / PLANS_DIR).glob("*.json")):
         try:
             data = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError):

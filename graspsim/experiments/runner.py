@@ -24,9 +24,9 @@ from graspsim import __version__
 from graspsim.errors import GraspSimError
 from graspsim.experiments.executors import make_chunks, make_executor
 from graspsim.experiments.inputs import Fingerprints, experiment_hash
-from graspsim.experiments.planning import PLANS_DIR, plan_chunks
+from graspsim.experiments.planning import plan_chunks
 from graspsim.experiments.spec import ExperimentSpec, expand, trial_count
-from graspsim.experiments.store import ResultsStore, schema
+from graspsim.experiments.store import PLANS_DIR, ResultsStore, schema
 
 #: Trials above which a run asks for --yes (a typo in seeds or a sweep is caught first).
 LARGE_EXPERIMENT = 100_000

@@ -16,7 +16,7 @@ values). The schema::
     plan: rule                   # rule | library | search | library+search (sim/request.py):
                                  # library: the hand's shipped plans (models/<hand>/plans/)
                                  # where they exist, rules elsewhere; search: every case
-                                 # planned once in the results folder's plans/; library+search:
+                                 # planned once in the results folder's _plans/; library+search:
                                  # shipped plans where they exist, searched elsewhere
     search: {budget: 480}        # optional SearchConfig overrides of the planning
 

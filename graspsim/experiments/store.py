@@ -48,7 +48,7 @@ Schema (one row per trial; units in the column names):
 ``wall_time_s``
 ``plan_source``, ``plan_id``,         where the trial's plan came from (rule, library,
 ``plan_file``                         search; sim/request.py), its content hash and its file
-                                      (a library plan, or a searched one in ``plans/``)
+                                      (a library plan, or a searched one in ``_plans/``)
 ``replay``                            the one ``graspsim trial`` command that re-runs the row
 ``error``                             error text of a failed row, else ``""``
 ====================================  ======================================================
@@ -81,6 +81,8 @@ from graspsim.experiments.parts import (
 from graspsim.safety import remove_stale_empty_lock
 
 MANIFEST = "_experiment.json"
+#: the searched plans of the run (experiments/planning.py); "_" keeps pyarrow from reading them
+PLANS_DIR = "_plans"
 LOCK = ".lock"
 PART_GLOB = "part-*.parquet"
 #: Disturbance directions as column prefixes.
@@ -347,7 +349,7 @@ class ResultsStore:
         return False
 
     def _clear(self) -> None:
-        plans = sorted((self.root / "plans").glob("*.json"))  # searched plans of the old run
+        plans = sorted((self.root / PLANS_DIR).glob("*.json"))  # searched plans of the old run
         for p in [*self.parts(), *plans, self.root / MANIFEST]:
             p.unlink(missing_ok=True)
 
@@ -498,7 +500,9 @@ def read_manifest(root: str | os.PathLike) -> dict:
     try:
         data = json.loads(path.read_text())
     except json.JSONDecodeError as exc:
-        raise GraspSimError(f"{path}: line {exc.lineno}: not valid JSON ({exc.msg})") from None
+        raise GraspSimError(f"{path}: line {exc.lineno}: not valid JSON ({exc.msg}); a run "
+                            f"cut short? 'experiment run ... --force' starts the folder over")\
+            from None
     except (OSError, UnicodeDecodeError) as exc:
         raise GraspSimError(f"{path}: cannot read it ({exc})") from None
     if not isinstance(data, dict):

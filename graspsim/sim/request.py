@@ -14,7 +14,7 @@ a plan file path    that file (it must be for this hand, object and grasp type)
 
 A :class:`~graspsim.sim.planner.GraspPlan` may stand in for the source (the planner's stage 2
 verifying its own candidates). Searched plans are kept by a :class:`PlanBook`, in memory or in
-a folder of plan files (an experiment's ``plans/``).
+a folder of plan files (an experiment's ``_plans/``).
 """
 
 from __future__ import annotations

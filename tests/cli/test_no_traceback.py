@@ -202,9 +202,9 @@ def test_a_signal_while_the_results_folder_opens_is_one_line(results, tmp_path, 
 
     real_open = runner.ResultsStore.open
 
-    def open_then_signalled(self, force=False):
+    def open_then_signalled(self, *args, **kwargs):
         os.kill(os.getpid(), signal.SIGTERM)  # arrives before the run's own try block
-        return real_open(self, force)
+        return real_open(self, *args, **kwargs)
 
     monkeypatch.setattr(runner.ResultsStore, "open", open_then_signalled)
     folder = tmp_path / "res"

@@ -27,7 +27,7 @@ def test_search_plans_each_case_once_and_every_row_uses_it(spec_file, tmp_path):
     summary = run_experiment(spec, out, quiet=True)
     assert summary.planned == 1 and summary.plan_failed == 0 and summary.ran == 4
     assert "1 cases planned" in summary.text()
-    plans = sorted((out / "plans").glob("*.json"))
+    plans = sorted((out / "_plans").glob("*.json"))
     assert [p.name for p in plans] == ["bh3__can_66__cylindrical.json"]
     rows = read_results(out)
     assert set(rows["plan_source"]) == {"search"}
@@ -116,7 +116,7 @@ def test_planning_resumes_after_kill_without_replanning_finished_cases(spec_file
            "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
-    plans = out / "plans"
+    plans = out / "_plans"
     try:
         deadline = time.monotonic() + 240
         while not list(plans.glob("*.json")):  # synchronised on what the run has written

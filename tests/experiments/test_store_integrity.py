@@ -188,16 +188,16 @@ def test_a_stored_key_is_never_written_again(spec_file, tmp_path):
 # ---------------------------------------------------------------- failed rows
 def test_failed_rows_are_retried_on_the_next_run_and_the_summary_says_so(spec_file, tmp_path,
                                                                          monkeypatch):
-    import graspsim.sim.trial as trial
+    import graspsim.sim.request as trial  # the door runs the protocol's run_trial
 
     original = trial.run_trial
     calls = {"n": 0}
 
-    def flaky(world, grasp_type, **kw):
+    def flaky(world, grasp_type, plan, **kw):
         calls["n"] += 1
         if calls["n"] == 1:
             raise RuntimeError("solver exploded")
-        return original(world, grasp_type, **kw)
+        return original(world, grasp_type, plan, **kw)
 
     monkeypatch.setattr(trial, "run_trial", flaky)
     out = tmp_path / "r"

@@ -61,8 +61,6 @@ def _pending(tmp_path, packaging):
     return entry, _import(entry, tmp_path / "files", tmp_path / "objects")
 
 
-@pytest.mark.xfail(strict=True, reason="objects import refuses a non-uniform URDF mesh scale "
-                   "(scene/urdf_import.py); remove this mark once it is taken")
 def test_non_uniform_urdf_scale_imports_at_its_true_size(tmp_path):
     entry, (code, _, err) = _pending(tmp_path, "urdf_nonuniform")
     assert code == 0, err
