@@ -70,11 +70,12 @@ def _non_finite_vertex(path: Path) -> str | None:
     return f"vertex {k + 1} of {len(vertices)} is ({xyz})"
 
 
-def check_mesh(path: str | Path, scale: float | Sequence[float] = 1.0) -> MeshCheck:
+def check_mesh(path: str | Path, scale: float | Sequence[float] = 1.0,
+               rpy: Sequence[float] | None = None) -> MeshCheck:
     """Read and check a mesh (format, units, degenerate faces, watertight); raise SpecError.
 
     ``scale`` is one factor to metres, or one per axis (x, y, z: a URDF's non-uniform
-    ``<mesh scale>``).
+    ``<mesh scale>``); ``rpy`` turns the scaled mesh as a URDF shape's ``<origin rpy>`` does.
     """
     path = Path(path)
     if path.suffix.lower() not in MESH_SUFFIXES:
@@ -102,6 +103,14 @@ def check_mesh(path: str | Path, scale: float | Sequence[float] = 1.0) -> MeshCh
         notes.append(f"scaled {_scale_text(factors)} (x, y, z)")
     else:
         mesh.apply_scale(float(factors[0]))
+    if rpy is not None and np.any(np.abs(np.asarray(rpy, dtype=float)) > 0):
+        from graspsim.model.transforms import rpy_to_matrix
+
+        turn = np.eye(4)
+        turn[:3, :3] = rpy_to_matrix(rpy)
+        mesh.apply_transform(turn)
+        notes.append("turned by the URDF shape's origin rpy "
+                     + " ".join(f"{float(v):g}" for v in rpy))
     extent = float(np.max(mesh.extents))
     if extent > MAX_EXTENT:
         raise SpecError(path, "scale", f"bounding box is {extent:.3g} m across, too large for a "
@@ -154,6 +163,7 @@ def import_mesh(
     overwrite: bool = False,
     decompose: Decomposer | None = None,
     allow_concave: bool = False,
+    rpy: Sequence[float] | None = None,
 ) -> tuple[ObjectSpec, tuple[str, ...]]:
     """Check a mesh, decompose it if concave, write object.yaml + URDF; returns (spec, notes).
 
@@ -175,7 +185,7 @@ def import_mesh(
         raise SpecError("--name", None, f"{name!r} is a shipped object: an import of that name "
                         "would hide it wherever this folder is searched; choose another --name "
                         "(or --force to shadow the shipped one on purpose)")
-    checked = check_mesh(path, scale)
+    checked = check_mesh(path, scale, rpy)
     folder = Path(out_dir) if out_dir else data_dir("objects") / name
     if (folder / MARKER).exists() and not overwrite:
         raise SpecError(folder / MARKER, None, "already exists (use --force to replace it)")

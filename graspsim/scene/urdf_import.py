@@ -63,7 +63,7 @@ def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
     shapes = [s for s in (*link.collisions, *link.visuals) if s.geometry.type == "mesh"]
     if not shapes:
         raise SpecError(path, f"link {link.name}", "no mesh collision or visual shape to import")
-    geom = shapes[0].geometry
+    geom = shapes[0].geometry  # scaled, then turned by its origin rpy, as the URDF places it
     scale = np.asarray(geom.scale, dtype=float)  # per axis: the mesh is scaled on import
     notes = []
     if mass is None:
@@ -79,7 +79,7 @@ def import_urdf_object(path: str | Path, name: str, mass: float | None = None,
                                    out_dir=out_dir, grasp_types=grasp_types, friction=friction,
                                    description=f"imported from {path.name}",
                                    overwrite=overwrite, decompose=decompose,
-                                   allow_concave=allow_concave)
+                                   allow_concave=allow_concave, rpy=geom.rpy)
     if link.inertial is not None:
         given = np.asarray(link.inertial.inertia, dtype=float)
         ours = np.asarray(spec.inertia, dtype=float)

@@ -68,9 +68,6 @@ def test_non_uniform_urdf_scale_imports_at_its_true_size(tmp_path):
     assert np.allclose(spec.size, entry["size_m"], atol=0.0005)
 
 
-@pytest.mark.xfail(strict=True, reason="objects import ignores the URDF geometry's origin rpy "
-                   "(scene/urdf_import.py): a y-up mesh turned upright by its URDF lies on "
-                   "its side; remove this mark once the origin is applied")
 def test_urdf_origin_rpy_is_applied(tmp_path):
     entry, (code, _, err) = _pending(tmp_path, "urdf_rpy")
     assert code == 0, err
