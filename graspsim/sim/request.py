@@ -336,38 +336,43 @@ def _library(hand, obj, grasp_type: str) -> ResolvedPlan | None:
     return _from_file(path, hand, obj, grasp_type, "library")
 
 
+def plan_kind(source: str | GraspPlan, hand, obj, grasp_type: str) -> str:
+    """What a plan source gives this case: ``given``, ``rule``, ``library``, ``search``,
+    ``glove`` or ``file`` (the one place a source is decided; nothing is computed)."""
+    from graspsim.sim.plan_file import plan_path
+
+    if isinstance(source, GraspPlan):
+        return "given"
+    if source in ("library", "library+search"):
+        if plan_path(hand, obj.name, grasp_type).exists():
+            return "library"
+        return "rule" if source == "library" else "search"
+    if source in ("rule", "search", "glove"):
+        return source
+    return "file"
+
+
 def needs_search(source: str, hand, obj, grasp_type: str) -> bool:
     """Whether ``source`` would search this case (no shipped plan stands in for it)."""
-    if source == "search":
-        return True
-    if source == "library+search":
-        from graspsim.sim.plan_file import plan_path
-
-        return not plan_path(hand, obj.name, grasp_type).exists()
-    return False
+    return plan_kind(source, hand, obj, grasp_type) == "search"
 
 
 def choose_plan(request: TrialRequest, world, book: PlanBook | None = None) -> ResolvedPlan:
-    """The plan of a request in ``world`` (which holds its hand and object): the one place
-    a plan source becomes a plan."""
+    """The plan of a request in ``world`` (which holds its hand and object): where a plan
+    source becomes a plan (``plan_kind`` says which kind)."""
     hand, obj, source = world.hand, world.object, request.plan
     if request.grasp_type not in hand.grasps:
         raise UnknownNameError(f"grasp type of hand {hand.name}", request.grasp_type,
                                list(hand.grasps))
-    if isinstance(source, GraspPlan):
+    kind = plan_kind(source, hand, obj, request.grasp_type)
+    if kind == "given":
         return ResolvedPlan(source, "given", plan_id(source))
-    if source == "rule":
+    if kind == "rule":
         return _rule(hand, obj, request)
-    if source in ("library", "library+search"):
-        found = _library(hand, obj, request.grasp_type)
-        if found is not None:
-            return found
-        if source == "library":
-            return _rule(hand, obj, request)
-    if source in SEARCHING:
+    if kind == "library":
+        return _library(hand, obj, request.grasp_type)
+    if kind in ("search", "glove"):
         book = book if book is not None else PlanBook()
-        kind = "glove" if source == "glove" else "search"
-
         return book.searched(world, request, kind, stage2_trials(request, world))
     return _from_file(Path(check_plan_source(source)), hand, obj, request.grasp_type, "file")
 

@@ -41,14 +41,14 @@ def test_search_plans_each_case_once_and_every_row_uses_it(spec_file, tmp_path):
 
 
 def test_library_plus_search_searches_only_where_no_shipped_plan_exists(spec_file, tmp_path):
-    spec = load_experiment(spec_file(hands=["sah"], objects=["pen_cap", "sphere_25"],
+    spec = load_experiment(spec_file(hands=["sah"], objects=["pen_cap", "box_70"],
                                      grasp_types=["chuck"], seeds=1, plan="library+search",
                                      search=TINY))
     from graspsim.hands import load_hand
     from graspsim.sim.plan_file import plan_path
 
-    shipped = {o: plan_path(load_hand("sah"), o, "chuck").exists()
-               for o in ("pen_cap", "sphere_25")}
+    shipped = {o: plan_path(load_hand("sah"), o, "chuck").exists() for o in ("pen_cap", "box_70")}
+    assert shipped == {"pen_cap": True, "box_70": False}
     out = tmp_path / "r"
     summary = run_experiment(spec, out, quiet=True)
     assert summary.planned == sum(not v for v in shipped.values())
