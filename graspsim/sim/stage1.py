@@ -1,0 +1,461 @@
+"""Stage 1 of the grasp search in numpy: place, cast, auto-grasp and score a batch of candidates.
+
+No physics engine: the hand's links come from batched forward kinematics
+(``hands/kinematics.py``), its collision shapes are spheres (``hands/collision.py``) and the
+object is a signed distance field (``scene/distance.py``); the table is the plane z = 0.
+For a batch of candidates x (see ``sim/search.py``) the pre-shaped hand starts ``cast_back``
+behind the prior palm pose on its (tilted, shifted) approach line and moves along it until it
+first touches the object or the table: the table by a closed form, the object by sphere
+tracing (each step moves the hand by its clearance, a lower bound, so it never passes through
+the object). It is backed off by ``x[5]``. Each moving finger then closes alone along its
+pre-shape -> closed line, in ``close_steps`` coarse steps and ``bisect_steps`` bisections, until
+its links come within ``contact_distance`` of the object (GraspIt's auto-grasp; fingers move
+independently, so all fingers of all candidates close in the same passes). The contacts (one per
+collision shape within the contact distance: the surface point under the shape and the field's
+normal) are scored with the epsilon metric of ``sim/quality.py`` plus the named terms of
+``SCORE_TERMS``, each weighted by a ``SearchConfig`` field. A candidate that cannot be placed
+carries a ``reason`` instead of a score.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from graspsim.errors import SimulationError
+from graspsim.hands.collision import hand_collision_model
+from graspsim.hands.kinematics import HandKinematics
+from graspsim.mapping.posture_space import PostureSpace, posture_space
+from graspsim.scene.distance import ObjectDistanceField
+from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
+from graspsim.sim.quality import grasp_quality
+
+if TYPE_CHECKING:
+    from graspsim.sim.search import SearchConfig
+
+POSE_DIMS = 6
+PRECISION = ("chuck", "lateral_pinch")
+
+#: score terms: name -> (the SearchConfig weight field, sign in the score)
+SCORE_TERMS: dict[str, tuple[str, float]] = {
+    "epsilon": ("weight_epsilon", 1.0),  # epsilon of the contacts (0 without force closure)
+    "force_closure": ("weight_force_closure", 1.0),  # 1 with force closure
+    "contacts": ("weight_contacts", 1.0),  # fingers that touch
+    "gap": ("weight_gap", -1.0),  # m: summed distance of the fingers that do not touch
+    "penetration": ("weight_penetration", -1.0),  # m: deepest contact inside the object
+    "joint_limit": ("weight_joint_limit", -1.0),  # 1 when a joint ends within limit_margin
+    "back_off": ("weight_back_off", -1.0),  # m the hand was backed off after the cast
+}
+
+#: why a candidate was rejected
+REJECT_START_OBJECT = "collides with the object at the start of the cast"
+REJECT_START_TABLE = "collides with the table at the start of the cast"
+REJECT_CLOSED_TABLE = "collides with the table once the fingers close"
+
+
+@dataclass
+class Candidate:
+    """One stage-1 candidate: its x, score terms and plan, or the reason it was rejected.
+
+    ``source`` is ``search`` for a searched candidate and ``rule`` for the rule's own plan
+    (which has no x, no terms and no stage-1 score).
+    """
+
+    x: np.ndarray | None
+    score: float
+    epsilon: float
+    touching: tuple[str, ...]
+    plan: GraspPlan | None
+    terms: dict[str, float] = field(default_factory=dict)
+    reason: str | None = None
+    source: Literal["search", "rule"] = "search"
+    success: float = -1.0  # stage-2 success rate (-1: not verified)
+    outcomes: list = field(default_factory=list)
+
+    @property
+    def rank(self) -> tuple:
+        """Sort key, best last: accepted before rejected, then score, then epsilon."""
+        return (self.reason is None and self.source == "search", self.score, self.epsilon)
+
+
+def posture_basis(hand, m: int) -> np.ndarray:
+    """(m, J_independent) posture directions scaled by their spread (radians).
+
+    The hand's PMD basis when ``pmd/`` sits beside its hand.yaml; otherwise the principal
+    components of the pre-shape and closed postures of its grasp types.
+    """
+    folder = Path(hand.source).parent / "pmd"
+    if (folder / "manifest.json").exists():
+        from graspsim.hands.pmd import load_basis
+
+        basis = load_basis(folder)
+        if tuple(basis.joint_names) == tuple(hand.independent_joints):
+            k = min(m, basis.dim)
+            return basis.components[:k] * basis.score_std[:k, None]
+    rows = []
+    names = hand.independent_joints
+    for g in hand.grasps.values():
+        for posture in (g.preshape, g.closed):
+            rows.append([float(posture.get(n, 0.0)) for n in names])
+    data = np.array(rows)
+    data = data - data.mean(axis=0)
+    _, s, vt = np.linalg.svd(data, full_matrices=False)
+    k = min(m, len(s))
+    return vt[:k] * (s[:k, None] / np.sqrt(max(len(rows) - 1, 1)))
+
+
+def finger_links(hand) -> list[set[str]]:
+    """Per finger, the links its joints move (each joint's child and that child's fixed links)."""
+    children: dict[str, list[str]] = {}
+    for j in hand.all_joints:
+        if j.type == "fixed":
+            children.setdefault(j.parent, []).append(j.child)
+    out = []
+    for f in hand.fingers:
+        links = set()
+        for jn in f.joints:
+            stack = [hand.joint(jn).child]
+            while stack:
+                link = stack.pop()
+                links.add(link)
+                stack.extend(children.get(link, ()))
+        out.append(links)
+    return out
+
+
+class BatchScorer:
+    """Stage 1 for one (hand, object, grasp type) around a prior plan; scores batches of x."""
+
+    def __init__(self, hand, obj, grasp_type: str, config: SearchConfig, prior: GraspPlan,
+                 friction: float, space: PostureSpace | None = None, object_pose=None):
+        self.hand, self.obj, self.grasp_type, self.cfg = hand, obj, grasp_type, config
+        self.prior, self.friction = prior, float(friction)
+        pre, closed = default_postures(hand, grasp_type)
+        names = hand.independent_joints
+        self.pre0 = np.array([pre.get(n, 0.0) for n in names])
+        self.closed0 = np.array([closed.get(n, 0.0) for n in names])
+        if space is None and config.posture_space != "rule":
+            space = posture_space(hand, config.posture_space)
+        if space is not None and tuple(space.joint_names) != tuple(names):
+            raise SimulationError(f"posture space {space.label} is not over the independent "
+                                  f"joints of {hand.name}")
+        self.space = space
+        if space is None:
+            self.basis = posture_basis(hand, config.synergy_dims)
+            self.dims = POSE_DIMS + len(self.basis)
+        else:
+            self.basis = np.zeros((0, len(names)))
+            self.q_pre0 = space.clip(space.coordinates(self.pre0))
+            self.q_closed0 = space.clip(space.coordinates(self.closed0))
+            self.dims = POSE_DIMS + space.dim
+        ind = [hand.joint_names.index(n) for n in names]
+        self._ind = np.array(ind, dtype=int)
+        self._lo, self._hi = hand.lower[self._ind], hand.upper[self._ind]
+        # geometry
+        self.kin = HandKinematics(hand)
+        self.model = hand_collision_model(hand)
+        self.field = ObjectDistanceField(obj, object_pose)
+        xyz, quat = object_pose if object_pose is not None else obj.rest_pose
+        self.com = Rotation.from_quat(quat).apply(np.asarray(obj.com)) + np.asarray(xyz)
+        self._palm_from_link = np.linalg.inv(self.kin.palm_frame())
+        moving = moving_fingers(hand, pre, closed)
+        self.fingers = [hand.fingers[k] for k in moving]
+        links_of = finger_links(hand)
+        link_index = {n: i for i, n in enumerate(self.model.link_names)}
+        self._finger_joints = [np.array([hand.joint_names.index(j) for j in f.joints
+                                         if j in hand.joint_names], dtype=int)
+                               for f in self.fingers]
+        self._finger_clusters = []
+        for k in moving:
+            lids = [link_index[n] for n in links_of[k]]
+            self._finger_clusters.append(np.nonzero(np.isin(self.model.cluster_link, lids))[0])
+        self.evaluations = 0
+
+    # ---------------------------------------------------------------- candidate -> pose
+    def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pre-shape and closed coordinates of candidates in the posture space (box-clipped)."""
+        if self.space is None:
+            raise SimulationError("posture_space rule has no coordinates (offsets only)")
+        a = self.space.scale * np.asarray(x, dtype=float)[..., POSE_DIMS:]
+        return self.space.clip(self.q_pre0 + 0.5 * a), self.space.clip(self.q_closed0 + a)
+
+    def postures(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pre-shape and closed postures (independent joints) of candidates (..., dims)."""
+        x = np.asarray(x, dtype=float)
+        if self.space is not None:
+            q_pre, q_closed = self.coordinates(x)
+            return self.space.posture(q_pre), self.space.posture(q_closed)
+        delta = x[..., POSE_DIMS:] @ self.basis if len(self.basis) else 0.0
+        pre = np.clip(self.pre0 + 0.5 * delta, self._lo, self._hi)
+        closed = np.clip(self.closed0 + delta, self._lo, self._hi)
+        return pre, closed
+
+    def orientation(self, x: np.ndarray):
+        """Palm rotations (N, 3, 3), approach directions (N, 3) and the two tilt axes."""
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        d = np.asarray(self.prior.approach, float)
+        u1 = np.cross(d, [1.0, 0.0, 0.0] if abs(d[0]) < 0.9 else [0.0, 1.0, 0.0])
+        u1 /= np.linalg.norm(u1)
+        u2 = np.cross(d, u1)
+        tilt = Rotation.from_rotvec(x[:, :1] * u1 + x[:, 1:2] * u2)
+        d2 = tilt.apply(d)
+        rot = (Rotation.from_rotvec(x[:, 2:3] * d2) * tilt
+               * Rotation.from_quat(self.prior.palm_orientation))
+        return rot.as_matrix(), d2, u1, u2
+
+    # ---------------------------------------------------------------- geometry queries
+    def link_frames(self, rot, pos, q) -> tuple[np.ndarray, np.ndarray]:
+        """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
+        poses = self.kin.link_poses(q)
+        stack = np.stack([poses[n] for n in self.model.link_names], axis=1)  # palm link frame
+        stack = self._palm_from_link @ stack  # palm frame
+        r = np.einsum("nij,nljk->nlik", rot, stack[..., :3, :3])
+        t = np.einsum("nij,nlj->nli", rot, stack[..., :3, 3]) + pos[:, None, :]
+        return r, t
+
+    def _spheres(self, frames, rows, clusters, offset, value, want_points: bool):
+        """Per (row, cluster) pair: min over the cluster's spheres of value(centre) - radius."""
+        m = self.model
+        r, t = frames
+        starts = m.cluster_start[clusters]
+        counts = m.cluster_start[clusters + 1] - starts
+        seg = np.cumsum(counts) - counts
+        rep = np.repeat(rows, counts)
+        sph = np.repeat(starts - seg, counts) + np.arange(counts.sum())
+        li = m.link[sph]
+        p = np.einsum("kij,kj->ki", r[rep, li], m.centres[sph]) + t[rep, li]
+        if offset is not None:
+            p = p + offset[rep]
+        d = value(p) - m.radii[sph]
+        mins = np.minimum.reduceat(d, seg)
+        if not want_points:
+            return mins, None
+        order = np.lexsort((d, np.repeat(np.arange(len(rows)), counts)))
+        return mins, sph[order[seg]]
+
+    def clearance(self, frames, clusters: np.ndarray, offset=None, cull: float = 0.01,
+                  want_points: bool = False):
+        """Object clearance (N, len(clusters)) of clusters: exact below ``cull``, else a
+        lower bound (the cluster's bounding sphere). ``offset`` (N, 3) shifts the whole hand.
+
+        With ``want_points``, also each cluster's closest sphere (-1 where culled).
+        """
+        m = self.model
+        r, t = frames
+        lk = m.cluster_link[clusters]
+        bc = np.einsum("nkij,kj->nki", r[:, lk], m.cluster_centres[clusters]) + t[:, lk]
+        if offset is not None:
+            bc = bc + offset[:, None, :]
+        out = self.field.distance(bc) - m.cluster_radii[clusters]
+        closest = np.full(out.shape, -1, dtype=int)
+        rows, cols = np.nonzero(out < cull)
+        if len(rows):
+            mins, idx = self._spheres(frames, rows, clusters[cols], offset, self.field.distance,
+                                      want_points)
+            out[rows, cols] = mins
+            if want_points:
+                closest[rows, cols] = idx
+        return (out, closest) if want_points else out
+
+    def table_clearance(self, frames) -> np.ndarray:
+        """Lowest sphere bottom above the table plane z = 0 (N,)."""
+        m = self.model
+        r, t = frames
+        lk = m.cluster_link
+        z = np.einsum("nkj,kj->nk", r[:, lk, 2, :], m.cluster_centres) + t[:, lk, 2]
+        lo, hi = z - m.cluster_radii, z + m.cluster_radii
+        rows, cols = np.nonzero(lo <= hi.min(axis=1, keepdims=True))
+        mins, _ = self._spheres(frames, rows, cols, None, lambda p: p[:, 2], False)
+        out = np.full(len(t), np.inf)
+        np.minimum.at(out, rows, mins)
+        return out
+
+    # ---------------------------------------------------------------- batch evaluation
+    def evaluate(self, xs: np.ndarray) -> list[Candidate]:
+        """Score a batch of candidates (N, dims); same inputs, same outputs."""
+        cfg, hand = self.cfg, self.hand
+        xs = np.atleast_2d(np.asarray(xs, dtype=float))
+        n = len(xs)
+        self.evaluations += n
+        pre, closed = self.postures(xs)
+        q_pre, q_closed = hand.expand(pre), hand.expand(closed)
+        rot, d, u1, u2 = self.orientation(xs)
+        line = self.prior.palm_position + xs[:, 3:4] * u1 + xs[:, 4:5] * u2
+        start = line - d * cfg.cast_back
+        reasons: list[str | None] = [None] * n
+        frames = self.link_frames(rot, start, q_pre)
+        every = np.arange(len(self.model.cluster_shape))
+        c_obj = self.clearance(frames, every).min(axis=1)
+        bottom = self.table_clearance(frames)
+        for i in range(n):
+            if c_obj[i] < 0:
+                reasons[i] = REJECT_START_OBJECT
+            elif bottom[i] < 0:
+                reasons[i] = REJECT_START_TABLE
+        # cast: the table by a closed form, the object by sphere tracing
+        total = cfg.cast_back + cfg.cast_ahead
+        down = -d[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_table = np.where(down > 1e-9, bottom / np.maximum(down, 1e-9), np.inf)
+        limit = np.minimum(total, np.maximum(t_table - cfg.cast_tolerance, 0.0))
+        travel = np.zeros(n)
+        active = np.array([r is None for r in reasons])
+        clearance = c_obj.copy()
+        for _ in range(cfg.cast_iterations):
+            idx = np.nonzero(active)[0]
+            if not len(idx):
+                break
+            step = clearance[idx]
+            done = step < cfg.cast_tolerance
+            travel[idx] = np.minimum(travel[idx] + np.where(done, 0.0, step), limit[idx])
+            active[idx[done | (travel[idx] >= limit[idx])]] = False
+            idx = np.nonzero(active)[0]
+            if not len(idx):
+                break
+            sub = (frames[0][idx], frames[1][idx])
+            clearance[idx] = self.clearance(sub, every,
+                                            offset=travel[idx, None] * d[idx]).min(axis=1)
+        back = np.maximum(xs[:, 5], 0.0)
+        palm = start + d * np.maximum(0.0, travel - back)[:, None]
+        # auto-grasp: every finger of every candidate closes in the same passes
+        ok = np.array([r is None for r in reasons])
+        s_end, touched, gaps = self._auto_grasp(rot[ok], palm[ok], q_pre[ok], q_closed[ok])
+        out: list[Candidate] = []
+        ok_index = np.cumsum(ok) - 1
+        final_q = {}
+        for i in range(n):
+            if reasons[i] is not None:
+                continue
+            k = ok_index[i]
+            q = q_pre[i].copy()
+            for f, ids in enumerate(self._finger_joints):
+                q[ids] = q_pre[i, ids] + s_end[k, f] * (q_closed[i, ids] - q_pre[i, ids])
+            final_q[i] = q
+        if final_q:
+            rows = np.array(sorted(final_q))
+            qf = np.stack([final_q[i] for i in rows])
+            ff = self.link_frames(rot[rows], palm[rows], qf)
+            table = self.table_clearance(ff)
+            contact_c, contact_s = self._contacts(ff)
+        for i in range(n):
+            if reasons[i] is not None:
+                out.append(self._rejected(xs[i], reasons[i], ()))
+                continue
+            k = ok_index[i]
+            j = int(np.searchsorted(rows, i))
+            names = tuple(self.fingers[f].name for f in range(len(self.fingers)) if touched[k, f])
+            if table[j] < 0:
+                out.append(self._rejected(xs[i], REJECT_CLOSED_TABLE, names))
+                continue
+            out.append(self._scored(xs[i], names, gaps[k], touched[k], s_end[k], contact_c[j],
+                                    contact_s[j], final_q[i], q_pre[i], q_closed[i],
+                                    rot[i], palm[i], d[i]))
+        return out
+
+    def _auto_grasp(self, rot, palm, q_pre, q_closed):
+        """Per candidate and moving finger: closing fraction, touched flag, gap (m)."""
+        cfg = self.cfg
+        n, nf = len(palm), len(self.fingers)
+        s_lo, s_hi = np.zeros((n, nf)), np.ones((n, nf))
+        touched = np.zeros((n, nf), dtype=bool)
+        gaps = np.zeros((n, nf))
+        if n == 0:
+            return s_lo, touched, gaps
+
+        def clearance(s):
+            q = q_pre.copy()
+            for f, ids in enumerate(self._finger_joints):
+                q[:, ids] = q_pre[:, ids] + s[:, f, None] * (q_closed[:, ids] - q_pre[:, ids])
+            frames = self.link_frames(rot, palm, q)
+            out = np.empty((n, nf))
+            for f, clusters in enumerate(self._finger_clusters):
+                out[:, f] = (self.clearance(frames, clusters, cull=0.05).min(axis=1)
+                             if len(clusters) else np.inf)
+            return out
+
+        prev = np.zeros((n, nf))
+        for step in np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]:
+            s = np.where(touched, s_hi, step)
+            g = clearance(s)
+            new = ~touched & (g < cfg.contact_distance)
+            s_lo = np.where(new, prev, s_lo)
+            s_hi = np.where(new, step, s_hi)
+            touched |= new
+            prev = np.where(touched, prev, step)
+            if step == 1.0:
+                gaps = np.where(touched, 0.0, np.minimum(g, 0.05))
+        for _ in range(cfg.bisect_steps):
+            mid = 0.5 * (s_lo + s_hi)
+            g = clearance(np.where(touched, mid, 1.0))
+            hit = g < cfg.contact_distance
+            s_hi = np.where(touched & hit, mid, s_hi)
+            s_lo = np.where(touched & ~hit, mid, s_lo)
+        return np.where(touched, s_hi, 1.0), touched, gaps
+
+    def _contacts(self, frames):
+        """Per candidate and shape: clearance (exact within the contact distance) and the
+        world centre of its closest sphere."""
+        m = self.model
+        every = np.arange(len(m.cluster_shape))
+        c, idx = self.clearance(frames, every, cull=self.cfg.contact_distance, want_points=True)
+        n, ns = len(c), m.n_shapes
+        best = np.full((n, ns), np.inf)
+        where = np.full((n, ns), -1, dtype=int)
+        for s in range(ns):
+            cols = np.nonzero(m.cluster_shape == s)[0]
+            k = np.argmin(c[:, cols], axis=1)
+            best[:, s] = c[np.arange(n), cols[k]]
+            where[:, s] = idx[np.arange(n), cols[k]]
+        r, t = frames
+        safe = np.maximum(where, 0)
+        li = m.link[safe]
+        rows = np.arange(n)[:, None]
+        points = np.einsum("nsij,nsj->nsi", r[rows, li], m.centres[safe]) + t[rows, li]
+        return best, points
+
+    def _rejected(self, x, reason: str, touching) -> Candidate:
+        return Candidate(x.copy(), float("-inf"), -1.0, tuple(touching), None, {}, reason)
+
+    def _scored(self, x, touching, gaps, touched, s_end, clear, centres, q_final,
+                q_pre, q_closed, rot, palm, d) -> Candidate:
+        cfg, hand = self.cfg, self.hand
+        within = clear < cfg.contact_distance
+        epsilon = -1.0
+        if within.any():
+            p = centres[within]
+            dist, grad = self.field(p)
+            points = p - grad * dist[:, None]
+            q = grasp_quality(points, -grad, self.com, self.obj.max_radius, self.friction,
+                              n_edges=cfg.friction_edges, torsion=cfg.torsion)
+            epsilon = q.epsilon
+        margin = float(np.minimum(q_final - hand.lower, hand.upper - q_final).min())
+        terms = {
+            "epsilon": max(epsilon, 0.0),
+            "force_closure": 1.0 if epsilon > 0 else 0.0,
+            "contacts": float(len(touching)),
+            "gap": float(np.sum(gaps[~touched])),
+            "penetration": float(max(0.0, -clear[within].min())) if within.any() else 0.0,
+            "joint_limit": float(margin < cfg.limit_margin),
+            "back_off": float(max(x[5], 0.0)),
+        }
+        score = float(sum(sign * getattr(cfg, w) * terms[t]
+                          for t, (w, sign) in SCORE_TERMS.items()))
+        # physics targets: past the contact along each finger's line; a finger that never
+        # touches closes to the end in a wrap and stays at its pre-shape in a precision grasp
+        # (closing it would only push the light object out of the fingers that hold it)
+        target = q_pre.copy()
+        free = 0.0 if self.grasp_type in PRECISION else 1.0
+        for f, ids in enumerate(self._finger_joints):
+            frac = min(1.0, s_end[f] + cfg.closed_margin) if touched[f] else free
+            target[ids] = q_pre[ids] + frac * (q_closed[ids] - q_pre[ids])
+        names = hand.independent_joints
+        plan = GraspPlan({nm: float(v) for nm, v in zip(names, q_pre[self._ind], strict=True)},
+                         {nm: float(v) for nm, v in zip(names, target[self._ind], strict=True)},
+                         palm.copy(), Rotation.from_matrix(rot).as_quat(), d.copy(),
+                         cfg.standoff, cfg.sweep_time,
+                         "force" if self.grasp_type in PRECISION else "position")
+        return Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms)
