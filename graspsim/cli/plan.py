@@ -44,7 +44,67 @@ def register(subparsers) -> None:
                         "models/<hand>/plans/ folder")
     p.add_argument("--force", action="store_true", help="overwrite existing plan files")
     p.add_argument("--json", action="store_true", help="print JSON only")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it shows only on a terminal, on stderr)")
     p.set_defaults(func=_plan)
+
+
+#: a physics trial counts as this many stage-1 candidates in the progress estimate
+#: (bench/planner.py --part speed measures the ratio)
+TRIAL_WEIGHT = 300
+
+
+class _Progress:
+    """One bar over every case's work (stage-1 candidates, stage-2 trials weighted) with an
+    estimate, on stderr; nothing when quiet or stderr is not a terminal."""
+
+    def __init__(self, cases: int, cfg, quiet: bool):
+        self.bar = None
+        self.trials = (cfg.top_k + int(cfg.include_rule)) * cfg.seeds
+        self.per_case = cfg.budget + self.trials * TRIAL_WEIGHT
+        self.done = 0.0  # work of finished cases
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            tqdm.monitor_interval = 0
+            self.bar = tqdm(total=cases * self.per_case, unit="", dynamic_ncols=True,
+                            smoothing=0.1, file=sys.stderr,
+                            bar_format="{l_bar}{bar}| {elapsed}<{remaining} {postfix}")
+
+    def case(self, label: str):
+        """The callback of one case (``search_grasp``'s progress), or None when off."""
+        if self.bar is None:
+            return None
+        self.bar.set_postfix_str(label, refresh=False)
+        budget, trials = self.per_case - self.trials * TRIAL_WEIGHT, self.trials
+
+        def report(stage: str, done: int, total: int) -> None:
+            if stage == "stage1":
+                work = budget * done / max(total, 1)
+            else:
+                work = budget + trials * TRIAL_WEIGHT * done / max(total, 1)
+            self.bar.n = self.done + work
+            self.bar.set_postfix_str(f"{label} {stage} {done}/{total}", refresh=False)
+            self.bar.refresh()
+
+        return report
+
+    def finish_case(self) -> None:
+        if self.bar is not None:
+            self.done += self.per_case
+            self.bar.n = self.done
+            self.bar.refresh()
+
+    def write(self, line: str) -> None:
+        """Print a result line on stdout without breaking the bar."""
+        if self.bar is None:
+            print(line, flush=True)
+        else:
+            self.bar.write(line, file=sys.stdout)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _cases(args) -> list[tuple[str, str, str]]:
@@ -71,8 +131,7 @@ def _plan(args: argparse.Namespace) -> int:
     from graspsim.errors import GraspSimError
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
-    from graspsim.sim.library import plan_case
-    from graspsim.sim.plan_file import plan_path, save_plan
+    from graspsim.sim.plan_file import plan_path
     from graspsim.sim.search import SearchConfig
 
     cases = _cases(args)
@@ -99,27 +158,42 @@ def _plan(args: argparse.Namespace) -> int:
         for hand, _, _, _ in targets:
             spaces.setdefault(hand.name, posture_space(hand, args.posture_space))
     out = []
-    for hand, obj, g, target in targets:
-        record, stats = plan_case(hand, obj, g, cfg, seed=args.seed, space=spaces.get(hand.name))
-        if target is not None:
-            save_plan(record, target, force=args.force)
-        entry = {"hand": hand.name, "object": obj.name, "grasp_type": g,
-                 "success": record.success, "seeds": record.seeds, "epsilon": record.epsilon,
-                 "touching": list(record.touching),
-                 "candidates_per_s": round(stats["candidates_per_s"], 1),
-                 "seconds": round(stats["stage1_s"] + stats["stage2_s"], 2),
-                 "posture_space": stats["posture_space"], "evaluations": stats["evaluations"],
-                 "wrote": str(target) if target else None}
-        out.append(entry)
-        if not args.json:
-            print(f"{hand.name:6} {obj.name:12} {g:14} stage2 {record.success * record.seeds:.0f}"
-                  f"/{record.seeds}  eps {record.epsilon:7.4f}  touching "
-                  f"{','.join(record.touching) or '-':24} {entry['candidates_per_s']:6.1f} cand/s"
-                  f"  {entry['seconds']:5.1f} s" + (f"  -> {target}" if target else ""),
-                  flush=True)
-            if target is None and len(targets) == 1:
-                json.dump(record.to_dict(), sys.stdout, indent=1, sort_keys=True)
-                print()
+    bar = _Progress(len(targets), cfg, args.quiet)
+    try:
+        for hand, obj, g, target in targets:
+            out.append(_plan_one(args, cfg, bar, hand, obj, g, target, len(targets),
+                                 spaces.get(hand.name)))
+    finally:
+        bar.close()
     if args.json:
         print(json.dumps(out))
     return 0
+
+
+def _plan_one(args, cfg, bar: _Progress, hand, obj, g: str, target, n_cases: int,
+              space) -> dict:
+    from graspsim.sim.library import plan_case
+    from graspsim.sim.plan_file import save_plan
+
+    record, stats = plan_case(hand, obj, g, cfg, seed=args.seed, space=space,
+                              progress=bar.case(f"{hand.name}/{obj.name}/{g}"))
+    bar.finish_case()
+    if target is not None:
+        save_plan(record, target, force=args.force)
+    entry = {"hand": hand.name, "object": obj.name, "grasp_type": g,
+             "success": record.success, "seeds": record.seeds, "epsilon": record.epsilon,
+             "touching": list(record.touching),
+             "candidates_per_s": round(stats["candidates_per_s"], 1),
+             "seconds": round(stats["stage1_s"] + stats["stage2_s"], 2),
+             "posture_space": stats["posture_space"], "evaluations": stats["evaluations"],
+             "wrote": str(target) if target else None}
+    if not args.json:
+        bar.write(f"{hand.name:6} {obj.name:12} {g:14} stage2 "
+                  f"{record.success * record.seeds:.0f}/{record.seeds}  eps "
+                  f"{record.epsilon:7.4f}  touching {','.join(record.touching) or '-':24} "
+                  f"{entry['candidates_per_s']:6.1f} cand/s  {entry['seconds']:5.1f} s"
+                  + (f"  -> {target}" if target else ""))
+        if target is None and n_cases == 1:
+            json.dump(record.to_dict(), sys.stdout, indent=1, sort_keys=True)
+            print()
+    return entry

@@ -56,6 +56,9 @@ __all__ = ["POSE_DIMS", "PRECISION", "SCORE_TERMS", "BatchScorer", "Candidate", 
 POSE_SIGMA = np.array([0.25, 0.25, 0.5, 0.012, 0.012, 0.006])
 POSE_LOW = np.array([-0.8, -0.8, -np.pi, -0.04, -0.04, 0.0])
 POSE_HIGH = np.array([0.8, 0.8, np.pi, 0.04, 0.04, 0.03])
+#: the final ranking settles (exact epsilon) this many times top_k candidates, so that
+#: near-duplicates skipped by stage 2's distinctness test still leave top_k exact ones
+SETTLE_FACTOR = 3
 
 
 @dataclass(frozen=True)
@@ -131,13 +134,13 @@ def cross_entropy(scorer: BatchScorer, rng: np.random.Generator,
         n = min(cfg.population, cfg.budget - len(everything))
         xs = np.clip(mean + sigma * rng.standard_normal((n, scorer.dims)), low, high)
         everything.extend(scorer.evaluate(xs))
-        elite = sorted(everything, key=lambda c: c.rank, reverse=True)[:n_elite]
+        elite = scorer.settle_top(everything, n_elite)[:n_elite]
         ex = np.array([c.x for c in elite])
         mean = 0.7 * ex.mean(axis=0) + 0.3 * mean
         sigma = np.maximum(0.7 * ex.std(axis=0) + 0.3 * sigma, 0.05 * sigma + 1e-4)
         if progress is not None:
             progress(len(everything), cfg.budget)
-    return sorted(everything, key=lambda c: c.rank, reverse=True)
+    return scorer.settle_top(everything, max(n_elite, cfg.top_k * SETTLE_FACTOR))
 
 
 def verify(world: World, grasp_type: str, candidates: list[Candidate], seeds: int,

@@ -31,8 +31,9 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.mapping.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
+from graspsim.sim.closure import epsilon_upper_bound
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
-from graspsim.sim.quality import grasp_quality
+from graspsim.sim.quality import contact_wrenches, hull_epsilon
 
 if TYPE_CHECKING:
     from graspsim.sim.search import SearchConfig
@@ -73,6 +74,9 @@ class Candidate:
     terms: dict[str, float] = field(default_factory=dict)
     reason: str | None = None
     source: Literal["search", "rule"] = "search"
+    #: True while score, epsilon and the epsilon terms are upper bounds (the exact 6-D hull
+    #: is computed, by BatchScorer.settle, only for candidates that could rank in the top)
+    bounded: bool = False
     success: float = -1.0  # stage-2 success rate (-1: not verified)
     outcomes: list = field(default_factory=list)
 
@@ -173,7 +177,12 @@ class BatchScorer:
         for k in moving:
             lids = [link_index[n] for n in links_of[k]]
             self._finger_clusters.append(np.nonzero(np.isin(self.model.cluster_link, lids))[0])
+        sizes = np.array([len(c) for c in self._finger_clusters])
+        self._fc = np.concatenate(self._finger_clusters).astype(int)
+        self._fc_has = sizes > 0
+        self._fc_start = (np.cumsum(sizes) - sizes)[self._fc_has]
         self.evaluations = 0
+        self._wrenches: dict[int, np.ndarray | None] = {}  # of bounded candidates, by id
 
     # ---------------------------------------------------------------- candidate -> pose
     def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -366,21 +375,20 @@ class BatchScorer:
         if n == 0:
             return s_lo, touched, gaps
 
-        def clearance(s):
+        def clearance(s, cull=cfg.contact_distance):
             q = q_pre.copy()
             for f, ids in enumerate(self._finger_joints):
                 q[:, ids] = q_pre[:, ids] + s[:, f, None] * (q_closed[:, ids] - q_pre[:, ids])
             frames = self.link_frames(rot, palm, q)
-            out = np.empty((n, nf))
-            for f, clusters in enumerate(self._finger_clusters):
-                out[:, f] = (self.clearance(frames, clusters, cull=0.05).min(axis=1)
-                             if len(clusters) else np.inf)
+            c = self.clearance(frames, self._fc, cull=cull)
+            out = np.full((n, nf), np.inf)
+            out[:, self._fc_has] = np.minimum.reduceat(c, self._fc_start, axis=1)
             return out
 
         prev = np.zeros((n, nf))
         for step in np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]:
             s = np.where(touched, s_hi, step)
-            g = clearance(s)
+            g = clearance(s, 0.05 if step == 1.0 else cfg.contact_distance)
             new = ~touched & (g < cfg.contact_distance)
             s_lo = np.where(new, prev, s_lo)
             s_hi = np.where(new, step, s_hi)
@@ -424,14 +432,16 @@ class BatchScorer:
                 q_pre, q_closed, rot, palm, d) -> Candidate:
         cfg, hand = self.cfg, self.hand
         within = clear < cfg.contact_distance
-        epsilon = -1.0
+        epsilon, wrenches = -1.0, None
         if within.any():
             p = centres[within]
             dist, grad = self.field(p)
             points = p - grad * dist[:, None]
-            q = grasp_quality(points, -grad, self.com, self.obj.max_radius, self.friction,
-                              n_edges=cfg.friction_edges, torsion=cfg.torsion)
-            epsilon = q.epsilon
+            w = contact_wrenches(points, -grad, self.com, self.obj.max_radius, self.friction,
+                                 n_edges=cfg.friction_edges, torsion=cfg.torsion)
+            bound = epsilon_upper_bound(w) if len(w) > 6 else -1.0
+            if bound > 1e-9:  # else certainly no closure: epsilon -1 without the hull
+                epsilon, wrenches = bound, w
         margin = float(np.minimum(q_final - hand.lower, hand.upper - q_final).min())
         terms = {
             "epsilon": max(epsilon, 0.0),
@@ -442,8 +452,7 @@ class BatchScorer:
             "joint_limit": float(margin < cfg.limit_margin),
             "back_off": float(max(x[5], 0.0)),
         }
-        score = float(sum(sign * getattr(cfg, w) * terms[t]
-                          for t, (w, sign) in SCORE_TERMS.items()))
+        score = self._score(terms)
         # physics targets: past the contact along each finger's line; a finger that never
         # touches closes to the end in a wrap and stays at its pre-shape in a precision grasp
         # (closing it would only push the light object out of the fingers that hold it)
@@ -458,4 +467,33 @@ class BatchScorer:
                          palm.copy(), Rotation.from_matrix(rot).as_quat(), d.copy(),
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
-        return Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms)
+        c = Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
+                      bounded=wrenches is not None)
+        self._wrenches[id(c)] = wrenches
+        return c
+
+    def _score(self, terms: dict[str, float]) -> float:
+        cfg = self.cfg
+        return float(sum(sign * getattr(cfg, w) * terms[t] for t, (w, sign) in SCORE_TERMS.items()))
+
+    def settle(self, c: Candidate) -> None:
+        """Replace a bounded candidate's epsilon (and score) by the exact hull's."""
+        if not c.bounded:
+            return
+        epsilon, _ = hull_epsilon(self._wrenches.pop(id(c)))
+        epsilon = epsilon if epsilon > 1e-9 else -1.0  # as sim/quality.grasp_quality
+        c.epsilon = float(epsilon)
+        c.terms["epsilon"] = max(epsilon, 0.0)
+        c.terms["force_closure"] = 1.0 if epsilon > 0 else 0.0
+        c.score = self._score(c.terms)
+        c.bounded = False
+
+    def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
+        """Sort best first, settling bounded candidates until the first k are exact."""
+        while True:
+            ranked = sorted(candidates, key=lambda c: c.rank, reverse=True)
+            loose = [c for c in ranked[:k] if c.bounded]
+            if not loose:
+                return ranked
+            for c in loose:
+                self.settle(c)

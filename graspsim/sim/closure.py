@@ -1,0 +1,29 @@
+"""A cheap certificate that contacts do not reach force closure, before the exact 6-D hull.
+
+The exact epsilon (``sim/quality.py``, a 6-D Qhull of the primitive wrenches) costs about a
+millisecond per grasp, more than placing and closing the hand. When some unit direction u
+sees every primitive wrench on its far side (``max_i u . w_i <= 0``) the origin is outside
+their hull: no force closure, epsilon -1, and no hull is needed. This module tries a fixed set
+of directions (and the direction opposite the wrenches' mean); ``min_u max_i u . w_i`` over
+them is also an upper bound of epsilon.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: directions tried (a fixed set drawn once from a constant seed: not a stochastic step)
+N_DIRECTIONS = 256
+_U = np.random.default_rng(20261216).standard_normal((N_DIRECTIONS, 6))
+_U /= np.linalg.norm(_U, axis=1, keepdims=True)
+
+
+def epsilon_upper_bound(wrenches: np.ndarray) -> float:
+    """min over the tried unit directions of the wrench hull's support (<= 0: no closure)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    if len(w) == 0:
+        return -np.inf
+    mean = w.mean(axis=0)
+    norm = float(np.linalg.norm(mean))
+    dirs = _U if norm < 1e-12 else np.vstack([_U, -mean / norm])
+    return float((w @ dirs.T).max(axis=0).min())
