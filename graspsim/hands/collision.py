@@ -6,7 +6,8 @@ axis ``spacing`` apart (the union bulges in by at most ``r - sqrt(r^2 - spacing^
 for a 10 mm capsule at 4 mm), and a box, cylinder or mesh is points (radius 0) on its surface,
 the vertices of its triangle mesh subdivided to edges of at most ``surface_spacing`` (PyBullet
 collides with a mesh's convex hull, so a mesh is hulled first). A shape's distance to a field is
-then ``min(field(centre) - radius)`` over its spheres. A box's surface points lie on a grid of
+then ``min(field(centre) - radius)`` over its spheres. Radii include the physics engine's
+collision margin of the shape type (``model/margins.py``). A box's surface points lie on a grid of
 at most ``surface_spacing`` over each face (its edges and corners included). The spheres of a
 shape are grouped in clusters of about ``CLUSTER`` across, each with a bounding sphere, so a
 query skips the spheres of clusters far from the object.
@@ -21,6 +22,7 @@ import trimesh
 
 from graspsim.hands.spec import HandSpec
 from graspsim.model.geometry import Geometry
+from graspsim.model.margins import ENGINE_MARGIN
 from graspsim.model.transforms import transform
 
 #: m between sphere centres along a capsule's axis
@@ -59,12 +61,13 @@ def shape_spheres(g: Geometry, spacing: float = SPACING,
     """(centres (K, 3), radii (K,)) of one collision shape in its link frame."""
     place = transform(g.xyz, g.rpy)
     if g.type == "sphere":
-        local, radii = np.zeros((1, 3)), np.array([float(g.radius)])
+        local = np.zeros((1, 3))
+        radii = np.array([float(g.radius) + ENGINE_MARGIN.get("sphere", 0.0)])
     elif g.type == "capsule":
         n = max(2, int(np.ceil(float(g.length) / spacing)) + 1)
         local = np.zeros((n, 3))
         local[:, 2] = np.linspace(-0.5 * g.length, 0.5 * g.length, n)
-        radii = np.full(n, float(g.radius))
+        radii = np.full(n, float(g.radius) + ENGINE_MARGIN.get("capsule", 0.0))
     elif g.type == "box":
         axes = [np.linspace(-0.5 * e, 0.5 * e, max(2, int(np.ceil(e / surface_spacing)) + 1))
                 for e in g.size]
@@ -72,7 +75,7 @@ def shape_spheres(g: Geometry, spacing: float = SPACING,
         half = 0.5 * np.asarray(g.size, dtype=float)
         on_face = np.any(np.isclose(np.abs(grid), half, rtol=0.0, atol=1e-12), axis=1)
         local = grid[on_face]
-        radii = np.zeros(len(local))
+        radii = np.full(len(local), ENGINE_MARGIN.get("box", 0.0))
     else:
         mesh = g.mesh()
         mesh.apply_transform(np.linalg.inv(place))  # back to the shape's own frame
@@ -81,7 +84,7 @@ def shape_spheres(g: Geometry, spacing: float = SPACING,
         vertices, _ = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces,
                                                        max_edge=surface_spacing, max_iter=20)
         local = np.unique(np.round(np.asarray(vertices, dtype=float), 9), axis=0)
-        radii = np.zeros(len(local))
+        radii = np.full(len(local), ENGINE_MARGIN.get(g.type, 0.0))
     return local @ place[:3, :3].T + place[:3, 3], radii
 
 

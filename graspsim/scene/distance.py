@@ -2,15 +2,21 @@
 
 Each collision shape of the object is one part: spheres, boxes, cylinders and capsules have
 exact analytic signed distances; a mesh part is its convex hull (what PyBullet collides with)
-as the maximum of its face planes' signed distances, exact inside and on the faces, a lower
-bound outside near an edge (at distance d from an edge between faces whose normals differ by
-theta it reads d cos(theta / 2): 0.1 % off on a 64-sided bottle, 29 % off at a box corner).
+as the maximum of its face planes' signed distances, exact inside and on the faces. Outside
+beyond an edge the plane maximum falls short (at distance d from an edge between faces whose
+normals differ by theta it reads d cos(theta / 2)), so a point outside within ``exact_below``
+(an argument of the query) takes its exact distance to the hull (to its top face when the
+foot point lies on it, else to the nearest edge between faces).
 Compounds take the minimum over parts (exact outside). The gradient (unit outward normal) is
 that of the part and face that decide the value. Distances are negative inside.
 
-Measured against trimesh's exact ``proximity.signed_distance`` on the shipped objects, the
-hull planes were the faster choice and no less exact within the contact distance, so no
-distance grid is built (``bench/planner.py --part speed`` prints the rate).
+The physics engine collides with cylinders and convex hulls inflated by its collision margin
+(PyBullet: 1 mm; spheres and boxes exactly), and stage 1 must agree with it, so those parts
+read ``model/margins.ENGINE_MARGIN`` less.
+
+Measured against exact point-to-triangle distances on the shipped objects (within 3 mm
+outside: at most 0.55 mm off, 95 % within 0.04 mm), the hull planes need no precomputed grid:
+0.05-0.7 us per point for primitives and compounds, 0.5-1.2 us for the shipped meshes.
 """
 
 from __future__ import annotations
@@ -19,8 +25,12 @@ import numpy as np
 
 from graspsim.errors import SpecError
 from graspsim.model.geometry import Geometry
+from graspsim.model.margins import ENGINE_MARGIN
 from graspsim.model.transforms import rpy_to_matrix
 from graspsim.scene.spec import ObjectSpec
+
+#: m: by default a hull's distance is made exact below this (above, it is a lower bound)
+EXACT_RANGE = 0.03
 
 
 def _box(p: np.ndarray, half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -76,17 +86,76 @@ def _capsule(p: np.ndarray, r: float, half: float) -> tuple[np.ndarray, np.ndarr
 
 
 class _Planes:
-    """A convex hull as its face planes (unit normals, offsets): max of n . p - c."""
+    """A convex hull as its face planes (unit normals, offsets): max of n . p - c, made exact
+    outside near edges and corners by the distance to the hull's feature edges."""
 
-    def __init__(self, normals: np.ndarray, offsets: np.ndarray):
-        self.normals, self.offsets = normals, offsets
+    def __init__(self, mesh):
+        normals = np.asarray(mesh.face_normals, dtype=float)
+        offsets = np.einsum("ij,ij->i", normals, np.asarray(mesh.triangles_center, float))
+        # coplanar triangles make one plane (a group); the hull's edges between groups
+        key = np.round(np.column_stack([normals, offsets]), 9)
+        _, first, group = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        order = np.argsort(first)  # planes in the order of their first triangle
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        self.group = rank[group.ravel()]  # plane of each triangle
+        self.normals, self.offsets = normals[first[order]], offsets[first[order]]
+        self.triangles = np.asarray(mesh.triangles, dtype=float)
+        adj = np.asarray(mesh.face_adjacency)
+        feature = self.group[adj[:, 0]] != self.group[adj[:, 1]]
+        edges = np.asarray(mesh.face_adjacency_edges)[feature]
+        v = np.asarray(mesh.vertices, dtype=float)
+        self.edge_a, self.edge_b = v[edges[:, 0]], v[edges[:, 1]]
+        self.edge_planes = self.group[adj[feature]]  # (E, 2) the planes either side
 
-    def __call__(self, p: np.ndarray, grad: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+    def __call__(self, p: np.ndarray, grad: bool = True,
+                 exact_below=0.0) -> tuple[np.ndarray, np.ndarray | None]:
         values = p @ self.normals.T - self.offsets
-        if not grad:
-            return values.max(axis=-1), None
         k = np.argmax(values, axis=-1)
-        return np.take_along_axis(values, k[..., None], -1)[..., 0], self.normals[k]
+        d = np.take_along_axis(values, k[..., None], -1)[..., 0]
+        g = self.normals[k] if grad else None
+        # outside, closer than exact_below: beyond an edge the plane maximum falls short
+        near = (d > 0.0) & (d < exact_below)
+        if near.any():
+            sel = np.nonzero(near)
+            q = p[sel]
+            exact, closest = self._exact(q, k[sel], d[sel], values[sel] > 0.0)
+            d[sel] = exact
+            if grad:
+                g[sel] = (q - closest) / np.maximum(exact, 1e-12)[:, None]
+        return d, g
+
+    def _exact(self, q: np.ndarray, plane: np.ndarray, value: np.ndarray, visible: np.ndarray):
+        """Distance and closest hull point of outside points q (K, 3) whose top plane is given;
+        ``visible`` (K, planes): the planes each point is outside of. The closest point lies
+        on the top face, or on an edge of a face the point sees."""
+        foot = q - value[:, None] * self.normals[plane]
+        # does one of the top plane's triangles hold the foot point?
+        rows, tri = np.nonzero(self.group[None, :] == plane[:, None])
+        a, b, c = (self.triangles[tri, i] for i in range(3))
+        f = foot[rows]
+        n = np.cross(b - a, c - a)
+        hold = ((np.einsum("ij,ij->i", np.cross(b - a, f - a), n) >= 0)
+                & (np.einsum("ij,ij->i", np.cross(c - b, f - b), n) >= 0)
+                & (np.einsum("ij,ij->i", np.cross(a - c, f - c), n) >= 0))
+        inside = np.zeros(len(q), dtype=bool)
+        inside[rows[hold]] = True
+        seen = visible[:, self.edge_planes[:, 0]] | visible[:, self.edge_planes[:, 1]]
+        k, e = np.nonzero(seen & ~inside[:, None])
+        exact, closest = value.copy(), foot.copy()
+        if len(k):
+            a, ab = self.edge_a[e], self.edge_b[e] - self.edge_a[e]
+            t = np.clip(np.einsum("ij,ij->i", q[k] - a, ab)
+                        / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0.0, 1.0)
+            points = a + t[:, None] * ab
+            dist = np.linalg.norm(q[k] - points, axis=1)
+            order = np.lexsort((dist, k))
+            k, dist, points = k[order], dist[order], points[order]
+            first = np.ones(len(k), dtype=bool)
+            first[1:] = k[1:] != k[:-1]
+            exact[k[first]] = dist[first]
+            closest[k[first]] = points[first]
+        return exact, closest
 
 
 def _hull_planes(g: Geometry, source) -> _Planes:
@@ -94,56 +163,60 @@ def _hull_planes(g: Geometry, source) -> _Planes:
         mesh = g.mesh(source.parent).convex_hull
     except ValueError as exc:
         raise SpecError(source, "shape.collision", str(exc)) from exc
-    normals = np.asarray(mesh.face_normals, dtype=float)
-    offsets = np.einsum("ij,ij->i", normals, np.asarray(mesh.triangles_center, dtype=float))
-    # coplanar triangles give one plane
-    key = np.round(np.column_stack([normals, offsets]), 9)
-    _, keep = np.unique(key, axis=0, return_index=True)
-    keep = np.sort(keep)
-    return _Planes(normals[keep], offsets[keep])
+    return _Planes(mesh)
 
 
 class ObjectDistanceField:
     """Signed distance (m) and outward normal of an object placed at a pose (world frame)."""
 
-    def __init__(self, obj: ObjectSpec, pose=None):
+    def __init__(self, obj: ObjectSpec, pose=None, margins: dict[str, float] | None = None):
         from scipy.spatial.transform import Rotation
 
         xyz, quat = pose if pose is not None else obj.rest_pose
         self.rotation = Rotation.from_quat(np.asarray(quat, float)).as_matrix()
         self.position = np.asarray(xyz, dtype=float)
         shapes = obj.collision or ()
-        self._parts = []  # (rotation part<-object, origin in object frame, function)
+        margins = ENGINE_MARGIN if margins is None else margins
+        self._parts = []  # (rotation part<-object, origin in object frame, function, margin)
         for g in shapes:
             rot = rpy_to_matrix(g.rpy)
             origin = np.asarray(g.xyz, dtype=float)
             if g.type == "mesh":
                 planes = _hull_planes(g, obj.source)
                 rot, origin = np.eye(3), np.zeros(3)  # the planes are in the object frame
-                self._parts.append((rot, origin, planes))
+                self._parts.append((rot, origin, planes, margins.get("mesh", 0.0)))
             elif g.type == "sphere":
-                self._parts.append((rot, origin, lambda p, r=float(g.radius): _sphere(p, r)))
+                self._parts.append((rot, origin, lambda p, r=float(g.radius): _sphere(p, r),
+                                    margins.get("sphere", 0.0)))
             elif g.type == "box":
                 half = 0.5 * np.asarray(g.size, dtype=float)
-                self._parts.append((rot, origin, lambda p, h=half: _box(p, h)))
+                self._parts.append((rot, origin, lambda p, h=half: _box(p, h),
+                                    margins.get("box", 0.0)))
             elif g.type == "cylinder":
                 self._parts.append((rot, origin, lambda p, r=float(g.radius),
-                                    h=0.5 * float(g.length): _cylinder(p, r, h)))
+                                    h=0.5 * float(g.length): _cylinder(p, r, h),
+                                    margins.get("cylinder", 0.0)))
             elif g.type == "capsule":
                 self._parts.append((rot, origin, lambda p, r=float(g.radius),
-                                    h=0.5 * float(g.length): _capsule(p, r, h)))
+                                    h=0.5 * float(g.length): _capsule(p, r, h),
+                                    margins.get("capsule", 0.0)))
         if not self._parts:  # an object without listed shapes: the hull of its mesh
-            mesh = obj.trimesh().convex_hull
-            normals = np.asarray(mesh.face_normals, dtype=float)
-            offsets = np.einsum("ij,ij->i", normals, np.asarray(mesh.triangles_center))
-            self._parts.append((np.eye(3), np.zeros(3), _Planes(normals, offsets)))
+            self._parts.append((np.eye(3), np.zeros(3), _Planes(obj.trimesh().convex_hull),
+                                margins.get("mesh", 0.0)))
 
-    def __call__(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Signed distances (...,) and unit outward normals (..., 3) at world points (..., 3)."""
+    def __call__(self, points: np.ndarray,
+                 exact_below: float = EXACT_RANGE) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distances (...,) and unit outward normals (..., 3) at world points (..., 3).
+
+        Distances above ``exact_below`` may be lower bounds (hulls beyond an edge).
+        """
         p = (np.asarray(points, dtype=float) - self.position) @ self.rotation  # object frame
         best, grad = None, None
-        for rot, origin, fn in self._parts:
-            d, g = fn((p - origin) @ rot)
+        for rot, origin, fn, margin in self._parts:
+            q = (p - origin) @ rot
+            d, g = (fn(q, exact_below=exact_below + margin) if isinstance(fn, _Planes)
+                    else fn(q))
+            d = d - margin
             g = g @ rot.T
             if best is None:
                 best, grad = d, g
@@ -153,12 +226,15 @@ class ObjectDistanceField:
                 grad = np.where(closer[..., None], g, grad)
         return best, grad @ self.rotation.T
 
-    def distance(self, points: np.ndarray) -> np.ndarray:
-        """Signed distances (...,) at world points (..., 3), without the normals."""
+    def distance(self, points: np.ndarray, exact_below=EXACT_RANGE) -> np.ndarray:
+        """Signed distances (...,) at world points (..., 3), without the normals; above
+        ``exact_below`` (a number or one per point) they may be lower bounds (0: a lower bound
+        wherever outside)."""
         p = (np.asarray(points, dtype=float) - self.position) @ self.rotation
         best = None
-        for rot, origin, fn in self._parts:
+        for rot, origin, fn, margin in self._parts:
             q = (p - origin) @ rot
-            d = fn(q, grad=False)[0] if isinstance(fn, _Planes) else fn(q)[0]
+            d = (fn(q, grad=False, exact_below=exact_below + margin)[0]
+                 if isinstance(fn, _Planes) else fn(q)[0]) - margin
             best = d if best is None else np.minimum(best, d)
         return best

@@ -74,6 +74,8 @@ class Candidate:
     terms: dict[str, float] = field(default_factory=dict)
     reason: str | None = None
     source: Literal["search", "rule"] = "search"
+    #: full joint vector (hand.joint_names) where the auto-grasp stopped, None when rejected
+    posture: np.ndarray | None = None
     #: True while score, epsilon and the epsilon terms are upper bounds (the exact 6-D hull
     #: is computed, by BatchScorer.settle, only for candidates that could rank in the top)
     bounded: bool = False
@@ -181,6 +183,7 @@ class BatchScorer:
         self._fc = np.concatenate(self._finger_clusters).astype(int)
         self._fc_has = sizes > 0
         self._fc_start = (np.cumsum(sizes) - sizes)[self._fc_has]
+        self._exact_below = config.contact_distance + 0.001
         self.evaluations = 0
         self._wrenches: dict[int, np.ndarray | None] = {}  # of bounded candidates, by id
 
@@ -226,6 +229,11 @@ class BatchScorer:
         t = np.einsum("nij,nlj->nli", rot, stack[..., :3, 3]) + pos[:, None, :]
         return r, t
 
+    def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
+        """Object distance of sphere centres: exact while the sphere is within the contact
+        distance (and 1 mm), a lower bound beyond (enough for culling and the cast's steps)."""
+        return self.field.distance(p, exact_below=radii + self._exact_below)
+
     def _spheres(self, frames, rows, clusters, offset, value, want_points: bool):
         """Per (row, cluster) pair: min over the cluster's spheres of value(centre) - radius."""
         m = self.model
@@ -239,7 +247,7 @@ class BatchScorer:
         p = np.einsum("kij,kj->ki", r[rep, li], m.centres[sph]) + t[rep, li]
         if offset is not None:
             p = p + offset[rep]
-        d = value(p) - m.radii[sph]
+        d = value(p, m.radii[sph]) - m.radii[sph]  # a lower bound where far
         mins = np.minimum.reduceat(d, seg)
         if not want_points:
             return mins, None
@@ -259,11 +267,11 @@ class BatchScorer:
         bc = np.einsum("nkij,kj->nki", r[:, lk], m.cluster_centres[clusters]) + t[:, lk]
         if offset is not None:
             bc = bc + offset[:, None, :]
-        out = self.field.distance(bc) - m.cluster_radii[clusters]
+        out = self.field.distance(bc, exact_below=0.0) - m.cluster_radii[clusters]
         closest = np.full(out.shape, -1, dtype=int)
         rows, cols = np.nonzero(out < cull)
         if len(rows):
-            mins, idx = self._spheres(frames, rows, clusters[cols], offset, self.field.distance,
+            mins, idx = self._spheres(frames, rows, clusters[cols], offset, self._sphere_field,
                                       want_points)
             out[rows, cols] = mins
             if want_points:
@@ -278,23 +286,29 @@ class BatchScorer:
         z = np.einsum("nkj,kj->nk", r[:, lk, 2, :], m.cluster_centres) + t[:, lk, 2]
         lo, hi = z - m.cluster_radii, z + m.cluster_radii
         rows, cols = np.nonzero(lo <= hi.min(axis=1, keepdims=True))
-        mins, _ = self._spheres(frames, rows, cols, None, lambda p: p[:, 2], False)
+        mins, _ = self._spheres(frames, rows, cols, None, lambda p, r: p[:, 2], False)
         out = np.full(len(t), np.inf)
         np.minimum.at(out, rows, mins)
         return out
 
+    def start(self, xs: np.ndarray):
+        """Where each candidate's cast starts: palm rotations (N, 3, 3) and positions (N, 3),
+        approach directions (N, 3), and the full pre-shape and closed postures (N, J)."""
+        xs = np.atleast_2d(np.asarray(xs, dtype=float))
+        pre, closed = self.postures(xs)
+        rot, d, u1, u2 = self.orientation(xs)
+        line = self.prior.palm_position + xs[:, 3:4] * u1 + xs[:, 4:5] * u2
+        return (rot, line - d * self.cfg.cast_back, d, self.hand.expand(pre),
+                self.hand.expand(closed))
+
     # ---------------------------------------------------------------- batch evaluation
     def evaluate(self, xs: np.ndarray) -> list[Candidate]:
         """Score a batch of candidates (N, dims); same inputs, same outputs."""
-        cfg, hand = self.cfg, self.hand
+        cfg = self.cfg
         xs = np.atleast_2d(np.asarray(xs, dtype=float))
         n = len(xs)
         self.evaluations += n
-        pre, closed = self.postures(xs)
-        q_pre, q_closed = hand.expand(pre), hand.expand(closed)
-        rot, d, u1, u2 = self.orientation(xs)
-        line = self.prior.palm_position + xs[:, 3:4] * u1 + xs[:, 4:5] * u2
-        start = line - d * cfg.cast_back
+        rot, start, d, q_pre, q_closed = self.start(xs)
         reasons: list[str | None] = [None] * n
         frames = self.link_frames(rot, start, q_pre)
         every = np.arange(len(self.model.cluster_shape))
@@ -468,7 +482,7 @@ class BatchScorer:
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
         c = Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
-                      bounded=wrenches is not None)
+                      posture=q_final.copy(), bounded=wrenches is not None)
         self._wrenches[id(c)] = wrenches
         return c
 
