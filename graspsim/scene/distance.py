@@ -11,8 +11,9 @@ Compounds take the minimum over parts (exact outside). The gradient (unit outwar
 that of the part and face that decide the value. Distances are negative inside.
 
 The physics engine collides with cylinders and convex hulls inflated by its collision margin
-(PyBullet: 1 mm; spheres and boxes exactly), and stage 1 must agree with it, so those parts
-read ``model/margins.ENGINE_MARGIN`` less.
+(PyBullet: 1 mm; spheres and boxes exactly, a box with its edges rounded by 1 mm), and stage
+1 must agree with it, so those parts read ``model/margins.ENGINE_MARGIN`` less and a box is
+rounded by ``ENGINE_ROUNDING``.
 
 Measured against exact point-to-triangle distances on the shipped objects (within 3 mm
 outside: at most 0.55 mm off, 95 % within 0.04 mm), the hull planes need no precomputed grid:
@@ -25,7 +26,7 @@ import numpy as np
 
 from graspsim.errors import SpecError
 from graspsim.model.geometry import Geometry
-from graspsim.model.margins import ENGINE_MARGIN
+from graspsim.model.margins import ENGINE_MARGIN, ENGINE_ROUNDING
 from graspsim.model.transforms import rpy_to_matrix
 from graspsim.scene.spec import ObjectSpec
 
@@ -189,9 +190,10 @@ class ObjectDistanceField:
                 self._parts.append((rot, origin, lambda p, r=float(g.radius): _sphere(p, r),
                                     margins.get("sphere", 0.0)))
             elif g.type == "box":
-                half = 0.5 * np.asarray(g.size, dtype=float)
+                rounding = min(ENGINE_ROUNDING.get("box", 0.0), 0.5 * min(g.size))
+                half = 0.5 * np.asarray(g.size, dtype=float) - rounding
                 self._parts.append((rot, origin, lambda p, h=half: _box(p, h),
-                                    margins.get("box", 0.0)))
+                                    margins.get("box", 0.0) + rounding))
             elif g.type == "cylinder":
                 self._parts.append((rot, origin, lambda p, r=float(g.radius),
                                     h=0.5 * float(g.length): _cylinder(p, r, h),

@@ -74,8 +74,11 @@ class Candidate:
     terms: dict[str, float] = field(default_factory=dict)
     reason: str | None = None
     source: Literal["search", "rule"] = "search"
-    #: full joint vector (hand.joint_names) where the auto-grasp stopped, None when rejected
+    #: full joint vector (hand.joint_names) where the auto-grasp stopped (None when rejected
+    #: before it closed the fingers); with the plan's palm pose, the placement scored
     posture: np.ndarray | None = None
+    #: the palm pose (xyz, quaternion xyzw) where the auto-grasp closed (None if it did not)
+    palm: tuple[np.ndarray, np.ndarray] | None = None
     #: True while score, epsilon and the epsilon terms are upper bounds (the exact 6-D hull
     #: is computed, by BatchScorer.settle, only for candidates that could rank in the top)
     bounded: bool = False
@@ -278,6 +281,16 @@ class BatchScorer:
                 closest[rows, cols] = idx
         return (out, closest) if want_points else out
 
+    def finger_clearance(self, rot, pos, q, cull: float = 0.01) -> np.ndarray:
+        """Object clearance (N, moving fingers) of each moving finger's links for palm
+        rotations (N, 3, 3), positions (N, 3) and full postures (N, J); exact within the
+        contact distance (and 1 mm), else a lower bound (inf: a finger without shapes)."""
+        frames = self.link_frames(rot, pos, q)
+        c = self.clearance(frames, self._fc, cull=cull)
+        out = np.full((len(pos), len(self.fingers)), np.inf)
+        out[:, self._fc_has] = np.minimum.reduceat(c, self._fc_start, axis=1)
+        return out
+
     def table_clearance(self, frames) -> np.ndarray:
         """Lowest sphere bottom above the table plane z = 0 (N,)."""
         m = self.model
@@ -372,7 +385,9 @@ class BatchScorer:
             j = int(np.searchsorted(rows, i))
             names = tuple(self.fingers[f].name for f in range(len(self.fingers)) if touched[k, f])
             if table[j] < 0:
-                out.append(self._rejected(xs[i], REJECT_CLOSED_TABLE, names))
+                c = self._rejected(xs[i], REJECT_CLOSED_TABLE, names, final_q[i])
+                c.palm = (palm[i].copy(), Rotation.from_matrix(rot[i]).as_quat())
+                out.append(c)
                 continue
             out.append(self._scored(xs[i], names, gaps[k], touched[k], s_end[k], contact_c[j],
                                     contact_s[j], final_q[i], q_pre[i], q_closed[i],
@@ -393,11 +408,7 @@ class BatchScorer:
             q = q_pre.copy()
             for f, ids in enumerate(self._finger_joints):
                 q[:, ids] = q_pre[:, ids] + s[:, f, None] * (q_closed[:, ids] - q_pre[:, ids])
-            frames = self.link_frames(rot, palm, q)
-            c = self.clearance(frames, self._fc, cull=cull)
-            out = np.full((n, nf), np.inf)
-            out[:, self._fc_has] = np.minimum.reduceat(c, self._fc_start, axis=1)
-            return out
+            return self.finger_clearance(rot, palm, q, cull)
 
         prev = np.zeros((n, nf))
         for step in np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]:
@@ -439,8 +450,9 @@ class BatchScorer:
         points = np.einsum("nsij,nsj->nsi", r[rows, li], m.centres[safe]) + t[rows, li]
         return best, points
 
-    def _rejected(self, x, reason: str, touching) -> Candidate:
-        return Candidate(x.copy(), float("-inf"), -1.0, tuple(touching), None, {}, reason)
+    def _rejected(self, x, reason: str, touching, posture=None) -> Candidate:
+        return Candidate(x.copy(), float("-inf"), -1.0, tuple(touching), None, {}, reason,
+                         posture=None if posture is None else posture.copy())
 
     def _scored(self, x, touching, gaps, touched, s_end, clear, centres, q_final,
                 q_pre, q_closed, rot, palm, d) -> Candidate:
@@ -482,7 +494,8 @@ class BatchScorer:
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
         c = Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
-                      posture=q_final.copy(), bounded=wrenches is not None)
+                      posture=q_final.copy(), palm=(palm.copy(), plan.palm_orientation.copy()),
+                      bounded=wrenches is not None)
         self._wrenches[id(c)] = wrenches
         return c
 
