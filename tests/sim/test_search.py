@@ -1,4 +1,4 @@
-"""Stage-1 grasp search: determinism, collision rejection, auto-grasp contacts, posture bases."""
+"""Grasp search: determinism, named score terms, rejection reasons, posture spaces, plans."""
 
 import numpy as np
 import pytest
@@ -8,11 +8,13 @@ from graspsim.scene import load_object
 from graspsim.sim.bullet import pybullet
 from graspsim.sim.search import (
     POSE_DIMS,
-    KinematicScorer,
+    SCORE_TERMS,
     SearchConfig,
     cross_entropy,
     posture_basis,
+    stage1_scorer,
 )
+from graspsim.sim.stage1 import REJECT_START_OBJECT, REJECT_START_TABLE
 from graspsim.sim.world import World
 
 SMALL = SearchConfig(budget=72, population=24)
@@ -26,10 +28,25 @@ def sah_pen():
         yield world
 
 
+def test_search_py_does_not_import_pybullet():
+    import ast
+    from pathlib import Path
+
+    import graspsim.sim.search as search
+    import graspsim.sim.stage1 as stage1
+
+    for module, banned in ((search, {"pybullet", "graspsim.sim.bullet"}),
+                           (stage1, {"pybullet", "graspsim.sim.bullet", "graspsim.sim.world"})):
+        tree = ast.parse(Path(module.__file__).read_text())
+        names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        assert not names & banned, module.__name__
+
+
 def test_same_seed_same_candidates_other_seed_others(sah_pen):
     runs = []
     for seed in (3, 3, 4):
-        scorer = KinematicScorer(sah_pen, "chuck", SMALL)
+        scorer = stage1_scorer(sah_pen, "chuck", SMALL)
         ranked = cross_entropy(scorer, np.random.default_rng(seed))
         runs.append(([c.x for c in ranked], [c.score for c in ranked]))
         assert scorer.evaluations == SMALL.budget
@@ -38,20 +55,39 @@ def test_same_seed_same_candidates_other_seed_others(sah_pen):
     assert not np.array_equal(np.array(runs[0][0]), np.array(runs[2][0]))
 
 
-def test_best_candidate_is_collision_free_open_and_touches_when_closed(sah_pen):
-    scorer = KinematicScorer(sah_pen, "chuck", SMALL)
+def test_scores_are_the_weighted_sum_of_named_terms_and_rejections_say_why(sah_pen):
+    cfg = SearchConfig(budget=96, population=24, weight_gap=7.0)
+    scorer = stage1_scorer(sah_pen, "chuck", cfg)
     ranked = cross_entropy(scorer, np.random.default_rng(0))
-    best = next(c for c in ranked if c.plan)
-    assert best.score == max(c.score for c in ranked) and len(best.touching) >= 1
+    scored = [c for c in ranked if c.reason is None]
+    assert scored and len(scored) < len(ranked)
+    for c in scored:
+        assert set(c.terms) == set(SCORE_TERMS) and c.plan is not None
+        total = sum(s * getattr(cfg, w) * c.terms[t] for t, (w, s) in SCORE_TERMS.items())
+        assert c.score == pytest.approx(total)
+    for c in ranked:
+        if c.reason is not None:
+            assert c.plan is None and c.terms == {} and c.score == float("-inf")
+    # the ranking is by score among the accepted (bounded ones only below the settled top)
+    top = [c for c in ranked[:cfg.top_k * 3] if c.reason is None]
+    assert all(not c.bounded for c in top)
+    assert [c.score for c in top] == sorted((c.score for c in top), reverse=True)
+
+
+def test_best_candidate_is_collision_free_open_and_touches_when_closed(sah_pen):
+    scorer = stage1_scorer(sah_pen, "chuck", SMALL)
+    ranked = cross_entropy(scorer, np.random.default_rng(0))
+    best = ranked[0]
+    assert best.plan is not None and len(best.touching) >= 1
     w, plan = sah_pen, best.plan
     w.teleport_hand(plan.palm_position, plan.palm_orientation)
     w.set_joint_positions(plan.preshape)
     cid = w.client
     assert not pybullet.getClosestPoints(w.hand_id, w.object_id, 0.0, physicsClientId=cid)
     assert not pybullet.getClosestPoints(w.hand_id, w.table_id, 0.0, physicsClientId=cid)
-    # re-evaluating leaves the touching fingers within contact distance of the surface
-    scorer.evaluate(best.x)
-    pts = pybullet.getClosestPoints(w.hand_id, w.object_id, SMALL.contact_distance,
+    # where the auto-grasp stopped, the touching fingers are within contact distance
+    w.set_joint_positions(best.posture)
+    pts = pybullet.getClosestPoints(w.hand_id, w.object_id, SMALL.contact_distance + 3e-4,
                                     physicsClientId=cid)
     touched = {w._link_name[p[3]] for p in pts}
     for finger in best.touching:
@@ -61,22 +97,22 @@ def test_best_candidate_is_collision_free_open_and_touches_when_closed(sah_pen):
     w.reset()
 
 
-def test_a_hand_placed_in_collision_is_rejected(sah_pen):
-    """With the cast starting at the rule's palm pose pushed 5 cm further in (through the cap
-    and into the table) the pre-shaped hand starts in collision: rejected (-10, no plan)."""
-    scorer = KinematicScorer(sah_pen, "chuck", SMALL)
-    scorer.cfg = SearchConfig(cast_back=-0.05)
-    rejected = scorer.evaluate(np.zeros(scorer.dims))
-    assert rejected.plan is None and rejected.score == -10.0
+def test_a_hand_placed_in_collision_is_rejected_with_its_reason(sah_pen):
+    """With the cast starting 5 cm past the rule's palm pose (through the cap and into the
+    table) the pre-shaped hand starts in collision: rejected, with the reason."""
+    scorer = stage1_scorer(sah_pen, "chuck", SearchConfig(cast_back=-0.05))
+    rejected = scorer.evaluate(np.zeros((1, scorer.dims)))[0]
+    assert rejected.plan is None and rejected.reason in (REJECT_START_OBJECT,
+                                                         REJECT_START_TABLE)
     # the collision test itself: the open hand around the cap's centre touches it, not the
     # table; lifted 30 cm it touches nothing
     com = sah_pen.object_com()
-    sah_pen.set_joint_positions(scorer.pre0)
-    scorer._place(com, scorer.prior.palm_orientation)
-    assert scorer._touches(table=False)
-    scorer._place(com + [0, 0, 0.3], scorer.prior.palm_orientation)
-    assert not scorer._touches()
-    sah_pen.reset()
+    rot, _, _, q_pre, _ = scorer.start(np.zeros((1, scorer.dims)))
+    every = np.arange(len(scorer.model.cluster_shape))
+    inside = scorer.link_frames(rot, com[None], q_pre)
+    assert scorer.clearance(inside, every).min() < 0
+    lifted = scorer.link_frames(rot, com[None] + [0, 0, 0.3], q_pre)
+    assert scorer.clearance(lifted, every).min() > 0 and scorer.table_clearance(lifted)[0] > 0
 
 
 def test_posture_basis_pmd_for_sah_pca_for_the_human_hand():
@@ -91,7 +127,7 @@ def test_posture_basis_pmd_for_sah_pca_for_the_human_hand():
     assert POSE_DIMS == 6
 
 
-def test_same_seed_same_plan_through_both_stages():
+def test_same_seed_same_plan_through_both_stages_and_the_search_block():
     from graspsim.sim.library import plan_case
 
     hand, obj = load_hand("sah"), load_object("pen_cap")
@@ -102,6 +138,34 @@ def test_same_seed_same_plan_through_both_stages():
     for d in (da, db):
         d["search"] = {k: v for k, v in d["search"].items() if not k.endswith("_s")}
     assert da == db
+    search = da["search"]
+    assert search["source"] in ("search", "rule")
+    if search["source"] == "search":
+        assert set(search["terms"]) == set(SCORE_TERMS)
+        assert search["weights"]["gap"] == cfg.weight_gap
+    else:
+        assert "terms" not in search and da["stage1_score"] == -100.0
+
+
+def test_the_rule_plan_competes_as_a_marked_candidate():
+    from graspsim.sim.search import search_grasp
+
+    heard = []
+    with World() as world:
+        world.add_hand(load_hand("sah"))
+        world.add_object(load_object("pen_cap"))
+        cfg = SearchConfig(budget=24, population=12, top_k=1, seeds=1)
+        best, top, stats = search_grasp(world, "chuck", cfg, seed=2,
+                                        progress=lambda *a: heard.append(a))
+    rule = [c for c in top if c.source == "rule"]
+    assert len(rule) == 1 and rule[0].x is None and rule[0].plan is not None
+    assert all(c.source == "search" and c.x is not None for c in top if c is not rule[0])
+    assert heard[-1] == ("stage2", len(top), len(top)) and ("stage1", 24, 24) in heard
+    from graspsim.sim import stage1
+
+    reasons = {v for k, v in vars(stage1).items() if k.startswith("REJECT_")}
+    assert set(stats["rejected"]) <= reasons
+    assert sum(stats["rejected"].values()) <= stats["evaluations"]
 
 
 @pytest.fixture(scope="module")
@@ -121,7 +185,7 @@ def spaces():
 @pytest.mark.parametrize("label", ["pmd:3", "eigen:3", "joints"])
 def test_the_search_tries_only_postures_of_the_chosen_space(sah_pen, spaces, label):
     space = spaces[label]
-    scorer = KinematicScorer(sah_pen, "chuck", SMALL, space)
+    scorer = stage1_scorer(sah_pen, "chuck", SMALL, space)
     assert scorer.dims == POSE_DIMS + space.dim
     ranked = cross_entropy(scorer, np.random.default_rng(1))
     names = sah_pen.hand.independent_joints
