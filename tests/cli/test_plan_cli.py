@@ -41,3 +41,18 @@ def test_plan_in_a_posture_space_and_its_refusals(capsys):
     assert main(["plan", "--hand", "sah_pmd3", "--object", "pen_cap", "--grasp", "chuck",
                  *SMALL, "--posture-space", "pmd:3"]) == 2
     assert "sah_pmd3 has no PMD basis" in capsys.readouterr().err
+
+
+def test_plan_shows_a_progress_bar_on_a_terminal_only_and_not_with_quiet(capsys, monkeypatch):
+    import sys
+
+    base = ["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "chuck", *SMALL, "--json"]
+    assert main(base) == 0  # stderr is no terminal under pytest: no bar
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(base) == 0
+    captured = capsys.readouterr()
+    assert "100%" in captured.err and "sah/pen_cap/chuck" in captured.err
+    assert json.loads(captured.out)[0]["evaluations"] == 12  # stdout stays JSON only
+    assert main([*base, "--quiet"]) == 0
+    assert capsys.readouterr().err == ""

@@ -1,0 +1,27 @@
+"""The cheap no-closure certificate: an upper bound of the exact epsilon, never wrong."""
+
+import numpy as np
+
+from graspsim.sim.closure import epsilon_upper_bound
+from graspsim.sim.quality import contact_wrenches, hull_epsilon
+
+
+def test_the_bound_is_above_the_exact_epsilon_and_certifies_only_true_non_closure():
+    rng = np.random.default_rng(5)
+    certified = closed = 0
+    for _ in range(120):
+        k = int(rng.integers(1, 6))
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.2, size=k)
+        z = rng.uniform(-0.03, 0.03, size=k)
+        points = np.stack([0.02 * np.cos(theta), 0.02 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        w = contact_wrenches(points, normals, np.zeros(3), 0.04, 0.8, 8, 0.0034)
+        exact, _ = hull_epsilon(w)
+        bound = epsilon_upper_bound(w)
+        if exact > 0:
+            assert bound >= exact - 1e-12
+        if bound <= 1e-9:
+            certified += 1
+            assert exact <= 1e-9  # a certificate is never wrong
+        closed += exact > 1e-9
+    assert certified > 10 and closed > 10
