@@ -4,8 +4,8 @@ The exact epsilon (``sim/quality.py``, a 6-D Qhull of the primitive wrenches) co
 millisecond per grasp, more than placing and closing the hand. When some unit direction u
 sees every primitive wrench on its far side (``max_i u . w_i <= 0``) the origin is outside
 their hull: no force closure, epsilon -1, and no hull is needed. This module tries a fixed set
-of directions (and the direction opposite the wrenches' mean); ``min_u max_i u . w_i`` over
-them is also an upper bound of epsilon.
+of directions (random ones and the 12 signed axes); ``min_u max_i u . w_i`` over them is also
+an upper bound of epsilon. ``epsilon_upper_bounds`` does it for many grasps in one product.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 N_DIRECTIONS = 256
 _U = np.random.default_rng(20261216).standard_normal((N_DIRECTIONS, 6))
 _U /= np.linalg.norm(_U, axis=1, keepdims=True)
+_U = np.vstack([_U, np.eye(6), -np.eye(6)])
 
 
 def epsilon_upper_bound(wrenches: np.ndarray) -> float:
@@ -23,7 +24,14 @@ def epsilon_upper_bound(wrenches: np.ndarray) -> float:
     w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
     if len(w) == 0:
         return -np.inf
-    mean = w.mean(axis=0)
-    norm = float(np.linalg.norm(mean))
-    dirs = _U if norm < 1e-12 else np.vstack([_U, -mean / norm])
-    return float((w @ dirs.T).max(axis=0).min())
+    return float((w @ _U.T).max(axis=0).min())
+
+
+def epsilon_upper_bounds(wrenches: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """The bound of each of several grasps whose wrenches (R, 6) are stacked, grasp g's rows
+    from ``starts[g]`` (ascending, each grasp at least one row)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    if len(starts) == 0:
+        return np.zeros(0)
+    support = np.maximum.reduceat(w @ _U.T, np.asarray(starts, dtype=int), axis=0)
+    return support.min(axis=1)

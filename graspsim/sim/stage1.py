@@ -31,7 +31,7 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.mapping.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bound
+from graspsim.sim.closure import epsilon_upper_bounds
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches, hull_epsilon
 
@@ -377,6 +377,8 @@ class BatchScorer:
             ff = self.link_frames(rot[rows], palm[rows], qf)
             table = self.table_clearance(ff)
             contact_c, contact_s = self._contacts(ff)
+            bounds, wrench_sets = self._wrench_sets(contact_c, contact_s)
+            quats = Rotation.from_matrix(rot).as_quat()
         for i in range(n):
             if reasons[i] is not None:
                 out.append(self._rejected(xs[i], reasons[i], ()))
@@ -386,12 +388,12 @@ class BatchScorer:
             names = tuple(self.fingers[f].name for f in range(len(self.fingers)) if touched[k, f])
             if table[j] < 0:
                 c = self._rejected(xs[i], REJECT_CLOSED_TABLE, names, final_q[i])
-                c.palm = (palm[i].copy(), Rotation.from_matrix(rot[i]).as_quat())
+                c.palm = (palm[i].copy(), quats[i].copy())
                 out.append(c)
                 continue
             out.append(self._scored(xs[i], names, gaps[k], touched[k], s_end[k], contact_c[j],
-                                    contact_s[j], final_q[i], q_pre[i], q_closed[i],
-                                    rot[i], palm[i], d[i]))
+                                    bounds[j], wrench_sets[j], final_q[i], q_pre[i],
+                                    q_closed[i], quats[i], palm[i], d[i]))
         return out
 
     def _auto_grasp(self, rot, palm, q_pre, q_closed):
@@ -454,20 +456,41 @@ class BatchScorer:
         return Candidate(x.copy(), float("-inf"), -1.0, tuple(touching), None, {}, reason,
                          posture=None if posture is None else posture.copy())
 
-    def _scored(self, x, touching, gaps, touched, s_end, clear, centres, q_final,
-                q_pre, q_closed, rot, palm, d) -> Candidate:
+    def _wrench_sets(self, clear: np.ndarray, centres: np.ndarray):
+        """Per placed candidate: the epsilon bound and the primitive wrenches of its contacts
+        (None when the bound certifies no force closure: epsilon -1 without the hull)."""
+        cfg = self.cfg
+        n = len(clear)
+        bounds, sets = np.full(n, -1.0), [None] * n
+        rows, shapes = np.nonzero(clear < cfg.contact_distance)
+        if not len(rows):
+            return bounds, sets
+        p = centres[rows, shapes]
+        dist, grad = self.field(p)
+        points = p - grad * dist[:, None]
+        e = cfg.friction_edges
+        w = contact_wrenches(points, -grad, self.com, self.obj.max_radius, self.friction,
+                             n_edges=e, torsion=cfg.torsion)
+        k = len(rows)
+        blocks = [w[: k * e].reshape(k, e, 6)]
+        if cfg.torsion > 0:  # contact_wrenches lists every cone's edges, then the torsion pairs
+            blocks.append(w[k * e:].reshape(2, k, 6).transpose(1, 0, 2))
+        per_contact = np.concatenate(blocks, axis=1)  # (K, W, 6), rows sorted by candidate
+        width = per_contact.shape[1]
+        owners, first, counts = np.unique(rows, return_index=True, return_counts=True)
+        flat = per_contact.reshape(-1, 6)
+        b = epsilon_upper_bounds(flat, first * width)
+        for owner, start, count, bound in zip(owners, first, counts, b, strict=True):
+            if count * width > 6 and bound > 1e-9:
+                bounds[owner] = bound
+                sets[owner] = flat[start * width:(start + count) * width]
+        return bounds, sets
+
+    def _scored(self, x, touching, gaps, touched, s_end, clear, bound, wrenches, q_final,
+                q_pre, q_closed, quat, palm, d) -> Candidate:
         cfg, hand = self.cfg, self.hand
         within = clear < cfg.contact_distance
-        epsilon, wrenches = -1.0, None
-        if within.any():
-            p = centres[within]
-            dist, grad = self.field(p)
-            points = p - grad * dist[:, None]
-            w = contact_wrenches(points, -grad, self.com, self.obj.max_radius, self.friction,
-                                 n_edges=cfg.friction_edges, torsion=cfg.torsion)
-            bound = epsilon_upper_bound(w) if len(w) > 6 else -1.0
-            if bound > 1e-9:  # else certainly no closure: epsilon -1 without the hull
-                epsilon, wrenches = bound, w
+        epsilon = float(bound) if wrenches is not None else -1.0
         margin = float(np.minimum(q_final - hand.lower, hand.upper - q_final).min())
         terms = {
             "epsilon": max(epsilon, 0.0),
@@ -490,7 +513,7 @@ class BatchScorer:
         names = hand.independent_joints
         plan = GraspPlan({nm: float(v) for nm, v in zip(names, q_pre[self._ind], strict=True)},
                          {nm: float(v) for nm, v in zip(names, target[self._ind], strict=True)},
-                         palm.copy(), Rotation.from_matrix(rot).as_quat(), d.copy(),
+                         palm.copy(), quat.copy(), d.copy(),
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
         c = Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
