@@ -32,13 +32,13 @@ jittered seeds; the plan is the candidate with the highest success rate (ties: e
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from graspsim.errors import SimulationError
-from graspsim.mapping.posture_space import PostureSpace, parse_posture_space
+from graspsim.mapping.posture_space import PostureSpace
 from graspsim.sim.planner import plan_grasp
+from graspsim.sim.search_config import SearchConfig
 from graspsim.sim.stage1 import (
     POSE_DIMS,
     PRECISION,
@@ -59,46 +59,6 @@ POSE_HIGH = np.array([0.8, 0.8, np.pi, 0.04, 0.04, 0.03])
 #: the final ranking settles (exact epsilon) this many times top_k candidates, so that
 #: near-duplicates skipped by stage 2's distinctness test still leave top_k exact ones
 SETTLE_FACTOR = 3
-
-
-@dataclass(frozen=True)
-class SearchConfig:
-    """Budgets, geometry settings and score weights of the search (SI units)."""
-
-    budget: int = 480  # stage-1 candidates
-    population: int = 48
-    elite_fraction: float = 0.15
-    synergy_dims: int = 3
-    top_k: int = 4  # stage-2 candidates
-    seeds: int = 4  # stage-2 seeds per candidate
-    contact_distance: float = 0.002  # m: a finger this close to the surface touches
-    close_steps: int = 8  # coarse steps of a finger's closing line, then bisection
-    bisect_steps: int = 3
-    cast_iterations: int = 24  # sphere-tracing steps of the approach cast at most
-    cast_tolerance: float = 0.0002  # m: the cast stops this close to the object or table
-    cast_back: float = 0.15  # m the cast starts behind the prior palm position
-    cast_ahead: float = 0.06  # m it may go beyond it
-    closed_margin: float = 0.25  # fraction of the closing line the physics target goes past contact
-    torsion: float = 0.0034  # m, soft-finger coefficient used in the epsilon (sim/world.py)
-    friction_edges: int = 8  # edges of each linearised friction cone in the epsilon
-    limit_margin: float = 0.02  # rad: a joint ending closer to a limit counts in joint_limit
-    standoff: float = 0.05  # m the physics approach starts back
-    sweep_time: float = 0.5  # s the physics close sweeps the targets (GraspPlan.sweep_time)
-    include_rule: bool = True  # verify the rule-based plan (sim/planner.py) in stage 2 as well
-    #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
-    posture_space: str = "rule"
-    # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)
-    weight_epsilon: float = 10.0
-    weight_force_closure: float = 1.0
-    weight_contacts: float = 0.3
-    weight_gap: float = 5.0  # per m
-    weight_penetration: float = 10.0  # per m
-    weight_joint_limit: float = 0.2
-    weight_back_off: float = 0.5  # per m
-
-    def __post_init__(self) -> None:
-        if self.posture_space != "rule":
-            parse_posture_space(self.posture_space)
 
 
 def stage1_scorer(world: World, grasp_type: str, config: SearchConfig,

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -34,9 +34,7 @@ from graspsim.scene.distance import ObjectDistanceField
 from graspsim.sim.closure import epsilon_upper_bounds
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches, hull_epsilon
-
-if TYPE_CHECKING:
-    from graspsim.sim.search import SearchConfig
+from graspsim.sim.search_config import SearchConfig
 
 POSE_DIMS = 6
 PRECISION = ("chuck", "lateral_pinch")
