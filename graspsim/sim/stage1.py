@@ -80,6 +80,8 @@ class Candidate:
     #: True while score, epsilon and the epsilon terms are upper bounds (the exact 6-D hull
     #: is computed, by BatchScorer.settle, only for candidates that could rank in the top)
     bounded: bool = False
+    #: the primitive wrenches of a bounded candidate's contacts (dropped once settled)
+    wrenches: np.ndarray | None = field(default=None, repr=False, compare=False)
     success: float = -1.0  # stage-2 success rate (-1: not verified)
     outcomes: list = field(default_factory=list)
 
@@ -186,7 +188,6 @@ class BatchScorer:
         self._fc_start = (np.cumsum(sizes) - sizes)[self._fc_has]
         self._exact_below = config.contact_distance + 0.001
         self.evaluations = 0
-        self._wrenches: dict[int, np.ndarray | None] = {}  # of bounded candidates, by id
 
     # ---------------------------------------------------------------- candidate -> pose
     def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -514,11 +515,9 @@ class BatchScorer:
                          palm.copy(), quat.copy(), d.copy(),
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
-        c = Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
-                      posture=q_final.copy(), palm=(palm.copy(), plan.palm_orientation.copy()),
-                      bounded=wrenches is not None)
-        self._wrenches[id(c)] = wrenches
-        return c
+        return Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
+                         posture=q_final.copy(), palm=(palm.copy(), plan.palm_orientation.copy()),
+                         bounded=wrenches is not None, wrenches=wrenches)
 
     def _score(self, terms: dict[str, float]) -> float:
         cfg = self.cfg
@@ -528,7 +527,8 @@ class BatchScorer:
         """Replace a bounded candidate's epsilon (and score) by the exact hull's."""
         if not c.bounded:
             return
-        epsilon, _ = hull_epsilon(self._wrenches.pop(id(c)))
+        epsilon, _ = hull_epsilon(c.wrenches)
+        c.wrenches = None
         epsilon = epsilon if epsilon > 1e-9 else -1.0  # as sim/quality.grasp_quality
         c.epsilon = float(epsilon)
         c.terms["epsilon"] = max(epsilon, 0.0)
