@@ -201,7 +201,7 @@ CASE_CASES = (("sah", "pen_cap", "chuck"), ("sah", "can_66", "cylindrical"),
               ("human", "card", "lateral_pinch"), ("human", "ball_80", "power"))
 
 
-def part_speed(figures, repeats: int = 2):
+def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
     """Stage-1 candidates/s (the default budget, best of ``repeats``) and, in the same world,
     the wall time of one physics trial of the best plan: their product is the number of
     candidates stage 1 scores in the time of one trial."""
@@ -219,7 +219,9 @@ def part_speed(figures, repeats: int = 2):
             world.add_object(load_object(o))
             best_rate, best = 0.0, None
             for _ in range(repeats):
-                scorer = stage1_scorer(world, g, SearchConfig())
+                cfg = (SearchConfig() if friction_edges is None
+                       else SearchConfig(friction_edges=friction_edges))
+                scorer = stage1_scorer(world, g, cfg)
                 t0 = time.perf_counter()
                 ranked = cross_entropy(scorer, np.random.default_rng(0))
                 best_rate = max(best_rate, scorer.evaluations / (time.perf_counter() - t0))
@@ -298,11 +300,14 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=3, help="held-out stage-2 seeds")
     ap.add_argument("--top-k", type=int, default=3, help="held-out stage-2 candidates")
     ap.add_argument("--hands", default=",".join(HANDS))
+    ap.add_argument("--friction-edges", type=int, default=None,
+                    help="speed part: edges of the friction cones in the epsilon (default: "
+                         "SearchConfig's)")
     args = ap.parse_args(argv)
     figures: dict = {}
     t0 = time.perf_counter()
     if args.part in ("all", "speed"):
-        part_speed(figures)
+        part_speed(figures, friction_edges=args.friction_edges)
     if args.part in ("all", "cases"):
         part_cases(figures)
     if args.part in ("all", "library"):
