@@ -46,6 +46,7 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
     if best.source == "search":
         info["terms"] = {k: round(float(v), 6) for k, v in best.terms.items()}
         info["weights"] = {k: getattr(cfg, w) for k, (w, _) in SCORE_TERMS.items()}
+        info["friction_edges"] = cfg.friction_edges
     if stats["posture_space"] != "rule":  # rule-space records stay as issue 12 wrote them
         info["posture_space"] = stats["posture_space"]
     # the rule's plan has no stage-1 score: its record keeps the file format's -100

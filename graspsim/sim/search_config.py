@@ -26,7 +26,10 @@ class SearchConfig:
     cast_ahead: float = 0.06  # m it may go beyond it
     closed_margin: float = 0.25  # fraction of the closing line the physics target goes past contact
     torsion: float = 0.0034  # m, soft-finger coefficient used in the epsilon (sim/world.py)
-    friction_edges: int = 8  # edges of each linearised friction cone in the epsilon
+    #: edges of each linearised friction cone in the epsilon: 4 (a pyramid) ranks grasps as 8
+    #: does (Spearman 0.98 on random grasps, tests/sim/test_closure.py) at 0.83 of its value
+    #: and a third of the 6-D hull's time, which dominates stage 1 on wrap grasps
+    friction_edges: int = 4
     limit_margin: float = 0.02  # rad: a joint ending closer to a limit counts in joint_limit
     standoff: float = 0.05  # m the physics approach starts back
     sweep_time: float = 0.5  # s the physics close sweeps the targets (GraspPlan.sweep_time)

@@ -25,3 +25,26 @@ def test_the_bound_is_above_the_exact_epsilon_and_certifies_only_true_non_closur
             assert exact <= 1e-9  # a certificate is never wrong
         closed += exact > 1e-9
     assert certified > 10 and closed > 10
+
+
+def test_four_edge_cones_rank_grasps_as_eight_edge_cones_do():
+    """SearchConfig.friction_edges = 4: the pyramid's epsilon orders force-closure grasps like
+    the 8-edge cone's (rank correlation > 0.95) and never exceeds it (it is inscribed)."""
+    from scipy.stats import spearmanr
+
+    rng = np.random.default_rng(8)
+    four, eight = [], []
+    for _ in range(80):
+        k = int(rng.integers(2, 6))
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.5, size=k)
+        z = rng.uniform(-0.04, 0.04, size=k)
+        points = np.stack([0.03 * np.cos(theta), 0.03 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        e4, _ = hull_epsilon(contact_wrenches(points, normals, np.zeros(3), 0.06, 0.8, 4, 0.0034))
+        e8, _ = hull_epsilon(contact_wrenches(points, normals, np.zeros(3), 0.06, 0.8, 8, 0.0034))
+        if e4 > 0 and e8 > 0:
+            four.append(e4)
+            eight.append(e8)
+    assert len(four) > 30
+    assert spearmanr(four, eight).statistic > 0.95
+    assert np.all(np.array(four) <= np.array(eight) + 1e-9)
