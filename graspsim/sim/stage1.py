@@ -316,7 +316,6 @@ class BatchScorer:
     # ---------------------------------------------------------------- batch evaluation
     def evaluate(self, xs: np.ndarray) -> list[Candidate]:
         """Score a batch of candidates (N, dims); same inputs, same outputs."""
-        cfg = self.cfg
         xs = np.atleast_2d(np.asarray(xs, dtype=float))
         n = len(xs)
         self.evaluations += n
@@ -331,34 +330,19 @@ class BatchScorer:
                 reasons[i] = REJECT_START_OBJECT
             elif bottom[i] < 0:
                 reasons[i] = REJECT_START_TABLE
-        # cast: the table by a closed form, the object by sphere tracing
-        total = cfg.cast_back + cfg.cast_ahead
-        down = -d[:, 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t_table = np.where(down > 1e-9, bottom / np.maximum(down, 1e-9), np.inf)
-        limit = np.minimum(total, np.maximum(t_table - cfg.cast_tolerance, 0.0))
-        travel = np.zeros(n)
-        active = np.array([r is None for r in reasons])
-        clearance = c_obj.copy()
-        for _ in range(cfg.cast_iterations):
-            idx = np.nonzero(active)[0]
-            if not len(idx):
-                break
-            step = clearance[idx]
-            done = step < cfg.cast_tolerance
-            travel[idx] = np.minimum(travel[idx] + np.where(done, 0.0, step), limit[idx])
-            active[idx[done | (travel[idx] >= limit[idx])]] = False
-            idx = np.nonzero(active)[0]
-            if not len(idx):
-                break
-            sub = (frames[0][idx], frames[1][idx])
-            clearance[idx] = self.clearance(sub, every,
-                                            offset=travel[idx, None] * d[idx]).min(axis=1)
+        travel = self._cast(frames, d, c_obj, bottom, np.array([r is None for r in reasons]))
         back = np.maximum(xs[:, 5], 0.0)
         palm = start + d * np.maximum(0.0, travel - back)[:, None]
         # auto-grasp: every finger of every candidate closes in the same passes
         ok = np.array([r is None for r in reasons])
         s_end, touched, gaps = self._auto_grasp(rot[ok], palm[ok], q_pre[ok], q_closed[ok])
+        return self._finish(xs, reasons, ok, s_end, touched, gaps, rot, palm, d, q_pre,
+                            q_closed)
+
+    def _finish(self, xs, reasons, ok, s_end, touched, gaps, rot, palm, d, q_pre,
+                q_closed) -> list[Candidate]:
+        """Candidates of a batch once the fingers closed: table check, contacts, terms."""
+        n = len(xs)
         out: list[Candidate] = []
         ok_index = np.cumsum(ok) - 1
         final_q = {}
@@ -394,6 +378,37 @@ class BatchScorer:
                                     bounds[j], wrench_sets[j], final_q[i], q_pre[i],
                                     q_closed[i], quats[i], palm[i], d[i]))
         return out
+
+    def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
+        """How far (N,) each pre-shaped hand moves along d before it touches the object or
+        the table: the table by a closed form, the object by sphere tracing (each step is the
+        hand's clearance, a lower bound, so the hand never passes through the object)."""
+        cfg = self.cfg
+        n = len(d)
+        total = cfg.cast_back + cfg.cast_ahead
+        down = -d[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_table = np.where(down > 1e-9, bottom / np.maximum(down, 1e-9), np.inf)
+        limit = np.minimum(total, np.maximum(t_table - cfg.cast_tolerance, 0.0))
+        travel = np.zeros(n)
+        active = active.copy()
+        clearance = clearance.copy()
+        every = np.arange(len(self.model.cluster_shape))
+        for _ in range(cfg.cast_iterations):
+            idx = np.nonzero(active)[0]
+            if not len(idx):
+                break
+            step = clearance[idx]
+            done = step < cfg.cast_tolerance
+            travel[idx] = np.minimum(travel[idx] + np.where(done, 0.0, step), limit[idx])
+            active[idx[done | (travel[idx] >= limit[idx])]] = False
+            idx = np.nonzero(active)[0]
+            if not len(idx):
+                break
+            sub = (frames[0][idx], frames[1][idx])
+            clearance[idx] = self.clearance(sub, every,
+                                            offset=travel[idx, None] * d[idx]).min(axis=1)
+        return travel
 
     def _auto_grasp(self, rot, palm, q_pre, q_closed):
         """Per candidate and moving finger: closing fraction, touched flag, gap (m)."""
