@@ -35,3 +35,25 @@ def epsilon_upper_bounds(wrenches: np.ndarray, starts: np.ndarray) -> np.ndarray
         return np.zeros(0)
     support = np.maximum.reduceat(w @ _U.T, np.asarray(starts, dtype=int), axis=0)
     return support.min(axis=1)
+
+
+def refined_upper_bound(wrenches: np.ndarray, levels: int = 6) -> float:
+    """A tighter upper bound: a pattern search on the sphere from the best tried direction
+    (each level tries the 12 signed axis steps, then halves the step)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    support = (w @ _U.T).max(axis=0)
+    k = int(np.argmin(support))
+    u, best, step = _U[k], float(support[k]), 0.3
+    steps = np.vstack([np.eye(6), -np.eye(6)])
+    for _ in range(levels):
+        improved = True
+        while improved:
+            probes = u + step * steps
+            probes /= np.linalg.norm(probes, axis=1, keepdims=True)
+            h = (w @ probes.T).max(axis=0)
+            j = int(np.argmin(h))
+            improved = h[j] < best - 1e-12
+            if improved:
+                u, best = probes[j], float(h[j])
+        step *= 0.5
+    return best

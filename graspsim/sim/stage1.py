@@ -31,7 +31,7 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.mapping.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds
+from graspsim.sim.closure import epsilon_upper_bounds, refined_upper_bound
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches, hull_epsilon
 from graspsim.sim.search_config import SearchConfig
@@ -80,6 +80,7 @@ class Candidate:
     #: True while score, epsilon and the epsilon terms are upper bounds (the exact 6-D hull
     #: is computed, by BatchScorer.settle, only for candidates that could rank in the top)
     bounded: bool = False
+    tightened: bool = False  # the bound was lowered by BatchScorer.tighten
     #: the primitive wrenches of a bounded candidate's contacts (dropped once settled)
     wrenches: np.ndarray | None = field(default=None, repr=False, compare=False)
     success: float = -1.0  # stage-2 success rate (-1: not verified)
@@ -551,12 +552,28 @@ class BatchScorer:
         c.score = self._score(c.terms)
         c.bounded = False
 
+    def tighten(self, c: Candidate) -> None:
+        """Lower a bounded candidate's epsilon bound (and score) by a local search."""
+        bound = refined_upper_bound(c.wrenches)
+        if bound <= 1e-9:  # certainly no force closure
+            c.wrenches = None
+            bound, c.bounded = -1.0, False
+        c.epsilon = float(bound)
+        c.terms["epsilon"] = max(bound, 0.0)
+        c.terms["force_closure"] = 1.0 if bound > 0 else 0.0
+        c.score = self._score(c.terms)
+        c.tightened = True
+
     def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
-        """Sort best first, settling bounded candidates until the first k are exact."""
+        """Sort best first, settling bounded candidates until the first k are exact (a
+        candidate's bound is tightened first; the hull only if it still ranks in the top)."""
         while True:
             ranked = sorted(candidates, key=lambda c: c.rank, reverse=True)
             loose = [c for c in ranked[:k] if c.bounded]
             if not loose:
                 return ranked
             for c in loose:
-                self.settle(c)
+                if c.tightened:
+                    self.settle(c)
+                else:
+                    self.tighten(c)

@@ -48,3 +48,24 @@ def test_four_edge_cones_rank_grasps_as_eight_edge_cones_do():
     assert len(four) > 30
     assert spearmanr(four, eight).statistic > 0.95
     assert np.all(np.array(four) <= np.array(eight) + 1e-9)
+
+
+def test_the_refined_bound_lies_between_the_exact_epsilon_and_the_plain_bound():
+    from graspsim.sim.closure import refined_upper_bound
+
+    rng = np.random.default_rng(9)
+    tighter = 0
+    for _ in range(60):
+        k = int(rng.integers(2, 6))
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.5, size=k)
+        z = rng.uniform(-0.04, 0.04, size=k)
+        points = np.stack([0.03 * np.cos(theta), 0.03 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        w = contact_wrenches(points, normals, np.zeros(3), 0.06, 0.8, 4, 0.0034)
+        exact, _ = hull_epsilon(w)
+        plain, refined = epsilon_upper_bound(w), refined_upper_bound(w)
+        assert refined <= plain + 1e-12
+        if exact > 0:
+            assert refined >= exact - 1e-12
+        tighter += refined < plain - 1e-6
+    assert tighter > 30
