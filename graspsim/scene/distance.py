@@ -112,15 +112,14 @@ class _Planes:
     def __call__(self, p: np.ndarray, grad: bool = True,
                  exact_below=0.0) -> tuple[np.ndarray, np.ndarray | None]:
         values = p @ self.normals.T - self.offsets
-        k = np.argmax(values, axis=-1)
-        d = np.take_along_axis(values, k[..., None], -1)[..., 0]
-        g = self.normals[k] if grad else None
+        d = values.max(axis=-1)
+        g = self.normals[np.argmax(values, axis=-1)] if grad else None
         # outside, closer than exact_below: beyond an edge the plane maximum falls short
         near = (d > 0.0) & (d < exact_below)
         if near.any():
             sel = np.nonzero(near)
-            q = p[sel]
-            exact, closest = self._exact(q, k[sel], d[sel], values[sel] > 0.0)
+            q, top = p[sel], values[sel]
+            exact, closest = self._exact(q, np.argmax(top, axis=-1), d[sel], top > 0.0)
             d[sel] = exact
             if grad:
                 g[sel] = (q - closest) / np.maximum(exact, 1e-12)[:, None]
