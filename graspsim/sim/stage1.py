@@ -421,26 +421,38 @@ class BatchScorer:
         if n == 0:
             return s_lo, touched, gaps
 
-        def clearance(s, cull=cfg.contact_distance):
-            q = q_pre.copy()
+        def clearance(s, rows, cull=cfg.contact_distance):
+            """Finger clearances (n, fingers) at closing fractions s; only ``rows`` measured
+            (the others read inf)."""
+            out = np.full((n, nf), np.inf)
+            if not len(rows):
+                return out
+            a, b = q_pre[rows], q_closed[rows]
+            q = a.copy()
             for f, ids in enumerate(self._finger_joints):
-                q[:, ids] = q_pre[:, ids] + s[:, f, None] * (q_closed[:, ids] - q_pre[:, ids])
-            return self.finger_clearance(rot, palm, q, cull)
+                q[:, ids] = a[:, ids] + s[rows, f, None] * (b[:, ids] - a[:, ids])
+            out[rows] = self.finger_clearance(rot[rows], palm[rows], q, cull)
+            return out
 
         prev = np.zeros((n, nf))
         for step in np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]:
+            last = step == 1.0
+            # the last step measures every finger left open (its gap); before, only
+            # candidates with an open finger
+            rows = np.nonzero((~touched).any(axis=1))[0]
             s = np.where(touched, s_hi, step)
-            g = clearance(s, 0.05 if step == 1.0 else cfg.contact_distance)
+            g = clearance(s, rows, 0.05 if last else cfg.contact_distance)
             new = ~touched & (g < cfg.contact_distance)
             s_lo = np.where(new, prev, s_lo)
             s_hi = np.where(new, step, s_hi)
             touched |= new
             prev = np.where(touched, prev, step)
-            if step == 1.0:
+            if last:
                 gaps = np.where(touched, 0.0, np.minimum(g, 0.05))
+        rows = np.nonzero(touched.any(axis=1))[0]
         for _ in range(cfg.bisect_steps):
             mid = 0.5 * (s_lo + s_hi)
-            g = clearance(np.where(touched, mid, 1.0))
+            g = clearance(np.where(touched, mid, 1.0), rows)
             hit = g < cfg.contact_distance
             s_hi = np.where(touched & hit, mid, s_hi)
             s_lo = np.where(touched & ~hit, mid, s_lo)
