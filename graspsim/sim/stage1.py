@@ -434,21 +434,28 @@ class BatchScorer:
             out[rows] = self.finger_clearance(rot[rows], palm[rows], q, cull)
             return out
 
-        prev = np.zeros((n, nf))
-        for step in np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]:
-            last = step == 1.0
-            # the last step measures every finger left open (its gap); before, only
-            # candidates with an open finger
-            rows = np.nonzero((~touched).any(axis=1))[0]
-            s = np.where(touched, s_hi, step)
-            g = clearance(s, rows, 0.05 if last else cfg.contact_distance)
-            new = ~touched & (g < cfg.contact_distance)
-            s_lo = np.where(new, prev, s_lo)
-            s_hi = np.where(new, step, s_hi)
-            touched |= new
-            prev = np.where(touched, prev, step)
-            if last:
-                gaps = np.where(touched, 0.0, np.minimum(g, 0.05))
+        # the coarse steps of every finger of every candidate in one pass (fingers close
+        # independently, so each step's clearance needs nothing from the step before)
+        steps = np.linspace(0.0, 1.0, cfg.close_steps + 1)[1:]
+        m = len(steps)
+        rows = np.tile(np.arange(n), m)
+        s_all = np.repeat(steps, n)[:, None] * np.ones(nf)
+        a, b = q_pre[rows], q_closed[rows]
+        q = a.copy()
+        for f, ids in enumerate(self._finger_joints):
+            q[:, ids] = a[:, ids] + s_all[:, f, None] * (b[:, ids] - a[:, ids])
+        g = np.empty((m * n, nf))
+        head = (m - 1) * n  # the last step also measures the gap of fingers that stay open
+        if head:
+            g[:head] = self.finger_clearance(rot[rows[:head]], palm[rows[:head]], q[:head],
+                                             cfg.contact_distance)
+        g[head:] = self.finger_clearance(rot, palm, q[head:], 0.05)
+        hit = (g < cfg.contact_distance).reshape(m, n, nf)
+        touched = hit.any(axis=0)
+        first = np.argmax(hit, axis=0)  # (n, nf) index of the first step within reach
+        s_hi = np.where(touched, steps[first], 1.0)
+        s_lo = np.where(touched & (first > 0), steps[np.maximum(first - 1, 0)], 0.0)
+        gaps = np.where(touched, 0.0, np.minimum(g[head:], 0.05))
         rows = np.nonzero(touched.any(axis=1))[0]
         for _ in range(cfg.bisect_steps):
             mid = 0.5 * (s_lo + s_hi)
