@@ -50,6 +50,9 @@ SCORE_TERMS: dict[str, tuple[str, float]] = {
     "back_off": ("weight_back_off", -1.0),  # m the hand was backed off after the cast
 }
 
+#: factor of the over-relaxed sphere-tracing steps of the approach cast (1: plain steps)
+CAST_RELAXATION = 1.6
+
 #: why a candidate was rejected
 REJECT_START_OBJECT = "collides with the object at the start of the cast"
 REJECT_START_TABLE = "collides with the table at the start of the cast"
@@ -382,8 +385,12 @@ class BatchScorer:
 
     def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
         """How far (N,) each pre-shaped hand moves along d before it touches the object or
-        the table: the table by a closed form, the object by sphere tracing (each step is the
-        hand's clearance, a lower bound, so the hand never passes through the object)."""
+        the table: the table by a closed form, the object by over-relaxed sphere tracing.
+
+        A step of the hand's clearance c (a lower bound) never passes through the object; a
+        longer step ``CAST_RELAXATION * c`` is kept when the clearances at both ends still
+        cover it (c + c_new >= step), else the hand steps back to plain steps of c.
+        """
         cfg = self.cfg
         n = len(d)
         total = cfg.cast_back + cfg.cast_ahead
@@ -392,23 +399,25 @@ class BatchScorer:
             t_table = np.where(down > 1e-9, bottom / np.maximum(down, 1e-9), np.inf)
         limit = np.minimum(total, np.maximum(t_table - cfg.cast_tolerance, 0.0))
         travel = np.zeros(n)
-        active = active.copy()
+        active = active & (clearance >= cfg.cast_tolerance) & (limit > 0)
         clearance = clearance.copy()
+        omega = np.full(n, CAST_RELAXATION)
         every = np.arange(len(self.model.cluster_shape))
         for _ in range(cfg.cast_iterations):
             idx = np.nonzero(active)[0]
             if not len(idx):
                 break
-            step = clearance[idx]
-            done = step < cfg.cast_tolerance
-            travel[idx] = np.minimum(travel[idx] + np.where(done, 0.0, step), limit[idx])
-            active[idx[done | (travel[idx] >= limit[idx])]] = False
-            idx = np.nonzero(active)[0]
-            if not len(idx):
-                break
+            step = np.minimum(omega[idx] * clearance[idx], limit[idx] - travel[idx])
             sub = (frames[0][idx], frames[1][idx])
-            clearance[idx] = self.clearance(sub, every,
-                                            offset=travel[idx, None] * d[idx]).min(axis=1)
+            new = self.clearance(sub, every,
+                                 offset=(travel[idx] + step)[:, None] * d[idx]).min(axis=1)
+            covered = clearance[idx] + new >= step
+            keep = idx[covered]
+            travel[keep] += step[covered]
+            clearance[keep] = new[covered]
+            omega[idx[~covered]] = 1.0  # the relaxed step was not safe: plain steps from now
+            active[keep[(clearance[keep] < cfg.cast_tolerance)
+                        | (travel[keep] >= limit[keep] - 1e-12)]] = False
         return travel
 
     def _auto_grasp(self, rot, palm, q_pre, q_closed):
