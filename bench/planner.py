@@ -203,8 +203,8 @@ CASE_CASES = (("sah", "pen_cap", "chuck"), ("sah", "can_66", "cylindrical"),
 
 def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
     """Stage-1 candidates/s (the default budget, best of ``repeats``) and, in the same world,
-    the wall time of one physics trial of the best plan: their product is the number of
-    candidates stage 1 scores in the time of one trial."""
+    the wall time of one physics trial (the rule's plan, mean of 5 seeds): their product is
+    the number of candidates stage 1 scores in the time of one trial."""
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.search import SearchConfig, cross_entropy, stage1_scorer
@@ -217,19 +217,18 @@ def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
         with World() as world:
             world.add_hand(load_hand(h))
             world.add_object(load_object(o))
-            best_rate, best = 0.0, None
+            best_rate = 0.0
             for _ in range(repeats):
                 cfg = (SearchConfig() if friction_edges is None
                        else SearchConfig(friction_edges=friction_edges))
                 scorer = stage1_scorer(world, g, cfg)
                 t0 = time.perf_counter()
-                ranked = cross_entropy(scorer, np.random.default_rng(0))
+                cross_entropy(scorer, np.random.default_rng(0))
                 best_rate = max(best_rate, scorer.evaluations / (time.perf_counter() - t0))
-                best = next((c.plan for c in ranked if c.plan is not None), scorer.prior)
             t0 = time.perf_counter()
-            for seed in range(3):
-                run_trial(world, g, plan=best, seed=seed)
-            trial_s = (time.perf_counter() - t0) / 3
+            for seed in range(5):
+                run_trial(world, g, plan=scorer.prior, seed=seed)
+            trial_s = (time.perf_counter() - t0) / 5
         key = f"{h}/{o}/{g}"
         rates[key], ratios[key] = round(best_rate, 1), round(best_rate * trial_s, 1)
         per_hand[h].append(best_rate)
