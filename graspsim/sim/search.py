@@ -144,6 +144,7 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
             continue
         if any(np.linalg.norm(c.x - t.x) < 1e-6 for t in top):
             continue
+        scorer.settle(c)  # exact epsilon for every candidate stage 2 sees
         top.append(c)
         if len(top) == cfg.top_k:
             break
