@@ -31,9 +31,9 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.mapping.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds, refined_upper_bound
+from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bound
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
-from graspsim.sim.quality import contact_wrenches, hull_epsilon
+from graspsim.sim.quality import contact_wrenches
 from graspsim.sim.search_config import SearchConfig
 
 POSE_DIMS = 6
@@ -571,9 +571,8 @@ class BatchScorer:
         """Replace a bounded candidate's epsilon (and score) by the exact hull's."""
         if not c.bounded:
             return
-        epsilon, _ = hull_epsilon(c.wrenches)
+        epsilon = exact_epsilon(c.wrenches)
         c.wrenches = None
-        epsilon = epsilon if epsilon > 1e-9 else -1.0  # as sim/quality.grasp_quality
         c.epsilon = float(epsilon)
         c.terms["epsilon"] = max(epsilon, 0.0)
         c.terms["force_closure"] = 1.0 if epsilon > 0 else 0.0

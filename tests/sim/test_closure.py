@@ -69,3 +69,20 @@ def test_the_refined_bound_lies_between_the_exact_epsilon_and_the_plain_bound():
             assert refined >= exact - 1e-12
         tighter += refined < plain - 1e-6
     assert tighter > 30
+
+
+def test_the_joggled_hull_gives_the_plain_hulls_epsilon():
+    from graspsim.sim.closure import exact_epsilon
+
+    rng = np.random.default_rng(10)
+    for _ in range(40):
+        k = int(rng.integers(1, 6))
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.5, size=k)
+        z = rng.uniform(-0.04, 0.04, size=k)
+        points = np.stack([0.03 * np.cos(theta), 0.03 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        w = contact_wrenches(points, normals, np.zeros(3), 0.06, 0.8, 4, 0.0034)
+        plain, _ = hull_epsilon(w)
+        plain = plain if plain > 1e-9 else -1.0
+        assert abs(exact_epsilon(w) - plain) < 1e-9
+        assert exact_epsilon(w) == exact_epsilon(w.copy())
