@@ -15,7 +15,8 @@ def register(subparsers) -> None:
     """Add the ``plan`` sub-command."""
     p = subparsers.add_parser(
         "plan", help="plan grasps: kinematic search (auto-grasp + epsilon), physics verification",
-        description="Stage 1 searches the palm pose (approach tilt, roll, sideways shift, "
+        description="Stage 1 (numpy geometry, no physics engine) searches the palm pose "
+                    "(approach tilt, roll, sideways shift, "
                     "stand-off cast until touch) and synergy amplitudes around the grasp "
                     "type's rule with the cross-entropy method, closing each finger until it "
                     "touches and scoring the contacts by epsilon; stage 2 runs the best "
