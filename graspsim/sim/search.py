@@ -34,6 +34,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from graspsim.errors import SimulationError
 from graspsim.mapping.posture_space import PostureSpace
@@ -79,7 +80,15 @@ def cross_entropy(scorer: BatchScorer, rng: np.random.Generator,
     """Cross-entropy search over x; returns every evaluated candidate, best first.
 
     Each population is scored as one batch; ``progress(done, budget)`` after each batch.
+    BLAS runs on one thread meanwhile: stage 1's matrices are small, and threads only cost
+    (measured: 1.3-2x slower with two threads on a shared two-core machine), and one thread
+    sums in the same order everywhere.
     """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _cross_entropy(scorer, rng, progress)
+
+
+def _cross_entropy(scorer: BatchScorer, rng: np.random.Generator, progress) -> list[Candidate]:
     cfg = scorer.cfg
     m = scorer.dims - POSE_DIMS
     mean = np.zeros(scorer.dims)
