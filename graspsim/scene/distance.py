@@ -86,6 +86,34 @@ def _capsule(p: np.ndarray, r: float, half: float) -> tuple[np.ndarray, np.ndarr
     return _sphere(p - axial, r)
 
 
+def _distance_only(kind: str, params):
+    """The signed distance of a primitive without its gradient (the fast path of queries)."""
+    if kind == "sphere":
+        r = params
+        return lambda p: np.linalg.norm(p, axis=-1) - r
+    if kind == "box":
+        half = params
+
+        def box(p):
+            q = np.abs(p) - half
+            return (np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+                    + np.minimum(q.max(axis=-1), 0.0))
+        return box
+    r, half = params
+    if kind == "cylinder":
+        def cylinder(p):
+            a = np.hypot(p[..., 0], p[..., 1]) - r
+            b = np.abs(p[..., 2]) - half
+            return np.hypot(np.maximum(a, 0.0), np.maximum(b, 0.0)) + np.minimum(
+                np.maximum(a, b), 0.0)
+        return cylinder
+
+    def capsule(p):
+        z = p[..., 2] - np.clip(p[..., 2], -half, half)
+        return np.sqrt(p[..., 0] ** 2 + p[..., 1] ** 2 + z * z) - r
+    return capsule
+
+
 class _Planes:
     """A convex hull as its face planes (unit normals, offsets): max of n . p - c, made exact
     outside near edges and corners by the distance to the hull's feature edges."""
@@ -177,33 +205,34 @@ class ObjectDistanceField:
         self.position = np.asarray(xyz, dtype=float)
         shapes = obj.collision or ()
         margins = ENGINE_MARGIN if margins is None else margins
-        self._parts = []  # (rotation part<-object, origin in object frame, function, margin)
+        #: (rotation part<-object, origin in object frame, distance and gradient, margin,
+        #: distance only or None)
+        self._parts = []
         for g in shapes:
             rot = rpy_to_matrix(g.rpy)
             origin = np.asarray(g.xyz, dtype=float)
             if g.type == "mesh":
                 planes = _hull_planes(g, obj.source)
                 rot, origin = np.eye(3), np.zeros(3)  # the planes are in the object frame
-                self._parts.append((rot, origin, planes, margins.get("mesh", 0.0)))
+                self._parts.append((rot, origin, planes, margins.get("mesh", 0.0), None))
             elif g.type == "sphere":
-                self._parts.append((rot, origin, lambda p, r=float(g.radius): _sphere(p, r),
-                                    margins.get("sphere", 0.0)))
+                r = float(g.radius)
+                self._parts.append((rot, origin, lambda p, r=r: _sphere(p, r),
+                                    margins.get("sphere", 0.0), _distance_only("sphere", r)))
             elif g.type == "box":
                 rounding = min(ENGINE_ROUNDING.get("box", 0.0), 0.5 * min(g.size))
                 half = 0.5 * np.asarray(g.size, dtype=float) - rounding
                 self._parts.append((rot, origin, lambda p, h=half: _box(p, h),
-                                    margins.get("box", 0.0) + rounding))
-            elif g.type == "cylinder":
-                self._parts.append((rot, origin, lambda p, r=float(g.radius),
-                                    h=0.5 * float(g.length): _cylinder(p, r, h),
-                                    margins.get("cylinder", 0.0)))
-            elif g.type == "capsule":
-                self._parts.append((rot, origin, lambda p, r=float(g.radius),
-                                    h=0.5 * float(g.length): _capsule(p, r, h),
-                                    margins.get("capsule", 0.0)))
+                                    margins.get("box", 0.0) + rounding,
+                                    _distance_only("box", half)))
+            elif g.type in ("cylinder", "capsule"):
+                shape = _cylinder if g.type == "cylinder" else _capsule
+                r, h = float(g.radius), 0.5 * float(g.length)
+                self._parts.append((rot, origin, lambda p, r=r, h=h, f=shape: f(p, r, h),
+                                    margins.get(g.type, 0.0), _distance_only(g.type, (r, h))))
         if not self._parts:  # an object without listed shapes: the hull of its mesh
             self._parts.append((np.eye(3), np.zeros(3), _Planes(obj.trimesh().convex_hull),
-                                margins.get("mesh", 0.0)))
+                                margins.get("mesh", 0.0), None))
 
     def __call__(self, points: np.ndarray,
                  exact_below: float = EXACT_RANGE) -> tuple[np.ndarray, np.ndarray]:
@@ -213,7 +242,7 @@ class ObjectDistanceField:
         """
         p = (np.asarray(points, dtype=float) - self.position) @ self.rotation  # object frame
         best, grad = None, None
-        for rot, origin, fn, margin in self._parts:
+        for rot, origin, fn, margin, _ in self._parts:
             q = (p - origin) @ rot
             d, g = (fn(q, exact_below=exact_below + margin) if isinstance(fn, _Planes)
                     else fn(q))
@@ -233,9 +262,9 @@ class ObjectDistanceField:
         wherever outside)."""
         p = (np.asarray(points, dtype=float) - self.position) @ self.rotation
         best = None
-        for rot, origin, fn, margin in self._parts:
+        for rot, origin, fn, margin, fast in self._parts:
             q = (p - origin) @ rot
             d = (fn(q, grad=False, exact_below=exact_below + margin)[0]
-                 if isinstance(fn, _Planes) else fn(q)[0]) - margin
+                 if fast is None else fast(q)) - margin
             best = d if best is None else np.minimum(best, d)
         return best
