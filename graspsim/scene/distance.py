@@ -129,7 +129,7 @@ class _Planes:
         rank[order] = np.arange(len(order))
         self.group = rank[group.ravel()]  # plane of each triangle
         self.normals, self.offsets = normals[first[order]], offsets[first[order]]
-        self.triangles = np.asarray(mesh.triangles, dtype=float)
+        self.gram = self.normals @ self.normals.T  # cosines between the planes' normals
         adj = np.asarray(mesh.face_adjacency)
         feature = self.group[adj[:, 0]] != self.group[adj[:, 1]]
         edges = np.asarray(mesh.face_adjacency_edges)[feature]
@@ -147,27 +147,23 @@ class _Planes:
         if near.any():
             sel = np.nonzero(near)
             q, top = p[sel], values[sel]
-            exact, closest = self._exact(q, np.argmax(top, axis=-1), d[sel], top > 0.0)
+            exact, closest = self._exact(q, np.argmax(top, axis=-1), d[sel], top)
             d[sel] = exact
             if grad:
                 g[sel] = (q - closest) / np.maximum(exact, 1e-12)[:, None]
         return d, g
 
-    def _exact(self, q: np.ndarray, plane: np.ndarray, value: np.ndarray, visible: np.ndarray):
+    def _exact(self, q: np.ndarray, plane: np.ndarray, value: np.ndarray, values: np.ndarray):
         """Distance and closest hull point of outside points q (K, 3) whose top plane is given;
-        ``visible`` (K, planes): the planes each point is outside of. The closest point lies
-        on the top face, or on an edge of a face the point sees."""
+        ``values`` (K, planes): the point's plane values. The closest point lies on the top
+        face, or on an edge of a face the point sees."""
+        visible = values > 0.0
         foot = q - value[:, None] * self.normals[plane]
-        # does one of the top plane's triangles hold the foot point?
-        rows, tri = np.nonzero(self.group[None, :] == plane[:, None])
-        a, b, c = (self.triangles[tri, i] for i in range(3))
-        f = foot[rows]
-        n = np.cross(b - a, c - a)
-        hold = ((np.einsum("ij,ij->i", np.cross(b - a, f - a), n) >= 0)
-                & (np.einsum("ij,ij->i", np.cross(c - b, f - b), n) >= 0)
-                & (np.einsum("ij,ij->i", np.cross(a - c, f - c), n) >= 0))
-        inside = np.zeros(len(q), dtype=bool)
-        inside[rows[hold]] = True
+        # the foot lies on the top face when it is inside every other plane; its values are
+        # the point's less the step along the top normal (no triangle needed)
+        at_foot = values - value[:, None] * self.gram[plane]
+        at_foot[np.arange(len(q)), plane] = 0.0
+        inside = at_foot.max(axis=1) <= 1e-12
         seen = visible[:, self.edge_planes[:, 0]] | visible[:, self.edge_planes[:, 1]]
         k, e = np.nonzero(seen & ~inside[:, None])
         exact, closest = value.copy(), foot.copy()
