@@ -230,10 +230,12 @@ class BatchScorer:
         """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
         poses = self.kin.link_poses(q)
         stack = np.stack([poses[n] for n in self.model.link_names], axis=1)  # palm link frame
-        stack = self._palm_from_link @ stack  # palm frame
-        r = np.einsum("nij,nljk->nlik", rot, stack[..., :3, :3])
-        t = np.einsum("nij,nlj->nli", rot, stack[..., :3, 3]) + pos[:, None, :]
-        return r, t
+        world = np.zeros((len(pos), 1, 4, 4))
+        world[:, 0, :3, :3] = rot
+        world[:, 0, :3, 3] = pos
+        world[:, 0, 3, 3] = 1.0
+        stack = (world @ self._palm_from_link) @ stack  # world from link
+        return stack[..., :3, :3], stack[..., :3, 3]
 
     def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """Object distance of sphere centres: exact while the sphere is within the contact
