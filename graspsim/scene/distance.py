@@ -15,9 +15,11 @@ The physics engine collides with cylinders and convex hulls inflated by its coll
 1 must agree with it, so those parts read ``model/margins.ENGINE_MARGIN`` less and a box is
 rounded by ``ENGINE_ROUNDING``.
 
-Measured against exact point-to-triangle distances on the shipped objects (within 3 mm
-outside: at most 0.55 mm off, 95 % within 0.04 mm), the hull planes need no precomputed grid:
-0.05-0.7 us per point for primitives and compounds, 0.5-1.2 us for the shipped meshes.
+Measured against exact point-to-triangle distances and PyBullet on every shipped object
+(tests/scene/test_distance.py: 95 % within 0.2 mm, none off by 0.5 mm) the hull planes need
+no precomputed grid (trimesh's proximity queries need rtree, not installed; a plane grid that
+lists each cell's candidate planes measured slower in the planner). Cost per point: 35-350 ns
+for primitives and compounds, 1-2 us for the shipped meshes (105 planes for the bottle).
 """
 
 from __future__ import annotations
