@@ -19,12 +19,15 @@ LIBRARY_HANDS = ("human", "sah", "bh3")
 
 def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
               seed: int = 0, world: World | None = None, space=None,
-              trial_config: TrialConfig | None = None) -> tuple[PlanRecord, dict]:
+              trial_config: TrialConfig | None = None,
+              progress=None) -> tuple[PlanRecord, dict]:
     """Search one case; returns the record (palm pose in the object frame) and statistics.
 
     Stage 2 runs through the trial request (sim/request.py). ``space``: a built
     :class:`~graspsim.mapping.posture_space.PostureSpace` to search in (default:
-    ``config.posture_space``).
+    ``config.posture_space``). ``progress``: passed to ``search_grasp``. The record's
+    ``search`` block holds the chosen candidate's ``source`` (``search``, ``rule``) and, for a
+    searched one, its score ``terms`` and the ``weights`` they were summed with.
     """
     cfg = config or SearchConfig()
     own = world is None
@@ -35,7 +38,8 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
     try:
         request = TrialRequest(hand.name, obj.name, grasp_type, seed, plan="search",
                                config=trial_config or TrialConfig(), search=cfg, search_seed=seed)
-        return search_case(world, request, cfg, seed, stage2_trials(request, world), space)
+        return search_case(world, request, cfg, seed, stage2_trials(request, world), space,
+                           progress)
     finally:
         if own:
             world.close()

@@ -27,8 +27,6 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
-import numpy as np
-
 from graspsim.errors import GraspSimError, SpecError, UnknownNameError
 from graspsim.seeds import key_seed
 from graspsim.sim.parameters import PARAMETERS, check_values, split_values
@@ -247,15 +245,19 @@ class PlanBook:
         return resolved
 
 
+#: stage1_score written for a plan whose source is not stage 1 (it has no stage-1 score)
+RULE_STAGE1_SCORE = -100.0
+
+
 def search_case(world, request: TrialRequest, config, seed: int,
-                trial: Callable[[GraspPlan, int], TrialResult], space=None):
+                trial: Callable[[GraspPlan, int], TrialResult], space=None, progress=None):
     """Search the request's case in ``world``; returns the PlanRecord (stage 2 via ``trial``)
     and the search statistics (evaluations, candidates/s, seconds per stage, posture space).
 
     ``space``: a built posture space to search in (default: the config's posture_space).
     """
     from graspsim.sim.plan_file import record_from_plan
-    from graspsim.sim.search import SearchConfig, search_grasp
+    from graspsim.sim.search import SCORE_TERMS, SearchConfig, search_grasp
 
     cfg = config or SearchConfig()
     hand, obj = world.hand, world.object
@@ -268,7 +270,7 @@ def search_case(world, request: TrialRequest, config, seed: int,
         if shipped is not None:  # a shipped plan of the case competes with the glove's
             extra = (("library", shipped.plan),)
     best, top, stats = search_grasp(world, request.grasp_type, cfg, seed=seed, trial=trial,
-                                    space=space, prior=prior, extra=extra)
+                                    space=space, prior=prior, extra=extra, progress=progress)
     rule = [c for c in top if c.source == "rule"]
     info = {"seed": seed, "budget": cfg.budget, "top_k": cfg.top_k,
             "evaluations": stats["evaluations"],
@@ -276,11 +278,15 @@ def search_case(world, request: TrialRequest, config, seed: int,
             "candidates": [round(c.success, 3) for c in top],
             "rule_success": round(rule[0].success, 3) if rule else None,
             "source": best.source}
+    if best.source == "search":
+        info["terms"] = {k: round(float(v), 6) for k, v in best.terms.items()}
+        info["weights"] = {k: getattr(cfg, w) for k, (w, _) in SCORE_TERMS.items()}
+        info["friction_edges"] = cfg.friction_edges
     if stats["posture_space"] != "rule":
         info["posture_space"] = stats["posture_space"]
     if request.preshape is not None:
         info["prior"] = "glove"
-    score = round(best.score, 6) if np.isfinite(best.score) else -100.0
+    score = round(best.score, 6) if best.source == "search" else RULE_STAGE1_SCORE
     record = record_from_plan(best.plan, hand.name, obj.name, request.grasp_type,
                               obj.rest_pose, stage1_score=score, epsilon=round(best.epsilon, 6),
                               touching=best.touching, success=best.success, seeds=cfg.seeds,

@@ -1,0 +1,78 @@
+"""A cheap certificate that contacts do not reach force closure, before the exact 6-D hull.
+
+The exact epsilon (``sim/quality.py``, a 6-D Qhull of the primitive wrenches) costs about a
+millisecond per grasp, more than placing and closing the hand (``exact_epsilon`` here is the
+same hull with joggled input, twice as fast). When some unit direction u
+sees every primitive wrench on its far side (``max_i u . w_i <= 0``) the origin is outside
+their hull: no force closure, epsilon -1, and no hull is needed. This module tries a fixed set
+of directions (random ones and the 12 signed axes); ``min_u max_i u . w_i`` over them is also
+an upper bound of epsilon. ``epsilon_upper_bounds`` does it for many grasps in one product.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+#: directions tried (a fixed set drawn once from a constant seed: not a stochastic step)
+N_DIRECTIONS = 256
+_U = np.random.default_rng(20261216).standard_normal((N_DIRECTIONS, 6))
+_U /= np.linalg.norm(_U, axis=1, keepdims=True)
+_U = np.vstack([_U, np.eye(6), -np.eye(6)])
+
+
+def epsilon_upper_bound(wrenches: np.ndarray) -> float:
+    """min over the tried unit directions of the wrench hull's support (<= 0: no closure)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    if len(w) == 0:
+        return -np.inf
+    return float((w @ _U.T).max(axis=0).min())
+
+
+def epsilon_upper_bounds(wrenches: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """The bound of each of several grasps whose wrenches (R, 6) are stacked, grasp g's rows
+    from ``starts[g]`` (ascending, each grasp at least one row)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    if len(starts) == 0:
+        return np.zeros(0)
+    support = np.maximum.reduceat(w @ _U.T, np.asarray(starts, dtype=int), axis=0)
+    return support.min(axis=1)
+
+
+def refined_upper_bound(wrenches: np.ndarray, levels: int = 6) -> float:
+    """A tighter upper bound: a pattern search on the sphere from the best tried direction
+    (each level tries the 12 signed axis steps, then halves the step)."""
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    support = (w @ _U.T).max(axis=0)
+    k = int(np.argmin(support))
+    u, best, step = _U[k], float(support[k]), 0.3
+    steps = np.vstack([np.eye(6), -np.eye(6)])
+    for _ in range(levels):
+        improved = True
+        while improved:
+            probes = u + step * steps
+            probes /= np.linalg.norm(probes, axis=1, keepdims=True)
+            h = (w @ probes.T).max(axis=0)
+            j = int(np.argmin(h))
+            improved = h[j] < best - 1e-12
+            if improved:
+                u, best = probes[j], float(h[j])
+        step *= 0.5
+    return best
+
+
+def exact_epsilon(wrenches: np.ndarray) -> float:
+    """Epsilon of the wrench hull (as ``sim/quality.hull_epsilon``; -1 without closure).
+
+    Qhull runs with joggled input (``QJ``): half the time of the default merging on these
+    hulls, within 1e-10 of its value, and deterministic (Qhull's joggle has a fixed seed).
+    """
+    w = np.asarray(wrenches, dtype=float).reshape(-1, 6)
+    if len(w) <= 6:
+        return -1.0
+    try:
+        offsets = ConvexHull(w, qhull_options="QJ").equations[:, -1]
+    except (QhullError, ValueError):
+        return -1.0
+    epsilon = float(np.min(-offsets)) if np.all(offsets < 0) else -1.0
+    return epsilon if epsilon > 1e-9 else -1.0
