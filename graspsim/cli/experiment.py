@@ -212,15 +212,19 @@ def show_lines(info: dict) -> list[str]:
 
 
 def _show(args: argparse.Namespace) -> int:
-    from graspsim.experiments.spec import expand, load_experiment
+    from graspsim.experiments.runner import LARGE_EXPERIMENT
+    from graspsim.experiments.spec import load_experiment, trial_count
 
     spec = load_experiment(args.spec)
-    keys = expand(spec)
-    info = {**spec.to_dict(), "spec_hash": spec.hash, "trials": len(keys)}
+    count = trial_count(spec)  # counted, not listed: a huge sweep is shown, never expanded
+    info = {**spec.to_dict(), "spec_hash": spec.hash, "trials": count,
+            "needs_yes": count > LARGE_EXPERIMENT}
     if args.json:
         print(json.dumps(info))
         return 0
-    print(f"{spec.name}: {len(keys)} trials (spec hash {spec.hash})")
+    print(f"{spec.name}: {count:,} trials (spec hash {spec.hash})")
+    if count > LARGE_EXPERIMENT:
+        print(f"  note: more than {LARGE_EXPERIMENT:,} trials; 'experiment run' asks for --yes")
     print("\n".join(show_lines(info)))
     return 0
 

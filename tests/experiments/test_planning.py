@@ -143,3 +143,34 @@ def test_a_spec_over_the_size_limit_asks_for_yes(spec_file, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "200,000 trials" in err and "--yes" in err and err.count("\n") == 1
     assert not (tmp_path / "r").exists() or not list((tmp_path / "r").glob("part-*"))
+
+
+def test_experiment_show_counts_a_huge_spec_without_listing_it(spec_file, capsys):
+    path = spec_file(seeds=100_000, sweep={"accel": [1.0, 2.0, 3.0], "hold_time": [0.1, 0.2]})
+    assert main(["experiment", "show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "600,000 trials" in out and "--yes" in out
+
+
+@pytest.mark.parametrize("block, where", [
+    ({"trial": {"lift_speed": 0}}, "trial.lift_speed"),
+    ({"trial": {"check_every": 0}}, "trial.check_every"),
+    ({"trial": {"hold_time": 1e9}}, "trial.hold_time"),
+    ({"sweep": {"accel": [float("inf"), 1e308]}}, "sweep.accel[0]"),
+    ({"sweep": {"friction_scale": [0.0]}}, "sweep.friction_scale[0]")])
+def test_a_spec_value_outside_its_declared_range_is_refused(spec_file, block, where):
+    with pytest.raises(SpecError) as err:
+        load_experiment(spec_file(**block))
+    assert err.value.field == where and "expected" in str(err.value)
+
+
+def test_a_trial_without_force_closure_stores_no_epsilon(spec_file, tmp_path):
+    """Issue 22: epsilon was -1.0 (the quality code's sentinel) where there is none (the
+    shipped bh3 can plan holds with three fingertip contacts and no force closure)."""
+    spec = load_experiment(spec_file(seeds=2, plan="library"))
+    run_experiment(spec, tmp_path / "r", quiet=True)
+    rows = read_results(tmp_path / "r")
+    open_grasps = rows[rows["force_closure"] == False]  # noqa: E712 - contacts, no closure
+    assert len(open_grasps) >= 1
+    assert open_grasps["epsilon"].isna().all()
+    assert not (rows["epsilon"] == -1.0).any()
