@@ -174,7 +174,7 @@ class HandDriver:
         search = None
         if source == "glove":
             search = SearchConfig(budget=self.config.refine_budget, population=32, top_k=2,
-                                  seeds=1)
+                                  seeds=1, stage2_rounds=1)
         return TrialRequest(self.hand.name, obj.name, grasp_type, seed, plan=source,
                             preshape=preshape, closed=closed,
                             config=TrialConfig(accel=self.config.accel), search=search,

@@ -164,7 +164,7 @@ def glove_search():
     """The default search of the ``glove`` source: small enough to keep up with a session."""
     from graspsim.sim.search import SearchConfig
 
-    return SearchConfig(budget=96, population=32, top_k=2, seeds=1)
+    return SearchConfig(budget=96, population=32, top_k=2, seeds=1, stage2_rounds=1)
 
 
 @dataclass(frozen=True)

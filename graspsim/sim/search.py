@@ -149,19 +149,15 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
     scorer = stage1_scorer(world, grasp_type, cfg, space, prior)
-    ranked = cross_entropy(scorer, rng, None if progress is None
-                           else lambda done, total: progress("stage1", done, total))
+    runs = []
+    for k, stream in enumerate(rng.spawn(cfg.restarts)):  # independent, seeded searches
+        runs.append(cross_entropy(scorer, stream, None if progress is None else (
+            lambda done, total, k=k: progress("stage1", k * total + done,
+                                              cfg.restarts * total))))
+    ranked = _interleave(runs)
     t1 = time.perf_counter()
-    top: list[Candidate] = []
-    for c in ranked:
-        if c.plan is None:
-            continue
-        if any(np.linalg.norm(c.x - t.x) < 1e-6 for t in top):
-            continue
-        scorer.settle(c)  # exact epsilon for every candidate stage 2 sees
-        top.append(c)
-        if len(top) == cfg.top_k:
-            break
+    distinct = _distinct(ranked, scorer)
+    top: list[Candidate] = [c for _, c in zip(range(cfg.top_k), distinct, strict=False)]
     in_space = scorer.space is None or scorer.space.kind == "joints"
     # the rule's own plan competes too: a plan is never worse than it
     if cfg.include_rule and in_space:
@@ -172,10 +168,20 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
         reasons = sorted({c.reason for c in ranked if c.reason})
         raise SimulationError(f"no collision-free candidate for {world.hand.name} "
                               f"{grasp_type} on {world.object.name} (" + "; ".join(reasons) + ")")
-    for i, c in enumerate(top):
-        verify([c], cfg.seeds, seed, trial)
-        if progress is not None:
-            progress("stage2", i + 1, len(top))
+    done = 0
+    for round_ in range(cfg.stage2_rounds):
+        for c in top[done:]:
+            verify([c], cfg.seeds, seed, trial)
+            done += 1
+            if progress is not None:
+                progress("stage2", done, len(top))
+        # nothing holds well enough yet: the next best distinct stage-1 candidates get a turn
+        if max(c.success for c in top) >= cfg.stage2_target or round_ + 1 == cfg.stage2_rounds:
+            break
+        more = [c for _, c in zip(range(cfg.top_k), distinct, strict=False)]
+        if not more:
+            break
+        top.extend(more)
     t2 = time.perf_counter()
     best = max(top, key=lambda c: (c.success, c.epsilon, c.score))
     stats = {"evaluations": scorer.evaluations, "stage1_s": t1 - t0, "stage2_s": t2 - t1,
@@ -184,6 +190,26 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
              "rejected": _reasons(ranked),
              "posture_space": scorer.space.label if scorer.space else "rule"}
     return best, top, stats
+
+
+def _interleave(runs: list[list[Candidate]]) -> list[Candidate]:
+    """The runs' rankings merged turn by turn (best of each run, then second of each, ...),
+    so stage 2 sees the best of every restart before the second best of any."""
+    merged = []
+    for rank in range(max((len(r) for r in runs), default=0)):
+        merged.extend(r[rank] for r in runs if rank < len(r))
+    return merged
+
+
+def _distinct(ranked: list[Candidate], scorer: BatchScorer):
+    """Stage-1 candidates in rank order, placed and distinct, each with its exact epsilon."""
+    seen: list[Candidate] = []
+    for c in ranked:
+        if c.plan is None or any(np.linalg.norm(c.x - t.x) < 1e-6 for t in seen):
+            continue
+        scorer.settle(c)  # exact epsilon for every candidate stage 2 sees
+        seen.append(c)
+        yield c
 
 
 def _reasons(ranked: list[Candidate]) -> dict[str, int]:

@@ -34,6 +34,15 @@ class SearchConfig:
     standoff: float = 0.05  # m the physics approach starts back
     sweep_time: float = 0.5  # s the physics close sweeps the targets (GraspPlan.sweep_time)
     include_rule: bool = True  # verify the rule-based plan (sim/planner.py) in stage 2 as well
+    #: stage 2 verifies top_k more distinct candidates, up to this many rounds in all, while
+    #: none of those verified holds on at least stage2_target of its seeds (precision grasps
+    #: of small objects: one candidate in ten may hold where the first four all slip)
+    stage2_rounds: int = 3
+    stage2_target: float = 0.5
+    #: independent cross-entropy searches of ``budget`` candidates each (Generator.spawn of
+    #: the search seed), their rankings interleaved: one search often settles on a region
+    #: whose candidates all slip in physics (issue 21: a seed swung cases from 10/10 to 0/10)
+    restarts: int = 3
     #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
     posture_space: str = "rule"
     # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)

@@ -33,7 +33,7 @@ def test_plan_in_a_posture_space_and_its_refusals(capsys):
     base = ["plan", "--hand", "sah", "--object", "pen_cap", "--grasp", "chuck", *SMALL]
     assert main([*base, "--posture-space", "pmd:3", "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
-    assert printed[0]["posture_space"] == "pmd:3" and printed[0]["evaluations"] == 12
+    assert printed[0]["posture_space"] == "pmd:3" and printed[0]["evaluations"] == 36  # 3 restarts
     assert main([*base, "--posture-space", "pmd"]) == 2
     assert "expected rule, joints, pmd:M, eigen:M" in capsys.readouterr().err
     assert main([*base, "--posture-space", "pmd:14"]) == 2
@@ -53,6 +53,6 @@ def test_plan_shows_a_progress_bar_on_a_terminal_only_and_not_with_quiet(capsys,
     assert main(base) == 0
     captured = capsys.readouterr()
     assert "100%" in captured.err and "sah/pen_cap/chuck" in captured.err
-    assert json.loads(captured.out)[0]["evaluations"] == 12  # stdout stays JSON only
+    assert json.loads(captured.out)[0]["evaluations"] == 36  # stdout stays JSON only
     assert main([*base, "--quiet"]) == 0
     assert capsys.readouterr().err == ""

@@ -131,7 +131,7 @@ def test_a_searched_plan_is_kept_in_the_book_folder_and_reused(tmp_path):
     assert first.source == "search" and first.path == str(path) and path.exists()
     data = json.loads(path.read_text())
     assert data["search"]["seed"] == case_seed("bh3", "can_66", "cylindrical")
-    assert data["search"]["evaluations"] == TINY.budget
+    assert data["search"]["evaluations"] == TINY.budget * TINY.restarts
     stamp = path.stat().st_mtime_ns
     reader = PlanBook(tmp_path / "plans", search=False)  # a new process: reads, never searches
     with TrialRunner(book=reader) as runner:

@@ -162,7 +162,8 @@ def test_the_rule_plan_competes_as_a_marked_candidate():
     rule = [c for c in top if c.source == "rule"]
     assert len(rule) == 1 and rule[0].x is None and rule[0].plan is not None
     assert all(c.source == "search" and c.x is not None for c in top if c is not rule[0])
-    assert heard[-1] == ("stage2", len(top), len(top)) and ("stage1", 24, 24) in heard
+    assert heard[-1] == ("stage2", len(top), len(top)) and ("stage1", 72, 72) in heard
+    assert stats["evaluations"] == 72  # 3 restarts of 24
     from graspsim.sim import stage1
 
     reasons = {v for k, v in vars(stage1).items() if k.startswith("REJECT_")}
@@ -220,7 +221,8 @@ def test_same_seed_same_plan_in_pmd_space_and_no_rule_plan_outside_the_space(spa
     from graspsim.sim.library import plan_case
 
     hand, obj = load_hand("sah"), load_object("pen_cap")
-    cfg = SearchConfig(budget=24, population=12, top_k=1, seeds=1, posture_space="pmd:3")
+    cfg = SearchConfig(budget=24, population=12, top_k=1, seeds=1, posture_space="pmd:3",
+                       stage2_rounds=1)
     a, sa = plan_case(hand, obj, "chuck", cfg, seed=5)
     b, _ = plan_case(hand, obj, "chuck", cfg, seed=5, space=spaces["pmd:3"])
     c, _ = plan_case(hand, obj, "chuck", cfg, seed=6)
@@ -230,3 +232,34 @@ def test_same_seed_same_plan_in_pmd_space_and_no_rule_plan_outside_the_space(spa
     assert da == db and da["search"]["posture_space"] == "pmd:3"
     assert da["preshape"] != dc["preshape"]
     assert sa["verified"] == 1 and a.search["source"] == "search"  # the rule did not compete
+
+
+def test_restarts_are_independent_searches_merged_turn_by_turn():
+    from graspsim.sim.search import _interleave
+
+    a, b = ["a1", "a2", "a3"], ["b1"]
+    assert _interleave([a, b]) == ["a1", "b1", "a2", "a3"]
+    assert _interleave([]) == []
+
+
+def test_stage2_verifies_more_candidates_only_while_none_holds():
+    """A second round of stage 2 runs when no verified candidate reaches stage2_target."""
+    from graspsim.sim.request import trial_in
+    from graspsim.sim.search import search_grasp
+
+    def planned(obj, grasp, rounds):
+        with World() as world:
+            world.add_hand(load_hand("bh3"))
+            world.add_object(load_object(obj))
+            cfg = SearchConfig(budget=24, population=12, top_k=1, seeds=1, restarts=1,
+                               stage2_rounds=rounds)
+            _, top, _ = search_grasp(world, grasp, cfg, seed=3,
+                                     trial=lambda plan, s: trial_in(world, grasp, plan, seed=s))
+        return top
+
+    held = planned("can_66", "cylindrical", 3)  # a wrap that holds at once: one round
+    assert max(c.success for c in held[:2]) >= 0.5 and len(held) == 2
+    slipping = planned("sphere_25", "chuck", 3)  # the BH3 cannot hold the marble
+    assert len(slipping) == 4 and all(c.success == 0 for c in slipping)
+    assert all(c.success >= 0 for c in slipping)  # every candidate in top was verified
+    assert len(planned("sphere_25", "chuck", 1)) == 2
