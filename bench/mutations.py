@@ -101,11 +101,16 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("rig-spinning-combination", "graspsim/sim/pinch_rig.py",
       "return s_a * mu_b + s_b * mu_a", "return s_a * s_b",
       ("tests/sim/test_grip.py",), "the soft-finger limit computed with the wrong combination"),
-    M("search-accepts-collision", "graspsim/sim/search.py",
-      "        if self._call(pybullet.getClosestPoints, w.hand_id, w.object_id, 0.0):\n"
-      "            return True\n",
-      "",
-      ("tests/sim/test_search.py",), "a pre-shaped hand starting in collision is scored"),
+    M("search-accepts-collision", "graspsim/sim/stage1.py",
+      "            if c_obj[i] < 0:\n                reasons[i] = REJECT_START_OBJECT\n",
+      "            if False:\n                reasons[i] = REJECT_START_OBJECT\n",
+      ("tests/sim/test_search.py", "tests/sim/test_stage1_agreement.py"),
+      "a pre-shaped hand starting in collision with the object is scored"),
+    M("search-stage2-one-seed", "graspsim/sim/search.py",
+      "c.outcomes = [trial(c.plan, seed * 1000 + s) for s in range(seeds)]",
+      "c.outcomes = [trial(c.plan, seed * 1000) for s in range(seeds)]",
+      ("tests/sim/test_search.py",), "every stage-2 seed of a candidate is the same seed"),
+
     # -- controller --------------------------------------------------------------------------
     M("control-squeeze-outward", "graspsim/sim/control.py",
       "return hand.expand(q_now[ind] + way * amount)",

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -74,7 +73,7 @@ class Candidate:
     plan: GraspPlan | None
     terms: dict[str, float] = field(default_factory=dict)
     reason: str | None = None
-    source: Literal["search", "rule"] = "search"
+    source: str = "search"  # search, rule, or the label of a plan given to stage 2 (library)
     #: full joint vector (hand.joint_names) where the auto-grasp stopped (None when rejected
     #: before it closed the fingers); with the plan's palm pose, the placement scored
     posture: np.ndarray | None = None

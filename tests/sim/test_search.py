@@ -263,3 +263,20 @@ def test_stage2_verifies_more_candidates_only_while_none_holds():
     assert len(slipping) == 4 and all(c.success == 0 for c in slipping)
     assert all(c.success >= 0 for c in slipping)  # every candidate in top was verified
     assert len(planned("sphere_25", "chuck", 1)) == 2
+
+
+def test_stage2_tries_each_candidate_on_distinct_jitter_seeds():
+    from graspsim.sim.request import trial_in
+    from graspsim.sim.search import Candidate, verify
+
+    with World() as world:
+        world.add_hand(load_hand("bh3"))
+        world.add_object(load_object("can_66"))
+        from graspsim.sim.planner import rule_plan
+
+        c = Candidate(None, 0.0, -1.0, (), rule_plan(world.hand, world.object, "cylindrical"),
+                      source="rule")
+        verify([c], 3, 7, lambda p, s: trial_in(world, "cylindrical", p, seed=s))
+    assert [r.seed for r in c.outcomes] == [7000, 7001, 7002]
+    assert len({r.lift_displacement for r in c.outcomes}) == 3  # three different jitters
+    assert c.success == sum(r.success for r in c.outcomes) / 3
