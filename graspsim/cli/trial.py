@@ -27,7 +27,7 @@ def register(subparsers) -> None:
                         "hand's shipped plan of this object and type when there is one, else "
                         "rule; the default), search (plan it now: kinematic search + physics "
                         "verification, seconds to a minute), library+search, or a plan FILE "
-                        "from `graspsim plan` or an experiment's plans/ (it gives hand, object "
+                        "from `graspsim plan` or an experiment's _plans/ (it gives hand, object "
                         "and grasp unless named)")
     p.add_argument("--seed", type=nonnegative_int, default=0,
                    help="seed of the pose jitter (default 0)")
