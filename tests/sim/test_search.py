@@ -280,3 +280,17 @@ def test_stage2_tries_each_candidate_on_distinct_jitter_seeds():
     assert [r.seed for r in c.outcomes] == [7000, 7001, 7002]
     assert len({r.lift_displacement for r in c.outcomes}) == 3  # three different jitters
     assert c.success == sum(r.success for r in c.outcomes) / 3
+
+
+@pytest.mark.parametrize("hand, obj, grasp", [("sah", "can_66", "cylindrical"),
+                                              ("bh3", "box_70", "power")])
+def test_a_hand_starting_inside_the_object_is_rejected_for_it(hand, obj, grasp):
+    """A side or top approach started 3 cm past the rule's palm pose: the open hand is inside
+    the object, well above the table, so the reason is the object, and no plan is made."""
+    with World() as world:
+        world.add_hand(load_hand(hand))
+        world.add_object(load_object(obj))
+        scorer = stage1_scorer(world, grasp, SearchConfig(cast_back=-0.03))
+        (candidate,) = scorer.evaluate(np.zeros((1, scorer.dims)))
+    assert candidate.reason == REJECT_START_OBJECT and candidate.plan is None
+    assert candidate.score == float("-inf")
