@@ -242,7 +242,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       ("tests/sim/test_request.py", "tests/experiments/test_spec.py"),
       "hold_time 1e9 and accel 1e308 accepted"),
     M("planning-replans-stored-cases", "graspsim/experiments/planning.py",
-      "        if (folder / f\"{hand.name}__{obj.name}__{key.grasp_type}.json\").exists():\n"
+      "        if book.path(hand, obj, key.grasp_type).exists():\n"
       "            continue\n", "",
       ("tests/experiments/test_planning.py",), "a resumed run plans finished cases again"),
     M("planning-library-plus-search-never-searches", "graspsim/sim/request.py",

@@ -72,11 +72,12 @@ def plan_chunks(spec: ExperimentSpec, keys: Iterable[TrialKey], out: Path) -> li
     """The cases of ``keys`` the spec's plan source must search that have no plan file yet."""
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
-    from graspsim.sim.request import SEARCHING, needs_search
+    from graspsim.sim.request import SEARCHING, PlanBook, needs_search
 
     if spec.plan not in SEARCHING:
         return []
     folder = Path(out) / PLANS_DIR
+    book = PlanBook(folder, search=False)  # where each case's searched plan is kept
     hands, objects, chunks, seen = {}, {}, [], set()
     search = tuple(sorted(spec.search.items()))
     trial = tuple(sorted(spec.trial.items()))
@@ -90,7 +91,7 @@ def plan_chunks(spec: ExperimentSpec, keys: Iterable[TrialKey], out: Path) -> li
         if key.grasp_type not in hand.grasps or not needs_search(spec.plan, hand, obj,
                                                                   key.grasp_type):
             continue
-        if (folder / f"{hand.name}__{obj.name}__{key.grasp_type}.json").exists():
+        if book.path(hand, obj, key.grasp_type).exists():
             continue
         chunks.append(PlanChunk(spec.hands[key.hand], spec.objects[key.object], key.grasp_type,
                                 spec.plan, str(folder), search, trial))

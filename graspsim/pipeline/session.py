@@ -166,15 +166,13 @@ class HandDriver:
     def request(self, grasp_type: str, obj, preshape: dict[str, float],
                 closed: dict[str, float] | None, seed: int, source: str):
         """The trial request of one grasp: the glove's postures, the session's plan source."""
-        from graspsim.sim.request import TrialRequest
-        from graspsim.sim.search import SearchConfig
+        from graspsim.sim.request import TrialRequest, glove_search
         from graspsim.sim.trial import TrialConfig
 
         self.runner.adopt(obj)
         search = None
         if source == "glove":
-            search = SearchConfig(budget=self.config.refine_budget, population=32, top_k=2,
-                                  seeds=1, stage2_rounds=1)
+            search = glove_search(self.config.refine_budget)
         return TrialRequest(self.hand.name, obj.name, grasp_type, seed, plan=source,
                             preshape=preshape, closed=closed,
                             config=TrialConfig(accel=self.config.accel), search=search,

@@ -160,11 +160,11 @@ def case_seed(hand: str, obj: str, grasp_type: str) -> int:
     return key_seed("plan", hand, obj, grasp_type) % (2 ** 31)
 
 
-def glove_search():
-    """The default search of the ``glove`` source: small enough to keep up with a session."""
+def glove_search(budget: int = 96):
+    """The search of the ``glove`` source: small enough to keep up with a live session."""
     from graspsim.sim.search import SearchConfig
 
-    return SearchConfig(budget=96, population=32, top_k=2, seeds=1, stage2_rounds=1)
+    return SearchConfig(budget=budget, population=32, top_k=2, seeds=1, stage2_rounds=1)
 
 
 @dataclass(frozen=True)
