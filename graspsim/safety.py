@@ -117,6 +117,10 @@ def interrupt_signals(signals: Sequence[int] = (signal.SIGTERM, signal.SIGHUP),
             old[sig] = signal.signal(sig, handler)
         yield
     finally:
+        # a stop signal between the outermost block's end and the handlers' restoring is not
+        # raised from here (it would escape whatever clean-up called us): the work is done
+        if _DEPTH[0] == 1:
+            _STOPPING.append("leaving")
         for sig, h in old.items():
             signal.signal(sig, h)
         _DEPTH[0] -= 1

@@ -289,3 +289,32 @@ def test_an_empty_lock_left_by_a_killed_writer_is_stale(tmp_path):
     lock.write_bytes(b"\xff\xfe garbage")  # unreadable as a writer's id, and old
     os.utime(lock, (old, old))
     assert remove_stale_empty_lock(lock)
+
+
+def test_a_stop_signal_while_the_block_ends_is_not_raised(monkeypatch):
+    """A SIGTERM landing after the work, while interrupt_signals restores the handlers, must
+    not escape from the restoring (it gave experiment run a traceback at the very end)."""
+    import os
+    import signal
+
+    from graspsim.safety import interrupt_signals
+
+    class Stop(Exception):
+        pass
+
+    real = signal.signal
+    sent = []
+
+    def restoring(sig, handler):
+        if not sent and sig == signal.SIGINT:  # the first handler restored: TERM still ours
+            sent.append(True)
+            os.kill(os.getpid(), signal.SIGTERM)
+        return real(sig, handler)
+
+    with interrupt_signals((signal.SIGINT, signal.SIGTERM), lambda n: Stop(n)):
+        monkeypatch.setattr(signal, "signal", restoring)
+    monkeypatch.setattr(signal, "signal", real)
+    assert sent == [True]
+    with pytest.raises(Stop):  # while the block runs, the first stop signal is still raised
+        with interrupt_signals((signal.SIGTERM,), lambda n: Stop(n)):
+            os.kill(os.getpid(), signal.SIGTERM)

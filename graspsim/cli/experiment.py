@@ -152,19 +152,23 @@ def _run(args: argparse.Namespace) -> int:
     _clear_stale_lock(out)
     # the first Ctrl-C/SIGTERM/SIGHUP stops the run cleanly; a second one cannot cut short the
     # closing of the workers and the store (which releases the lock)
-    with interrupt_signals((signal.SIGINT, signal.SIGTERM, signal.SIGHUP), Interrupted), \
-            _readable_results(out):
-        try:
+    from graspsim.safety import Interrupted as Stopped
+
+    summary = None
+    try:
+        with interrupt_signals((signal.SIGINT, signal.SIGTERM, signal.SIGHUP), Interrupted), \
+                _readable_results(out):
             summary = run_experiment(spec, out, jobs=jobs, backend=args.backend,
                                      address=args.address, force=args.force,
                                      quiet=args.quiet or args.json, chunk_size=args.chunk,
                                      handle_signals=False, rerun_changed=args.rerun_changed,
                                      large=args.yes)
-        except Interrupted as exc:  # while the folder was being opened, before any trial
-            from graspsim.safety import Interrupted as Stopped
-
-            raise Stopped(f"no trial run; {out} as it was",
-                          signal.Signals(exc.signum).name) from None
+    except Interrupted as exc:
+        name = signal.Signals(exc.signum).name
+        if summary is None:  # while the folder was being opened, before any trial
+            raise Stopped(f"no trial run; {out} as it was", name) from None
+        # after the run had finished and closed its store: everything is kept
+        summary.interrupted = summary.interrupted or name
     if args.json:
         print(json.dumps({"folder": str(summary.folder), "total": summary.total,
                           "skipped": summary.skipped, "ran": summary.ran,
