@@ -42,7 +42,7 @@ def register(subparsers) -> None:
                    help="plan file (one case) or folder (several); default: print only")
     p.add_argument("--library", action="store_true",
                    help="plan every shipped hand x object x suited type into each hand's "
-                        "models/<hand>/plans/ folder")
+                        "models/<hand>/plans/ folder (with --hand: that hand only)")
     p.add_argument("--force", action="store_true", help="overwrite existing plan files")
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--quiet", action="store_true",
@@ -114,8 +114,8 @@ def _cases(args) -> list[tuple[str, str, str]]:
     from graspsim.scene import load_object
     from graspsim.sim.library import library_cases
 
-    if args.library:
-        return library_cases()
+    if args.library:  # --hand narrows the library to one hand's plans
+        return library_cases((args.hand,)) if args.hand else library_cases()
     if not args.hand or not args.object:
         raise GraspSimError("plan: --hand and --object are required (or --library)")
     if args.grasp and args.grasp not in GRASP_TYPES:

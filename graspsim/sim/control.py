@@ -31,6 +31,60 @@ def move_palm(world: World, start: np.ndarray, end: np.ndarray, quat: np.ndarray
     return False
 
 
+def ramp_distance(t: float, distance: float, speed: float, accel: float) -> float:
+    """Distance covered at time ``t`` of a move that speeds up and slows down at ``accel``.
+
+    A trapezoidal speed profile: accelerate at ``accel`` to ``speed``, cruise, decelerate at
+    ``accel`` to rest at ``distance`` (a triangle when the move is too short to reach
+    ``speed``).
+    """
+    ramp_time = speed / accel
+    ramp = 0.5 * accel * ramp_time**2
+    if distance < 2.0 * ramp:
+        ramp_time = float(np.sqrt(distance / accel))
+        speed, ramp = accel * ramp_time, distance / 2.0
+    cruise_time = (distance - 2.0 * ramp) / speed
+    if t <= ramp_time:
+        return 0.5 * accel * t * t
+    if t <= ramp_time + cruise_time:
+        return ramp + speed * (t - ramp_time)
+    slowing = min(t - ramp_time - cruise_time, ramp_time)
+    return min(distance, ramp + speed * cruise_time + speed * slowing
+               - 0.5 * accel * slowing**2)
+
+
+def ramp_duration(distance: float, speed: float, accel: float) -> float:
+    """Seconds a :func:`ramp_distance` move of ``distance`` takes."""
+    ramp_time = speed / accel
+    if distance < speed * ramp_time:
+        return 2.0 * float(np.sqrt(distance / accel))
+    return 2.0 * ramp_time + (distance - speed * ramp_time) / speed
+
+
+def ramp_palm(world: World, start: np.ndarray, end: np.ndarray, quat: np.ndarray,
+              speed: float, accel: float, batch: int = 2) -> None:
+    """Drive the palm target from start to end with a trapezoidal speed profile.
+
+    The target moves every ``batch`` steps along :func:`ramp_distance`, so the palm (and a
+    held object) never sees more than about ``accel``: a linear move jumps to full speed at
+    once, an impulse that a force-limited precision grip cannot carry (issue 21: SAH
+    key_plate pinch 1/10 linear, 10/10 at 1 m/s^2).
+    """
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    distance = float(np.linalg.norm(end - start))
+    if distance <= 0.0:
+        return
+    dt = world.settings.timestep
+    steps = max(1, int(np.ceil(ramp_duration(distance, speed, accel) / dt)))
+    done = 0
+    while done < steps:
+        n = min(batch, steps - done)
+        done += n
+        s = ramp_distance(done * dt, distance, speed, accel) / distance
+        world.set_palm_target(start + (end - start) * min(1.0, s), quat)
+        world.step(n)
+
+
 def hold_palm(world: World, steps: int, batch: int = 60) -> None:
     """Keep the palm target where it is for a number of steps."""
     done = 0

@@ -55,6 +55,7 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
     _p("max_rotation_deg", "deg", 0.1, 180.0, help="object rotation relative to the palm allowed"),
     _p("lift_height", "m", 0.0, 1.0, help="how far the palm lifts the object"),
     _p("lift_speed", "m/s", 1e-3, 5.0, help="palm speed of the lift"),
+    _p("lift_accel", "m/s²", 1e-2, 100.0, help="palm speed-up and slow-down of the lift"),
     _p("hold_time", "s", 0.0, 10.0, help="hold after the lift"),
     _p("approach_speed", "m/s", 1e-3, 5.0, help="palm speed of the approach"),
     _p("settle_steps", "steps", 0, 1000, integer=True, help="steps after place and pre-shape"),

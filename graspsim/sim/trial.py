@@ -37,6 +37,9 @@ class TrialConfig:
     max_rotation_deg: float = 15.0
     lift_height: float = 0.10
     lift_speed: float = 0.4  # m/s
+    #: m/s^2 the lift speeds up and slows down at (a trapezoidal profile): an instant start
+    #: at lift_speed is an impulse that slips force-limited precision grips (issue 21)
+    lift_accel: float = 1.0
     hold_time: float = 0.5  # s
     approach_speed: float = 0.4  # m/s
     stop_on_contact: bool = True  # the approach stops when the hand first touches the object
@@ -180,8 +183,8 @@ def run_trial(world: World, grasp_type: str, plan: GraspPlan, *,
         s0, t0 = world.steps, time.perf_counter()
         grasped = relative_pose(world)
         palm_xyz = world.palm_target[0]
-        control.move_palm(world, palm_xyz, palm_xyz + np.array([0.0, 0.0, cfg.lift_height]),
-                          world.palm_target[1], cfg.lift_speed, batch=8)
+        control.ramp_palm(world, palm_xyz, palm_xyz + np.array([0.0, 0.0, cfg.lift_height]),
+                          world.palm_target[1], cfg.lift_speed, cfg.lift_accel)
         phases["lift"] = _phase(world, s0, t0)
 
         s0, t0 = world.steps, time.perf_counter()
