@@ -66,9 +66,10 @@ def ramp_palm(world: World, start: np.ndarray, end: np.ndarray, quat: np.ndarray
     """Drive the palm target from start to end with a trapezoidal speed profile.
 
     The target moves every ``batch`` steps along :func:`ramp_distance`, so the palm (and a
-    held object) never sees more than about ``accel``: a linear move jumps to full speed at
-    once, an impulse that a force-limited precision grip cannot carry (issue 21: SAH
-    key_plate pinch 1/10 linear, 10/10 at 1 m/s^2).
+    held object) never sees much more than ``accel``. The lift used to move the target in
+    13 mm leaps every 8 steps: each leap yanks the palm, an impulse that slipped
+    force-limited precision grips (issue 21, shipped SAH plans over 10 seeds: key_plate
+    pinch 1/10 with leaps, 10/10 with targets every 2 steps at 1, 4 or 100 m/s^2).
     """
     start, end = np.asarray(start, float), np.asarray(end, float)
     distance = float(np.linalg.norm(end - start))

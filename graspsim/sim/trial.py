@@ -37,9 +37,9 @@ class TrialConfig:
     max_rotation_deg: float = 15.0
     lift_height: float = 0.10
     lift_speed: float = 0.4  # m/s
-    #: m/s^2 the lift speeds up and slows down at (a trapezoidal profile): an instant start
-    #: at lift_speed is an impulse that slips force-limited precision grips (issue 21)
-    lift_accel: float = 1.0
+    #: m/s^2 the lift speeds up and slows down at (a trapezoidal profile, the palm target
+    #: moved every 2 steps; sim/control.py ramp_palm), about what an arm does
+    lift_accel: float = 4.0
     hold_time: float = 0.5  # s
     approach_speed: float = 0.4  # m/s
     stop_on_contact: bool = True  # the approach stops when the hand first touches the object

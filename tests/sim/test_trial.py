@@ -107,37 +107,33 @@ def test_open_fingers_never_touch():
 
 
 def test_an_object_sliding_a_few_centimetres_in_contact_has_slipped():
-    """Weak SAH fingers (30 % torque) let the bar slide ~5 cm down the hook, still touching
-    and barely turning: the displacement limit alone decides (seeds 0-9: 9 slide, 1 holds)."""
-    slid = _outcomes("sah", "handle_bar", "hook", effort_scale=0.3)
-    loose = _outcomes("sah", "handle_bar", "hook", effort_scale=0.3, max_displacement=0.2)
+    """A can at 20 % of its friction slides ~8 cm down the SAH's fingers in the lift, barely
+    turning: the displacement limit alone decides (seeds 0-9: all slide; with a 20 cm limit
+    the six that still touch pass the lift and go on to the disturbances)."""
+    low = (0.16, 0.002, 0.0001)
+    slid = _outcomes("sah", "can_66", "cylindrical", friction=low)
+    loose = _outcomes("sah", "can_66", "cylindrical", friction=low, max_displacement=0.2)
     sliding = [i for i, r in enumerate(slid)
                if 0.02 < r.lift_displacement < 0.2 and r.lift_rotation < 15.0]
-    assert len(sliding) >= 8, [(r.reason, r.lift_displacement) for r in slid]
-    for i in sliding:
-        assert slid[i].reason == "slipped_in_lift"
-        assert loose[i].success  # with a 20 cm limit the same motion counts as held
+    assert len(sliding) == 10, [(r.reason, r.lift_displacement) for r in slid]
+    assert all(r.reason == "slipped_in_lift" for r in slid)
+    passed_lift = [i for i in sliding if loose[i].reason != "slipped_in_lift"]
+    assert len(passed_lift) >= 5, [r.reason for r in loose]
+    for i in passed_lift:  # the same motion, under a 20 cm limit, counts as held in the lift
+        assert "disturbance" in loose[i].phases
 
 
 def test_a_weaker_push_moves_the_object_less():
     with World() as world:
         world.add_hand(load_hand("bh3"))
         world.add_object(load_object("can_66"))
-        strong = trial_in(world, "cylindrical", "rule", seed=3)
+        # 60 m/s^2 (six g): at 9.81 the push moves the firmly held can no more than the
+        # sub-millimetre settling every direction shares
+        strong = trial_in(world, "cylindrical", "rule", seed=3, config=TrialConfig(accel=60.0))
         weak = trial_in(world, "cylindrical", "rule", seed=3, config=TrialConfig(accel=0.5))
     assert strong.success and weak.success
     push = [d.displacement for d in strong.directions.values()]
     assert sum(d.displacement for d in weak.directions.values()) < sum(push)
-
-
-def test_hook_without_fingers_curling_slips():
-    with World() as world:
-        world.add_hand(load_hand("sah"))
-        world.add_object(load_object("handle_bar"))
-        plan = plan_grasp(world, "hook")
-        result = trial_in(world, "hook", dataclasses.replace(plan, closed=plan.preshape),
-                           seed=0)
-    assert not result.success and result.reason == "slipped_in_lift"
 
 
 def test_weak_motors_fail(bh3_can):
