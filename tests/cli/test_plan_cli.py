@@ -56,3 +56,15 @@ def test_plan_shows_a_progress_bar_on_a_terminal_only_and_not_with_quiet(capsys,
     assert json.loads(captured.out)[0]["evaluations"] == 36  # stdout stays JSON only
     assert main([*base, "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_plan_tries_further_search_seeds_until_one_verifies_and_keeps_it(capsys):
+    """bh3 key_plate pinch at a tiny budget: search seed 0 verifies 0/2, seed 1 verifies 2/2."""
+    case = ["plan", "--hand", "bh3", "--object", "key_plate", "--grasp", "lateral_pinch",
+            "--budget", "12", "--top-k", "1", "--seeds", "2", "--json", "--quiet"]
+    assert main(case) == 0
+    once = json.loads(capsys.readouterr().out)[0]
+    assert once["success"] == 0.0 and once["searches"] == 1
+    assert main([*case, "--tries", "3"]) == 0
+    tried = json.loads(capsys.readouterr().out)[0]
+    assert tried["success"] == 1.0 and tried["search_seed"] == 1 and tried["searches"] == 2
