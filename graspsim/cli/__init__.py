@@ -32,6 +32,7 @@ COMMAND_MODULES = (
     "graspsim.cli.view",
     "graspsim.cli.pmd",
     "graspsim.cli.experiment",
+    "graspsim.cli.design",
 )
 
 
