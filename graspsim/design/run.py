@@ -22,11 +22,10 @@ from graspsim.design.heldout import heldout_objects
 from graspsim.design.objective import Engine, score_hand
 from graspsim.design.spec import DesignSpec
 from graspsim.design.study import (
-    distributions,
     finished,
-    make_sampler,
     open_study,
     optuna_module,
+    propose,
     recover_stale,
 )
 from graspsim.errors import GraspSimError
@@ -92,11 +91,7 @@ def ranked(rows: list[dict]) -> list[dict]:
 
 def _one_design(spec: DesignSpec, study, root: Path, engine: Engine, quiet: bool,
                 summary: DesignSummary, optuna) -> None:
-    k = len(finished(study))
-    study.sampler = make_sampler(spec, k)
-    trial = study.ask(distributions(spec))
-    name = trial.user_attrs.get("design") or f"d{k:04d}"
-    trial.set_user_attr("design", name)
+    trial, k, name = propose(spec, study)
     values = dict(trial.params)
     _event(root, "start", name, values=values, trial=trial.number)
 
@@ -175,9 +170,10 @@ def _start_ray(engine: Engine):
 
 
 def run_design_study(spec: DesignSpec, out: str | Path, budget: int | None = None,
-                     engine: Engine = Engine(), force: bool = False,
+                     engine: Engine | None = None, force: bool = False,
                      quiet: bool = False) -> DesignSummary:
     """Run (or resume) the study of ``spec`` in ``out`` until ``budget`` designs finished."""
+    engine = engine or Engine()
     budget = spec.designs if budget is None else budget
     if budget < 1:
         raise GraspSimError(f"--budget: expected >= 1, got {budget}")

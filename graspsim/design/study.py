@@ -87,6 +87,16 @@ def finished(study) -> list:
     return study.get_trials(deepcopy=False, states=states)
 
 
+def propose(spec: DesignSpec, study):
+    """Ask for the next design: (the trial, its index k among finished designs, its name)."""
+    k = len(finished(study))
+    study.sampler = make_sampler(spec, k)
+    trial = study.ask(distributions(spec))
+    name = trial.user_attrs.get("design") or f"d{k:04d}"
+    trial.set_user_attr("design", name)
+    return trial, k, name
+
+
 def recover_stale(study) -> list[str]:
     """Mark designs left running (by a killed writer) failed and queue them again with the
     same values and name; returns their names."""
