@@ -1,8 +1,8 @@
 # Hand-design search on the BH3 (issue 26): finger link lengths, finger spread, the thumb's
 # base pose and its lateral range, judged by planned precision grasps (chuck, lateral pinch:
 # the BH3's weak grasp types) on three shipped objects; the finalists also on 8 generated
-# held-out household objects (caps, small spheres, cards, keys).
-#   graspsim design run experiments/design_bh3.yaml -o design-bh3/ --budget 12
+# held-out household objects (caps, small spheres, cards, keys), 5 seeds each.
+#   graspsim design run experiments/design_bh3.yaml -o design-bh3/ [--budget 24]
 #   graspsim design report design-bh3/ -o design-bh3-report/
 # Values are in hand.yaml's own units (the BH3 says units: deg); a scale parameter multiplies
 # every path's base value, so one number stretches a link together with its collision
@@ -60,11 +60,11 @@ objective:
   penalties: {mass: 0.0}
 heldout:
   household: {count: 8, seed: 2026, kinds: [pen_cap, small_sphere, card, key]}
-  seeds: 2
+  seeds: 5
   finalists: 2
 optimiser:
   sampler: tpe
   seed: 0
-  designs: 12
+  designs: 24
   prune_after: 2          # a design below the median after 2 of the 3 objects stops there
   startup: 5

@@ -5,7 +5,7 @@ in order, the best so far, the base), ``pareto.png`` (training success vs actuat
 non-dominated designs joined), ``importances.png`` (fANOVA importances of the parameters,
 seeded), ``types.png`` (success per grasp type of the base and the best, Wilson 95 %
 intervals, training and held-out) and ``render.png`` (base and best side by side at one
-scale), and copies the best designs' hand folders into ``best/``.
+scale, at the constraint pose), and copies the best designs' hand folders into ``best/``.
 """
 
 from __future__ import annotations
@@ -192,13 +192,14 @@ def plot_types(groups: dict[str, dict[str, Rate]], path: Path) -> Path:
 
 
 def render_pair(base_folder: str | Path, best_folder: str | Path, path: Path,
-                width: int = 480, height: int = 400) -> Path:
-    """The base and the best hand at their open pose, side by side at one scale."""
+                pose: str = "open", width: int = 480, height: int = 400) -> Path:
+    """The base and the best hand at a pose (zero if either lacks it), side by side at one
+    scale."""
     from graspsim.hands import load_hand
     from graspsim.sim.render import hand_picture, panel, sheet, write_png
 
     hands = [load_hand(base_folder), load_hand(best_folder)]
-    pose = "open" if all("open" in h.poses for h in hands) else "zero"
+    pose = pose if all(pose in h.poses for h in hands) else "zero"
     pictures = [hand_picture(h, h.posture(pose), size=512) for h in hands]
     common = min(p.px_per_m * min((width - 16) / p.rgb.shape[1], (height - 64) / p.rgb.shape[0])
                  for p in pictures)
@@ -257,7 +258,8 @@ def write_design_report(root: str | Path, out: str | Path, top: int = 3) -> dict
 
         base_folder = load_hand(manifest["spec"]["base"], write_urdf=False).source.parent
         figures.append(render_pair(base_folder, best_dir / chosen[0]["design"],
-                                   out / "render.png").name)
+                                   out / "render.png",
+                                   manifest["spec"].get("pose") or "zero").name)
     summary = {"study": manifest["name"], "spec_file": manifest["spec_file"],
                "designs": len(rows), "pruned": sum(r["pruned"] for r in rows),
                "rejected": sum(bool(r["rejected"]) for r in rows),

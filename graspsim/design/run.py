@@ -135,19 +135,22 @@ def _heldout(spec: DesignSpec, root: Path, engine: Engine, rows: list[dict],
     from graspsim.hands import load_hand
 
     done = files.read_json(root / files.HELDOUT, {}) or {}
+    key = spec.heldout_key()
     finalists = [r["design"] for r in ranked(rows)[:spec.finalists]]
     out = {}
     for name in ["base", *finalists]:
-        if name in done and done[name].get("objects") == list(objects):
+        if done.get(name, {}).get("key") == key:
             out[name] = done[name]
             continue
         hand = (load_hand(spec.base).source.parent if name == "base"
                 else root / "hands" / name)
         tally, _ = score_hand(spec, hand, objects, spec.heldout_seeds, spec.heldout_grasp_types,
-                              root / "heldout" / name, engine)
-        out[name] = {**tally.to_dict(), "objects": list(objects)}
+                              root / "heldout" / key / name, engine)
+        out[name] = {**tally.to_dict(), "objects": list(objects), "seeds": spec.heldout_seeds,
+                     "key": key}
         files.write_json(root / files.HELDOUT, {**done, **out})
         _say(quiet, f"held-out: {name} {100 * tally.rate:.0f} % of {tally.trials} trials")
+    files.write_json(root / files.HELDOUT, out)  # the scores of these settings only
     return out
 
 

@@ -55,6 +55,9 @@ _HOUSEHOLD = ("count", "seed", "kinds")
 _OPTIMISER = ("sampler", "seed", "designs", "prune_after", "startup")
 #: Samplers a spec may name (Optuna's TPE, CMA-ES through the cmaes package, uniform random).
 SAMPLERS: tuple[str, ...] = ("tpe", "cmaes", "random")
+#: Fields of ``to_dict`` that only the held-out scoring of the finalists depends on.
+HELDOUT_KEYS = ("heldout_objects", "household", "heldout_seeds", "heldout_grasp_types",
+                "finalists")
 #: Most designs a spec may ask for (a larger count is a typo).
 MAX_DESIGNS = 10_000
 
@@ -130,9 +133,17 @@ class DesignSpec:
 
     @property
     def hash(self) -> str:
-        """A short hash of what decides the study's designs and scores (not ``designs``)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        """A short hash of what decides the study's designs and training scores (not the
+        budget, not the held-out scoring: a study can grow, its finalists be re-scored)."""
+        data = {k: v for k, v in self.to_dict().items() if k not in HELDOUT_KEYS}
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def heldout_key(self) -> str:
+        """A short hash of the held-out scoring settings (objects, seeds, grasp types)."""
+        data = {k: v for k, v in self.to_dict().items() if k in HELDOUT_KEYS}
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:12]
 
     def parameter(self, name: str) -> Parameter:
         """The parameter of that name."""

@@ -3,6 +3,7 @@ history of an uninterrupted one, refusals of a foreign folder, and the report.""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import signal
@@ -16,6 +17,7 @@ from design_helpers import TINY, write_spec
 
 from graspsim.cli import main
 from graspsim.design import folder as files
+from graspsim.design.objective import Engine
 from graspsim.design.report import pareto_front, write_design_report
 from graspsim.design.run import run_design_study
 from graspsim.design.spec import load_design
@@ -141,3 +143,38 @@ def test_report_of_a_tiny_study(tmp_path, finished_study):
     assert main(["hands", "check", str(best)]) == 0
     assert json.loads((out / "report.json").read_text())["best"] == data["best"]
     assert main(["design", "report", str(root), "-o", str(out)]) == 2  # exists: no --force
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ray") is None,
+                    reason="ray is not installed (pip install 'graspsim[ray]')")
+def test_ray_gives_the_same_history(tmp_path, finished_study):
+    reference, _ = finished_study
+    os.environ.setdefault("RAY_AUTH_MODE", "disabled")  # before ray is imported
+    spec = load_design(write_spec(tmp_path))
+    run_design_study(spec, tmp_path / "ray", engine=Engine(2, "ray"), quiet=True)
+    assert not sys.modules["ray"].is_initialized()  # the run shut down the Ray it started
+    mine = [(r["design"], r["values"], r["tally"]) for r in _history(tmp_path / "ray")]
+    assert mine == [(r["design"], r["values"], r["tally"]) for r in _history(reference)]
+
+
+def test_heldout_scoring_changes_without_a_new_search(tmp_path, finished_study):
+    import shutil
+
+    reference, _ = finished_study
+    root = tmp_path / "study"
+    shutil.copytree(reference, root)
+    held = TINY + ("heldout: {objects: [can_66], grasp_types: [cylindrical], seeds: 1, "
+                   "finalists: 1}\n")
+    spec = load_design(write_spec(tmp_path, held))
+    assert spec.hash == load_design(write_spec(tmp_path, TINY, "plain.yaml")).hash
+    first = run_design_study(spec, root, quiet=True)
+    best = first.best["design"]
+    assert set(first.heldout) == {"base", best}
+    assert first.ran == 0 and first.heldout[best]["trials"] == 1
+    more = run_design_study(load_design(write_spec(tmp_path, held.replace("seeds: 1, f",
+                                                                          "seeds: 2, f"))),
+                            root, quiet=True)
+    assert more.ran == 0 and more.heldout[best]["trials"] == 2
+    assert files.read_json(root / files.HELDOUT) == more.heldout
+    starts = [e for e in files.read_lines(root / files.EVENTS) if e["event"] == "start"]
+    assert len(starts) == 3  # the reference's designs only: no design ran again
