@@ -81,3 +81,17 @@ def test_paths_read_and_write_numbers():
     for bad in ("fingers.[0]", "[0].x", "fingers[a]joints", "fingers[a].nope"):
         with pytest.raises(PathError):
             get_number(data, bad)
+
+
+def test_every_shipped_design_spec_loads():
+    from graspsim.assets import data_dir
+    from graspsim.design.build import base_values
+
+    specs = sorted(data_dir("experiments").glob("design_*.yaml"))
+    assert len(specs) >= 2
+    for path in specs:
+        spec = load_design(path)
+        values = base_values(spec)
+        for p in spec.parameters:  # the base lies inside every range: the search can keep it
+            if values[p.name] is not None:
+                assert p.low <= values[p.name] <= p.high, (path.name, p.name)
