@@ -14,6 +14,7 @@ from graspsim.design.build import check_design, write_design
 from graspsim.design.constraints import violations
 from graspsim.design.objective import Engine, Tally, score_hand
 from graspsim.design.spec import DesignSpec
+from graspsim.errors import GraspSimError
 
 #: The score of a design that breaks a constraint (below any success rate minus penalties
 #: a spec would sensibly set).
@@ -76,8 +77,11 @@ def evaluate_design(spec: DesignSpec, values: dict[str, float], name: str, root:
     go into ``root/trials/NAME/``. ``after_object(k, score_so_far)`` may stop it (pruned)."""
     root = Path(root)
     folder = root / "hands" / name
-    write_design(spec, values, folder)
-    out = describe(spec, folder, name, values)
+    try:
+        write_design(spec, values, folder)
+        out = describe(spec, folder, name, values)
+    except GraspSimError as exc:  # the loader refuses it (a grasp posture outside a new limit)
+        return Outcome(name, dict(values), rejected=f"invalid hand: {exc}")
     if out.rejected:
         return out
     cost = penalty(spec, out.dof, out.motors, out.mass)

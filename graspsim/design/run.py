@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from graspsim.design import folder as files
-from graspsim.design.evaluate import REJECTED, Outcome, evaluate_base, evaluate_design
+from graspsim.design.evaluate import REJECTED, evaluate_base, evaluate_design
 from graspsim.design.heldout import heldout_objects
 from graspsim.design.objective import Engine, score_hand
 from graspsim.design.spec import DesignSpec
@@ -101,8 +101,6 @@ def _one_design(spec: DesignSpec, study, root: Path, engine: Engine, quiet: bool
 
     try:
         out = evaluate_design(spec, values, name, root, engine, after)
-    except GraspSimError as exc:  # a design the hand loader or simulator refuses
-        out = Outcome(name, values, rejected=f"invalid hand: {exc}")
     except KeyboardInterrupt:
         study.tell(trial.number, state=optuna.trial.TrialState.FAIL)
         study.enqueue_trial(values, user_attrs={"design": name})

@@ -66,3 +66,15 @@ def test_a_rejected_design_runs_no_trial(tiny_spec, tmp_path):
     out = evaluate_design(spec, {"spread": 0.3, "thumb_pitch": -60.0}, "d0", tmp_path, Engine())
     assert out.rejected.startswith("self-collision") and out.score == REJECTED
     assert out.tally.trials == 0 and not (tmp_path / "trials").exists()
+
+
+def test_a_hand_the_loader_refuses_is_rejected_with_its_reason(tmp_path):
+    """A thumb lateral upper limit below its lower one (-20 degrees): the loader says no."""
+    text = TINY.replace("objective:", "  lateral_max: {path: "
+                        "\"fingers[thumb].joints[thumb.lateral].limits[1]\", range: [-40, 30]}"
+                        "\nobjective:")
+    spec = load_design(write_spec(tmp_path, text))
+    out = evaluate_design(spec, {"spread": 1.2, "thumb_pitch": -60.0, "lateral_max": -30.0},
+                          "d0", tmp_path, Engine())
+    assert out.rejected.startswith("invalid hand: ") and out.score == REJECTED
+    assert out.tally.trials == 0
