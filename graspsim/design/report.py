@@ -123,20 +123,30 @@ def plot_history(rows: list[dict], base: dict | None, path: Path) -> Path:
 
 
 def plot_pareto(points: list[tuple[str, float, float]], front: list[str], path: Path) -> Path:
-    """Training success vs actuated DOF, the Pareto front joined."""
+    """Training success vs actuated DOF, the Pareto front joined; designs at one spot share
+    one marker, labelled with their count."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    spots: dict[tuple[float, float], list[str]] = {}
     for name, s, d in points:
-        ax.scatter(d, 100 * s, color="black" if name == "base" else "tab:blue",
-                   marker="s" if name == "base" else "o")
-        if name == "base" or name in front:
-            ax.annotate(name, (d, 100 * s), textcoords="offset points", xytext=(4, 4),
-                        fontsize=8)
+        spots.setdefault((d, round(100 * s, 6)), []).append(name)
+    for (d, s), names in spots.items():
+        base = "base" in names
+        ax.scatter(d, s, color="black" if base else "tab:blue", marker="s" if base else "o",
+                   s=30 + 12 * len(names), zorder=3)
+        shown = [n for n in names if n == "base" or n in front]
+        if shown:
+            more = len(names) - len(shown)
+            label = ", ".join(shown[:3]) + (f" (+{more})" if more > 0 else "")
+            ax.annotate(label, (d, s), textcoords="offset points", xytext=(6, 4), fontsize=8)
     by_name = {n: (d, 100 * s) for n, s, d in points}
     if front:
         xs, ys = zip(*(by_name[n] for n in front), strict=True)
         ax.step(xs, ys, where="post", color="tab:green", label="Pareto front")
         ax.legend(loc="lower right")
+    dofs = sorted({d for _, _, d in points})
+    ax.set_xticks(dofs)
+    ax.set_xlim(min(dofs) - 1, max(dofs) + 1)
     ax.set_xlabel("actuated DOF (synergy motors, or independent joints)")
     ax.set_ylabel("training success (%)")
     ax.set_ylim(-5, 105)
