@@ -1,8 +1,9 @@
 # Synergy-actuated SAH designs (seed 000 §IV.C, issue 26): how many motors along the SAH's
 # principal motion directions (models/sah/pmd) a hand needs, with the thumb's abduction range,
-# judged by planned grasps on four shipped objects of four grasp types; each motor costs 2
-# points, so the Pareto front of success vs motors is the figure to read. Larger than
-# design_bh3.yaml: the SAH's trials are 2.5 times slower than the BH3's.
+# judged by planned grasps on four shipped objects of four grasp types. Each actuator costs 2
+# points (the stock SAH's 13 independently driven joints cost 26), so the Pareto front of
+# success vs actuators is the figure to read. The SAH's trials are 2.5 times slower than the
+# BH3's.
 #   graspsim design run experiments/design_sah_synergies.yaml -o design-sah/ --jobs 2
 #   graspsim design report design-sah/ -o design-sah-report/
 name: design_sah_synergies
@@ -14,7 +15,7 @@ parameters:
     path: fingers[thumb].joints[thumb.abduction].limits[1]
     range: [15, 35]
 constraints:
-  pose: zero
+  pose: open              # the SAH's zero pose (thumb roll 0) puts the thumb into the index
 objective:
   objects: [can_66, box_70, pen_cap, card]
   grasp_types: suited

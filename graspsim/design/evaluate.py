@@ -1,7 +1,9 @@
 """One design judged: written as a hand folder, checked, held to its constraints, scored.
 
-The score is the training success rate minus the spec's penalties (per synergy motor, per
-actuated DOF, per kg); a design that breaks a constraint is not run and scores REJECTED.
+The score is the training success rate minus the spec's penalties (``motors``: per actuator,
+i.e. per synergy motor or, without synergies, per independently driven joint; ``dof``: per
+independent joint of the mechanism; ``mass``: per kg); a design that breaks a constraint is
+not run and scores REJECTED.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ class Outcome:
 
     design: str
     values: dict[str, float]
-    dof: int = 0
+    dof: int = 0  # actuated DOF: synergy motors, or independent joints without synergies
     motors: int = 0  # synergy motors (0: every joint driven on its own)
     mass: float = 0.0
     rejected: str = ""  # why, when a constraint is broken
@@ -35,26 +37,29 @@ class Outcome:
     objects_run: int = 0
     tally: Tally = field(default_factory=Tally)
     score: float = REJECTED
+    joints: int = 0  # independent joints of the mechanism
 
     def to_dict(self) -> dict:
         """Plain JSON (one line of the study's history)."""
         return {"design": self.design, "values": dict(self.values), "dof": self.dof,
                 "motors": self.motors, "mass": self.mass, "rejected": self.rejected,
                 "pruned": self.pruned, "objects_run": self.objects_run,
-                "success": self.tally.rate, "tally": self.tally.to_dict(), "score": self.score}
+                "success": self.tally.rate, "tally": self.tally.to_dict(), "score": self.score,
+                "joints": self.joints}
 
     @classmethod
     def from_dict(cls, data: dict) -> Outcome:
         """The inverse of :meth:`to_dict`."""
         return cls(data["design"], dict(data["values"]), data["dof"], data["motors"],
                    data["mass"], data["rejected"], data["pruned"], data["objects_run"],
-                   Tally.from_dict(data["tally"]), data["score"])
+                   Tally.from_dict(data["tally"]), data["score"], data.get("joints", 0))
 
 
-def penalty(spec: DesignSpec, dof: int, motors: int, mass: float) -> float:
-    """The spec's penalty of a design of this size."""
+def penalty(spec: DesignSpec, out: Outcome) -> float:
+    """The spec's penalty of a design of this size (actuators, joints, mass)."""
     p = spec.penalties
-    return p.get("motors", 0.0) * motors + p.get("dof", 0.0) * dof + p.get("mass", 0.0) * mass
+    return (p.get("motors", 0.0) * out.dof + p.get("dof", 0.0) * out.joints
+            + p.get("mass", 0.0) * out.mass)
 
 
 def describe(spec: DesignSpec, hand_folder: str | Path, name: str,
@@ -62,7 +67,7 @@ def describe(spec: DesignSpec, hand_folder: str | Path, name: str,
     """Check a written hand folder (``hands check``) and its constraints."""
     report = check_design(hand_folder)
     out = Outcome(name, dict(values), int(report["dof"]), len(report["motors"]),
-                  float(report["spec_mass"]))
+                  float(report["spec_mass"]), joints=int(report["independent_joints"]))
     from graspsim.hands import load_hand
 
     broken = violations(spec, load_hand(hand_folder), out.mass)
@@ -84,7 +89,7 @@ def evaluate_design(spec: DesignSpec, values: dict[str, float], name: str, root:
         return Outcome(name, dict(values), rejected=f"invalid hand: {exc}")
     if out.rejected:
         return out
-    cost = penalty(spec, out.dof, out.motors, out.mass)
+    cost = penalty(spec, out)
 
     def step(k: int, tally: Tally) -> bool:
         return after_object is None or after_object(k, tally.rate - cost)
@@ -104,7 +109,7 @@ def evaluate_base(spec: DesignSpec, root: str | Path, engine: Engine) -> Outcome
     base = load_hand(spec.base)
     out = describe(spec, base.source.parent, "base", {})
     out.rejected = ""  # the reference is scored whatever its constraints say
-    cost = penalty(spec, out.dof, out.motors, out.mass)
+    cost = penalty(spec, out)
     out.tally, out.objects_run = score_hand(spec, base.source.parent, spec.objects, spec.seeds,
                                             spec.grasp_types, root / "trials" / "base", engine)
     out.score = out.tally.rate - cost

@@ -20,7 +20,7 @@
       seeds: 2
       search: {budget: 96}        # the planner's SearchConfig overrides (experiment spec's)
       trial: {}                   # fixed trial parameters (experiment spec's trial:)
-      penalties: {motors: 0.0, dof: 0.0, mass: 0.0}   # subtracted per motor / DOF / kg
+      penalties: {motors: 0.0, dof: 0.0, mass: 0.0}   # per actuator / joint / kg
     heldout:                      # scores the finalists (and the base) only
       objects: [...]              # or household: {count: 3, seed: 7, kinds: [can, box]}
       seeds: 2

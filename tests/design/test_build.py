@@ -78,3 +78,15 @@ def test_a_hand_the_loader_refuses_is_rejected_with_its_reason(tmp_path):
                           "d0", tmp_path, Engine())
     assert out.rejected.startswith("invalid hand: ") and out.score == REJECTED
     assert out.tally.trials == 0
+
+
+def test_penalties_count_actuators_joints_and_mass(tmp_path):
+    from graspsim.design.evaluate import Outcome, penalty
+
+    text = TINY.replace("  seeds: 1\n", "  seeds: 1\n  penalties: {motors: 0.02, dof: 0.01, "
+                                          "mass: 0.1}\n", 1)
+    spec = load_design(write_spec(tmp_path, text))
+    synergy = Outcome("a", {}, dof=3, motors=3, mass=0.5, joints=9)
+    direct = Outcome("b", {}, dof=9, motors=0, mass=0.5, joints=9)
+    assert abs(penalty(spec, synergy) - (0.06 + 0.09 + 0.05)) < 1e-12
+    assert abs(penalty(spec, direct) - (0.18 + 0.09 + 0.05)) < 1e-12
