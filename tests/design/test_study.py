@@ -178,3 +178,17 @@ def test_heldout_scoring_changes_without_a_new_search(tmp_path, finished_study):
     assert files.read_json(root / files.HELDOUT) == more.heldout
     starts = [e for e in files.read_lines(root / files.EVENTS) if e["event"] == "start"]
     assert len(starts) == 3  # the reference's designs only: no design ran again
+
+
+def test_tallies_count_the_stored_trial_rows(finished_study):
+    from graspsim.experiments.store import read_results
+
+    root, _ = finished_study
+    for name, tally in [("base", files.read_json(root / files.BASE)["tally"]),
+                        *((r["design"], r["tally"]) for r in _history(root)
+                          if not r["rejected"])]:
+        rows = read_results(root / "trials" / name / "can_66")
+        assert tally["trials"] == len(rows) == 1
+        held = int((rows["success"] & (rows["status"] == "ok")).sum())
+        assert tally["by_type"]["cylindrical"] == [held, 1]
+        assert tally["by_object"]["can_66"] == [held, 1]
