@@ -136,12 +136,7 @@ def result_row(key, seed: int, context: dict, result, hand, wall_time: float,
     """One stored row from a TrialResult (``hand``: its HandSpec, to group links by finger;
     ``plan_file`` and ``replay``: the plan's file and the command that re-runs the row)."""
     row = key_columns(key, seed, context)
-    finger_of = {}
-    for finger in hand.fingers:
-        for joint in hand.all_joints:
-            if joint.name in finger.joints:
-                finger_of[joint.child] = finger.name
-        finger_of[finger.tip_link] = finger.name
+    finger_of = {link: finger for link, (finger, _) in hand.finger_chains().items()}
     per_finger: dict[str, int] = {}
     for link, n in result.contacts_per_link.items():
         name = finger_of.get(link, "palm")

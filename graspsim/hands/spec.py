@@ -139,6 +139,32 @@ class HandSpec:
         """The palm link followed by every child link in URDF order."""
         return (self.palm_link, *(j.child for j in self.all_joints))
 
+    def finger_chains(self) -> dict[str, tuple[str, tuple[str, ...]]]:
+        """Link name -> (finger name, the finger's movable joints from its base to that link).
+
+        Every link of a finger is named: each movable joint's child, the links fixed to one,
+        and the tip link; the palm and links outside the fingers are absent. The one place
+        the finger topology is read from the kinematic tree.
+        """
+        if getattr(self, "_finger_chains", None) is None:
+            fixed: dict[str, list[str]] = {}
+            for j in self.all_joints:
+                if j.type == "fixed":
+                    fixed.setdefault(j.parent, []).append(j.child)
+            out: dict[str, tuple[str, tuple[str, ...]]] = {}
+            for finger in self.fingers:
+                chain: list[str] = []
+                for name in finger.joints:
+                    chain.append(name)
+                    stack = [self.joint(name).child]
+                    while stack:
+                        link = stack.pop()
+                        out[link] = (finger.name, tuple(chain))
+                        stack.extend(fixed.get(link, ()))
+                out.setdefault(finger.tip_link, (finger.name, tuple(chain)))
+            self._finger_chains = out
+        return dict(self._finger_chains)
+
     def joint(self, name: str) -> JointSpec:
         """The movable joint called ``name``."""
         if name not in self._index:

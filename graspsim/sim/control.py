@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from graspsim.sim.world import World
+from graspsim.sim.engine import Engine as World
 
 
 def move_palm(world: World, start: np.ndarray, end: np.ndarray, quat: np.ndarray,

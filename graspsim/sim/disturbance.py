@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from graspsim.sim.engine import Engine as World
+from graspsim.sim.engine import Snapshot
 from graspsim.sim.results import DIRECTIONS, DirectionResult
 from graspsim.sim.symmetry import NO_SYMMETRY, Symmetry, counted_rotation
 from graspsim.sim.verdict import within_limits
-from graspsim.sim.world import Snapshot, World
 
 _AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
          "+z": (0, 0, 1), "-z": (0, 0, -1)}

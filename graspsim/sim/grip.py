@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from graspsim.sim import control
-from graspsim.sim.world import World
+from graspsim.sim.engine import Engine as World
 
 
 @dataclass(frozen=True)
@@ -41,17 +41,6 @@ def finger_force(mass: float, load_accel: float, mu: float, n_fingers: int,
     return safety * mass * (gravity + load_accel) / (mu * n_fingers)
 
 
-def _finger_of_link(hand) -> dict[str, tuple[str, list[str]]]:
-    """Link name -> (finger name, joints from the finger base to that link)."""
-    out = {}
-    for finger in hand.fingers:
-        chain: list[str] = []
-        for j in finger.joints:
-            chain.append(j)
-            out[hand.joint(j).child] = (finger.name, list(chain))
-    return out
-
-
 def gravity_torques(world: World) -> np.ndarray:
     """|torque| (N m) each joint needs to hold its finger's outer links against gravity now."""
     hand = world.hand
@@ -59,8 +48,8 @@ def gravity_torques(world: World) -> np.ndarray:
     g = np.array([0.0, 0.0, -world.settings.gravity])
     out = np.zeros(len(world.joint_names))
     for finger in hand.fingers:
-        chain = [j for j in finger.joints]
-        links = [world._link_index[hand.joint(j).child] for j in chain]
+        chain = list(finger.joints)
+        links = [hand.joint(j).child for j in chain]
         coms = world.link_coms(links)
         masses = world.link_masses(links)
         for k, j in enumerate(chain):
@@ -82,7 +71,7 @@ def grip_forces(world: World, load_accel: float, safety: float = 2.0,
     hand = world.hand
     effort = np.array([j.effort for j in hand.joints], dtype=float)
     forces = effort * hold_fraction
-    links = _finger_of_link(hand)
+    links = hand.finger_chains()
     contacts = world.contacts()
     fingers: dict[str, list] = {}
     for c in contacts:

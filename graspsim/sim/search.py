@@ -38,6 +38,7 @@ from threadpoolctl import threadpool_limits
 
 from graspsim.errors import SimulationError
 from graspsim.mapping.posture_space import PostureSpace
+from graspsim.sim.engine import Engine as World
 from graspsim.sim.planner import GraspPlan, rule_plan
 from graspsim.sim.search_config import SearchConfig
 from graspsim.sim.stage1 import (
@@ -48,7 +49,6 @@ from graspsim.sim.stage1 import (
     Candidate,
     posture_basis,
 )
-from graspsim.sim.world import World
 
 __all__ = ["POSE_DIMS", "PRECISION", "SCORE_TERMS", "BatchScorer", "Candidate", "SearchConfig",
            "cross_entropy", "posture_basis", "search_grasp", "stage1_scorer", "verify"]

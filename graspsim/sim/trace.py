@@ -72,10 +72,7 @@ class TraceRecorder:
                         np.array([c.normal for c in contacts]),
                         np.array([c.normal_force for c in contacts])))
             if frames_per_image and len(self._steps) % frames_per_image == 0:
-                from graspsim.sim.render import camera_image
-
-                self._images.append(camera_image(w.client, w.object_com(), 0.45, width=320,
-                                                 height=240))
+                self._images.append(w.camera_image(w.object_com(), 0.45, width=320, height=240))
 
         return observe
 

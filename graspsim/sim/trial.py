@@ -16,13 +16,13 @@ from scipy.spatial.transform import Rotation
 from graspsim.errors import DivergenceError, UnknownNameError
 from graspsim.sim import control
 from graspsim.sim.disturbance import disturbance_test, motion_between, relative_pose
+from graspsim.sim.engine import Engine as World
 from graspsim.sim.grip import regulated_squeeze
 from graspsim.sim.parameters import PARAMETERS
 from graspsim.sim.planner import GraspPlan
 from graspsim.sim.results import PhaseStats, Quality, TrialResult
 from graspsim.sim.symmetry import NO_SYMMETRY, symmetry_of
 from graspsim.sim.verdict import disturbance_verdict, lift_verdict
-from graspsim.sim.world import World
 from graspsim.types import GRASP_TYPES
 
 GRIP_MODES = ("plan", "force", "position")

@@ -1,4 +1,4 @@
-"""A physics world: one DIRECT client holding a table, one hand and one object, with named readouts.
+"""The PyBullet engine: one DIRECT client holding a table, a hand and an object, named readouts.
 
 The hand is loaded with a free base and held by a ``JOINT_FIXED`` constraint whose target the
 caller moves (facts.md section 7: a ``useFixedBase`` body cannot be moved by a constraint).
@@ -11,57 +11,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 
 import numpy as np
 
 from graspsim.errors import DivergenceError, SimulationError
 from graspsim.model.transforms import matrix_to_quat
 from graspsim.sim.bullet import connect_direct, load_urdf, pybullet
+from graspsim.sim.engine import Contact, PhysicsSettings, Pose, Snapshot
 
-Pose = tuple[np.ndarray, np.ndarray]  # (xyz, quaternion xyzw)
-
-
-@dataclass(frozen=True)
-class Contact:
-    """One hand-object contact point: ``normal`` is a unit vector pointing into the object."""
-
-    link: str
-    position: np.ndarray
-    normal: np.ndarray
-    normal_force: float
-
-
-@dataclass(frozen=True)
-class PhysicsSettings:
-    """Engine settings of a world."""
-
-    timestep: float = 1.0 / 240.0
-    solver_iterations: int = 50
-    gravity: float = 9.81
-    hand_friction: float = 1.0
-    palm_max_force: float = 500.0
-    max_speed: float = 20.0  # m/s; faster object or palm counts as divergence
-    floor_margin: float = 0.05  # object centre this far below the table top counts as divergence
-    #: kg m^2: every hand link's principal inertia is raised to at least this (like a motor's
-    #: armature). Gram-light phalanges with 1e-8 kg m^2 leave the solver unable to pass motor
-    #: torque through contacts to a 100x heavier object (fingers then press with < 1 N).
-    min_link_inertia: float = 1e-4
-    #: m: torsional (soft-finger) friction of the fingertip links (pads); pybullet combines it
-    #: as s_pad * mu_obj + s_obj * mu_pad (tests/sim/test_grip.py measures the limit it gives).
-    #: 0.003: a 5 mm pad under uniform pressure has gamma = 2/3 * mu * a = 2.7 mm at mu 0.8.
-    #: On every link it tipped human/can_66 power grasps (7/10 instead of 10/10): pads only.
-    hand_spinning_friction: float = 0.003
-
-
-@dataclass(frozen=True)
-class Snapshot:
-    """A saved physics state together with the motor and constraint targets in force then."""
-
-    state_id: int
-    joint_targets: np.ndarray
-    joint_forces: np.ndarray
-    palm_target: Pose
+__all__ = ["Contact", "PhysicsSettings", "Pose", "Snapshot", "World"]
 
 
 def _frame(xyz, quat) -> np.ndarray:
@@ -83,6 +41,7 @@ class World:
     """
 
     on_step: Callable[[World], None] | None = None
+    engine = "pybullet"
 
     def __init__(self, settings: PhysicsSettings | None = None):
         self.settings = settings or PhysicsSettings()
@@ -236,13 +195,13 @@ class World:
 
     def restore(self, snap: Snapshot) -> None:
         """Restore a snapshot and re-send its motor and constraint targets."""
-        self._call(pybullet.restoreState, snap.state_id)
+        self._call(pybullet.restoreState, snap.state)
         self.set_joint_targets(snap.joint_targets, forces=snap.joint_forces)
         self.set_palm_target(*snap.palm_target)
 
     def forget(self, snap: Snapshot) -> None:
         """Free the memory of a snapshot."""
-        self._call(pybullet.removeState, snap.state_id)
+        self._call(pybullet.removeState, snap.state)
 
     # ------------------------------------------------------------------ actuation
     def _inertial_target(self, xyz, quat) -> Pose:
@@ -446,14 +405,16 @@ class World:
             out[name] = (np.asarray(state[4], float), rot @ axis)
         return out
 
-    def link_coms(self, links: list[int]) -> list[np.ndarray]:
-        """World centre-of-mass positions of hand links (pybullet link indices)."""
+    def link_coms(self, links: list[str]) -> list[np.ndarray]:
+        """World centre-of-mass positions of hand links, by link name."""
+        links = [self._link_index[name] for name in links]
         states = self._call(pybullet.getLinkStates, self.hand_id, links,
                             computeForwardKinematics=1)
         return [np.asarray(s[0], float) for s in states]
 
-    def link_masses(self, links: list[int]) -> list[float]:
-        """Masses (kg) of hand links (pybullet link indices)."""
+    def link_masses(self, links: list[str]) -> list[float]:
+        """Masses (kg) of hand links, by link name."""
+        links = [self._link_index[name] for name in links]
         return [float(self._call(pybullet.getDynamicsInfo, self.hand_id, i)[0]) for i in links]
 
     def set_link_contact(self, spinning_friction: float | None = None,
@@ -474,3 +435,10 @@ class World:
     def object_mass(self) -> float:
         """The object's mass as simulated (kg)."""
         return float(self._call(pybullet.getDynamicsInfo, self.object_id, -1)[0])
+
+    def camera_image(self, target, distance: float, width: int = 320,
+                     height: int = 240) -> np.ndarray:
+        """An RGB image (H, W, 3) uint8 of the scene from an orbit camera around ``target``."""
+        from graspsim.sim.render import camera_image
+
+        return camera_image(self.client, target, distance, width=width, height=height)
