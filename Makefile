@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q --upgrade pip
 	# torch first, pinned, so pip takes the CPU build from local disk (never a CUDA build)
 	$(PY) -m pip install -q torch==2.13.0
-	$(PY) -m pip install -q -e '.[dev,mlp,ray]'
+	$(PY) -m pip install -q -e '.[dev,mlp,ray,mujoco]'
 	touch $(STAMP)
 
 test: $(STAMP)

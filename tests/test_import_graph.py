@@ -16,6 +16,12 @@ def _module_name(path: Path) -> str:
 
 
 MODULES = {_module_name(p): p for p in ROOT.rglob("*.py")}
+#: the physics engines' own packages: each is imported by one module of its engine only
+ENGINE_PACKAGES = ("pybullet", "pybullet_data", "mujoco")
+#: the PyBullet engine: its quiet import, the world, and the PyBullet-only tools (the tiny
+#: renderer, the URDF inspector, the friction rig, V-HACD), which take the module from it
+PYBULLET_ENGINE = {"graspsim.sim.bullet", "graspsim.sim.world", "graspsim.sim.render",
+                   "graspsim.sim.inspect", "graspsim.sim.pinch_rig", "graspsim.sim.decompose"}
 
 
 def _imports(name: str, path: Path) -> set[str]:
@@ -36,7 +42,7 @@ def _imports(name: str, path: Path) -> set[str]:
         for target in targets:
             while target and target not in MODULES and "." in target:
                 target = target.rsplit(".", 1)[0]
-            if target in MODULES or target.split(".")[0] == "pybullet":
+            if target in MODULES or target.split(".")[0] in ENGINE_PACKAGES:
                 out.add(target)
     out.discard(name)
     return out
@@ -51,7 +57,7 @@ def _inside(module: str, package: str) -> bool:
 
 def test_the_graph_sees_the_whole_package():
     assert len(MODULES) > 60
-    assert "graspsim.sim.world" in GRAPH["graspsim.sim.trial"]
+    assert "graspsim.sim.engine" in GRAPH["graspsim.sim.trial"]
 
 
 def test_no_import_cycles():
@@ -90,11 +96,23 @@ def test_no_import_cycles():
     assert cycles == []
 
 
-def test_only_sim_imports_pybullet():
+def test_only_the_pybullet_engine_imports_pybullet():
     importers = {m for m, deps in GRAPH.items() if any(d.startswith("pybullet") for d in deps)}
-    assert importers, "the graph should see graspsim.sim.bullet import pybullet"
-    assert {m for m in importers
-            if not (_inside(m, "graspsim.sim") or _inside(m, "graspsim.log"))} == set()
+    assert importers == {"graspsim.sim.bullet"}
+    takers = {m for m, deps in GRAPH.items() if "graspsim.sim.bullet" in deps}
+    assert takers and takers <= PYBULLET_ENGINE
+
+
+def test_only_the_mujoco_engine_imports_mujoco():
+    importers = {m for m, deps in GRAPH.items() if any(d.startswith("mujoco") for d in deps)}
+    assert importers == {"graspsim.sim.mujoco_world"}
+
+
+def test_engine_neutral_sim_modules_import_no_engine():
+    engines = PYBULLET_ENGINE | {"graspsim.sim.mujoco_world"}
+    neutral = ("graspsim.sim.trial", "graspsim.sim.control", "graspsim.sim.grip",
+               "graspsim.sim.disturbance", "graspsim.sim.search", "graspsim.sim.engine")
+    assert {(m, d) for m in neutral for d in GRAPH[m] if d in engines} == set()
 
 
 @pytest.mark.parametrize("package", ["graspsim.model"])
