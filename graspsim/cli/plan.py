@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from graspsim.cli._numbers import nonnegative_int, positive_int
+from graspsim.sim.engine import DEFAULT_ENGINE, ENGINES
 from graspsim.types import GRASP_TYPES
 
 
@@ -31,6 +32,9 @@ def register(subparsers) -> None:
     p.add_argument("--top-k", type=positive_int, default=4, help="stage-2 candidates (default 4)")
     p.add_argument("--seeds", type=positive_int, default=4, help="stage-2 seeds each (default 4)")
     p.add_argument("--seed", type=nonnegative_int, default=0, help="search seed (default 0)")
+    p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                   help="physics engine of stage 2 (default pybullet; mujoco needs the "
+                        "graspsim[mujoco] extra)")
     p.add_argument("--posture-space", default="rule", metavar="SPACE",
                    help="what the search moves the fingers in (seed 000 IV.A): rule (default: "
                         "the rule's postures plus 3 offsets along the hand's PMD basis, as "
@@ -177,7 +181,8 @@ def _plan_one(args, cfg, bar: _Progress, hand, obj, g: str, target, n_cases: int
     from graspsim.sim.plan_file import save_plan
 
     record, stats = plan_case(hand, obj, g, cfg, seed=args.seed, space=space,
-                              progress=bar.case(f"{hand.name}/{obj.name}/{g}"))
+                              progress=bar.case(f"{hand.name}/{obj.name}/{g}"),
+                              engine=args.engine)
     bar.finish_case()
     if target is not None:
         save_plan(record, target, force=args.force)

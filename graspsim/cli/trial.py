@@ -8,6 +8,7 @@ from graspsim.cli._numbers import nonnegative_int, positive_float
 from graspsim.cli._outputs import add_force_arg, claims_outputs
 from graspsim.cli.live import LiveViewing, add_live_args
 from graspsim.model.text import json_text
+from graspsim.sim.engine import DEFAULT_ENGINE, ENGINES
 from graspsim.types import GRASP_TYPES
 
 
@@ -29,6 +30,9 @@ def register(subparsers) -> None:
                         "verification, seconds to a minute), library+search, or a plan FILE "
                         "from `graspsim plan` or an experiment's _plans/ (it gives hand, object "
                         "and grasp unless named)")
+    p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                   help="physics engine (default pybullet; mujoco needs the graspsim[mujoco] "
+                        "extra)")
     p.add_argument("--seed", type=nonnegative_int, default=0,
                    help="seed of the pose jitter (default 0)")
     p.add_argument("--set", dest="values", action="append", default=[], metavar="NAME=VALUE",
@@ -74,7 +78,7 @@ def _request(args: argparse.Namespace):
             raise GraspSimError("trial: --accel and --set accel=... disagree; give one")
         values["accel"] = args.accel
     return TrialRequest.with_values(args.hand, args.object, args.grasp, args.seed, values,
-                                    plan=source)
+                                    plan=source, engine=args.engine)
 
 
 def parameters_text() -> str:
@@ -147,6 +151,8 @@ def format_result(result) -> str:
     """A short human-readable table of a TrialResult."""
     verdict = "SUCCESS" if result.success else f"FAILED ({result.reason})"
     plan = f", {result.plan_source} plan {result.plan_id}" if result.plan_source else ""
+    if result.engine != DEFAULT_ENGINE:
+        plan += f", {result.engine}"
     lines = [f"{result.hand} / {result.object} / {result.grasp_type} (seed {result.seed}"
              f"{plan}): {verdict}",
              f"  lift+hold: {result.lift_displacement * 1000:6.1f} mm  "

@@ -29,6 +29,7 @@ from pathlib import Path
 
 from graspsim.errors import GraspSimError, SpecError, UnknownNameError
 from graspsim.seeds import key_seed
+from graspsim.sim.engine import DEFAULT_ENGINE, check_engine
 from graspsim.sim.parameters import PARAMETERS, check_values, split_values
 from graspsim.sim.planner import GraspPlan
 from graspsim.sim.results import TrialResult
@@ -112,10 +113,12 @@ class TrialRequest:
     #: the search of ``search``/``glove`` sources (None: SearchConfig() / glove_search())
     search: object | None = None
     search_seed: int | None = None  # None: derived from (hand, object, grasp type)
+    engine: str = DEFAULT_ENGINE  # the physics engine (sim/engine.py ENGINES)
 
     def __post_init__(self) -> None:
         if self.grasp_type not in GRASP_TYPES:
             raise UnknownNameError("grasp type", self.grasp_type, GRASP_TYPES)
+        check_engine(self.engine)
         object.__setattr__(self, "preshape", _posture(self.preshape))
         object.__setattr__(self, "closed", _posture(self.closed))
         if self.plan == "glove" and self.preshape is None:
@@ -150,6 +153,8 @@ class TrialRequest:
                                 "(its rerun recording holds the postures)")
         words = ["graspsim", "trial", "--hand", self.hand, "--object", self.object,
                  "--grasp", self.grasp_type, "--seed", str(self.seed), "--plan", self.plan]
+        if self.engine != DEFAULT_ENGINE:
+            words += ["--engine", self.engine]
         for name, value in self.values.items():
             words += ["--set", f"{name}={value!r}"]
         return " ".join(shlex.quote(w) for w in words)
@@ -222,7 +227,7 @@ class PlanBook:
         seed = (request.search_seed if request.search_seed is not None
                 else case_seed(hand.name, obj.name, request.grasp_type))
         key = (str(hand.source), str(obj.source), request.grasp_type, source, repr(cfg), seed,
-               request.preshape, request.closed)
+               request.preshape, request.closed, request.engine)
         if key in self._memory:
             return self._memory[key]
         path = self.path(hand, obj, request.grasp_type) if source != "glove" else None
@@ -423,7 +428,8 @@ def run_resolved(request: TrialRequest, world, resolved: ResolvedPlan,
                                seed=request.seed)
     finally:
         world.on_step = previous
-    return replace(result, plan_source=resolved.source, plan_id=resolved.plan_id)
+    return replace(result, plan_source=resolved.source, plan_id=resolved.plan_id,
+                   engine=getattr(world, "engine", DEFAULT_ENGINE))
 
 
 class TrialRunner:
@@ -457,13 +463,13 @@ class TrialRunner:
         self._specs[(kind, spec.name)] = spec
 
     def world(self, request: TrialRequest):
-        """The world of the request's hand and object (built on first use)."""
+        """The world of the request's engine, hand and object (built on first use)."""
         hand, obj = self.hand(request.hand), self.object(request.object)
-        key = (str(hand.source), str(obj.source))
+        key = (request.engine, str(hand.source), str(obj.source))
         if key not in self._worlds:
-            from graspsim.sim.world import World
+            from graspsim.sim.engines import open_world
 
-            world = World(self.settings)
+            world = open_world(request.engine, self.settings)
             world.add_hand(hand)
             world.add_object(obj)
             self._worlds[key] = world

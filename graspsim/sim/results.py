@@ -63,6 +63,7 @@ class TrialResult:
     detail: str = ""
     plan_source: str = ""  # rule, library, search, glove, file or given (sim/request.py)
     plan_id: str = ""  # content hash of the plan (of its file for library and file plans)
+    engine: str = "pybullet"  # the physics engine that ran it (sim/engine.py ENGINES)
 
     @property
     def steps(self) -> int:
