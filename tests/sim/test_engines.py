@@ -1,0 +1,165 @@
+"""The engine interface and the MuJoCo engine: the same worlds, trials and verdicts in both."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from graspsim.errors import UnknownNameError
+from graspsim.hands import load_hand
+from graspsim.scene import load_object
+from graspsim.sim.engine import ENGINES, check_engine
+from graspsim.sim.engines import open_world
+from graspsim.sim.request import TrialRequest, TrialRunner, run_resolved
+
+pytest.importorskip("mujoco")
+
+
+@pytest.fixture(scope="module")
+def worlds():
+    out = {}
+    for engine in ENGINES:
+        w = open_world(engine)
+        w.add_hand(load_hand("sah"))
+        w.add_object(load_object("can_66"))
+        out[engine] = w
+    yield out
+    for w in out.values():
+        w.close()
+
+
+def test_unknown_engine_is_refused_with_the_known_ones():
+    with pytest.raises(UnknownNameError, match="mujoco"):
+        check_engine("bullet")
+    with pytest.raises(UnknownNameError):
+        TrialRequest("sah", "can_66", "cylindrical", 0, engine="physx")
+
+
+def test_replay_command_names_a_non_default_engine():
+    assert "--engine mujoco" in TrialRequest("sah", "can_66", "cylindrical", 3,
+                                             engine="mujoco").replay_command()
+    assert "--engine" not in TrialRequest("sah", "can_66", "cylindrical", 3).replay_command()
+
+
+def test_both_engines_place_every_link_alike(worlds):
+    hand = worlds["pybullet"].hand
+    q = hand.posture("closed") if "closed" in hand.poses else hand.upper * 0.5
+    for w in worlds.values():
+        w.teleport_hand(np.array([0.1, -0.05, 0.4]), np.array([0.3, 0.1, 0.2, 0.927]) /
+                        np.linalg.norm([0.3, 0.1, 0.2, 0.927]))
+        w.set_joint_positions(q)
+    a, b = worlds["pybullet"], worlds["mujoco"]
+    links_a, links_b = a.link_positions(), b.link_positions()
+    assert set(links_a) == set(links_b)
+    for name in links_a:
+        np.testing.assert_allclose(links_a[name], links_b[name], atol=1e-6)
+    for name, (origin, _) in a.joint_axes().items():  # (pybullet's axis of thumb.roll, whose
+        # child link has a rotated inertial frame, differs: see the engine branch's report)
+        np.testing.assert_allclose(b.joint_axes()[name][0], origin, atol=1e-6)
+    np.testing.assert_allclose(a.palm_matrix(), b.palm_matrix(), atol=1e-6)
+    tips_a, tips_b = a.fingertip_positions(), b.fingertip_positions()
+    for f in tips_a:
+        np.testing.assert_allclose(tips_a[f], tips_b[f], atol=1e-6)
+    np.testing.assert_allclose(a.object_matrix(), b.object_matrix(), atol=1e-6)
+    assert a.object_mass() == pytest.approx(b.object_mass())
+    assert a.link_masses(["index_distal"]) == pytest.approx(b.link_masses(["index_distal"]))
+
+
+def test_mujoco_couplings_follow_their_leaders(worlds):
+    w = worlds["mujoco"]
+    hand = w.hand
+    assert hand.couplings, "the SAH has coupled joints"
+    w.reset()
+    w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
+    w.set_joint_targets(hand.upper * 0.6)
+    w.step(240)
+    q = w.joint_positions()
+    for follower, c in hand.couplings.items():
+        assert q[c.follows] > 0.3  # the leader moved
+        assert q[follower] == pytest.approx(c.ratio * q[c.follows] + c.offset, abs=0.05)
+
+
+def test_mujoco_joints_close_at_their_velocity_limit(worlds):
+    w = worlds["mujoco"]
+    w.reset()
+    w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
+    w.set_joint_positions(w.hand.lower)
+    w.set_joint_targets(w.hand.upper)
+    w.step(12)
+    speed = np.abs(w.joint_velocities())
+    limits = np.array([j.velocity for j in w.hand.joints])
+    leaders = [i for i, n in enumerate(w.joint_names) if n not in w.hand.couplings]
+    assert np.all(speed[leaders] <= limits[leaders] * 1.15)  # damping, not a hard cap
+    assert np.max(speed[leaders] / limits[leaders]) > 0.9  # saturated motors run at the limit
+
+
+def test_mujoco_save_restore_returns_to_the_same_state(worlds):
+    w = worlds["mujoco"]
+    w.reset()
+    w.set_joint_targets(w.hand.upper * 0.5)
+    w.step(20)
+    snap = w.save()
+    w.step(30)
+    after = w.joint_array()
+    w.restore(snap)
+    w.step(30)
+    np.testing.assert_array_equal(w.joint_array(), after)
+
+
+def _request(hand, obj, grasp, seed=0, engine="mujoco", plan="library"):
+    return TrialRequest(hand, obj, grasp, seed, plan=plan, engine=engine)
+
+
+def test_a_grasp_that_holds_in_pybullet_holds_in_mujoco_too():
+    with TrialRunner() as runner:
+        results = {e: runner.run(_request("sah", "can_66", "cylindrical", engine=e))
+                   for e in ENGINES}
+    for engine, r in results.items():
+        assert r.success, (engine, r.reason)
+        assert r.engine == engine
+        assert sum(r.normal_force_per_link.values()) > 10.0  # squeezed, not just touching
+    assert len(results["mujoco"].directions) == 6
+
+
+def test_a_plan_that_misses_the_object_is_refused_in_both():
+    with TrialRunner() as runner:
+        for engine in ENGINES:
+            request = _request("sah", "can_66", "cylindrical", engine=engine)
+            resolved = runner.resolve(request)
+            far = replace(resolved.plan, palm_position=resolved.plan.palm_position
+                          + np.array([0.0, 0.0, 0.4]))
+            r = run_resolved(request, runner.world(request), replace(resolved, plan=far))
+            assert not r.success and r.reason == "no_contact", engine
+
+
+def test_mujoco_trials_are_deterministic():
+    with TrialRunner() as runner:
+        a = runner.run(_request("bh3", "can_66", "cylindrical", seed=1))
+        b = runner.run(_request("bh3", "can_66", "cylindrical", seed=1))
+    drop = {"phases": None, "seconds": None}
+    assert a.to_dict() | drop == b.to_dict() | drop
+
+
+@pytest.mark.parametrize("hand,obj,grasp", [("bh3", "can_66", "cylindrical"),
+                                            ("sah", "box_70", "power")])
+def test_verdicts_agree_between_engines(hand, obj, grasp):
+    with TrialRunner() as runner:
+        verdicts = {e: runner.run(_request(hand, obj, grasp, engine=e)) for e in ENGINES}
+    assert verdicts["pybullet"].success == verdicts["mujoco"].success
+    assert verdicts["pybullet"].reason == verdicts["mujoco"].reason
+
+
+def test_mujoco_friction_override_reaches_the_contact_pairs(worlds):
+    w = worlds["mujoco"]
+    base = w.object_friction
+    w.set_object_friction((0.3, base[1], base[2]))
+    names = [w.model.pair(p).name for p in range(w.model.npair)]
+    hand_pairs = [p for p, n in enumerate(names) if not n.startswith("table__")]
+    assert np.allclose(w.model.pair_friction[hand_pairs, 0], 0.3 * w.settings.hand_friction)
+    pads = [p for p, n in enumerate(names) if n.startswith("pad__")]
+    links = [p for p, n in enumerate(names) if n.startswith("link__")]
+    assert pads and links
+    assert np.all(w.model.pair_friction[pads, 2] > w.model.pair_friction[links, 2].max())
+    w.set_object_friction(base)
