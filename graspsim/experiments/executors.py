@@ -91,7 +91,8 @@ def key_request(hand: str, obj: str, key: TrialKey, fixed: dict, plan: str):
     from graspsim.sim.request import TrialRequest
 
     return TrialRequest.with_values(hand, obj, key.grasp_type, trial_seed(key),
-                                    trial_values(fixed, key.params), plan=plan)
+                                    trial_values(fixed, key.params), plan=plan,
+                                    engine=key.engine)
 
 
 def run_key(runner, chunk: Chunk, key: TrialKey) -> dict:

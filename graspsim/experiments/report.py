@@ -19,6 +19,7 @@ from pathlib import Path
 from graspsim.errors import GraspSimError
 from graspsim.experiments.spec import TrialKey
 from graspsim.experiments.store import PLANS_DIR, FolderLock, read_manifest, read_results
+from graspsim.sim.engine import DEFAULT_ENGINE
 from graspsim.types import GRASP_TYPES
 
 Z95 = 1.959963984540054
@@ -362,6 +363,34 @@ def planning_section(frame, results: Path) -> Section | None:
                                           "trials"] if rows else None, rows=rows)
 
 
+def engines_section(frame) -> Section | None:
+    """The two engines side by side (experiments/agreement.py), when the rows hold two."""
+    from graspsim.experiments.agreement import engine_agreement
+
+    agreement = engine_agreement(frame)
+    if agreement is None:
+        return None
+    a, b = agreement.engines
+    confusion = "; ".join(f"{va} -> {vb}: {n}" for (va, vb), n in
+                          sorted(agreement.confusion.items(), key=lambda kv: -kv[1]))
+    text = [f"{agreement.trials} trials ran in both {a} and {b}: the verdict (held, or the "
+            f"phase the grasp was lost in) agrees in {agreement.agree} "
+            f"({agreement.rate:.0%}), success in {agreement.success_agree}. Hand ranking "
+            f"{'the same' if agreement.same_ranking else 'different'}: "
+            f"{a} {' > '.join(agreement.rankings[a])}, {b} {' > '.join(agreement.rankings[b])}.",
+            f"Verdicts ({a} -> {b}): {confusion}."]
+    if agreement.cases:
+        text.append("Cases that disagree most: " + "; ".join(
+            f"{h}/{o}/{g} {d}/{n}" for h, o, g, d, n in agreement.cases[:8]) + ".")
+    rows = []
+    for hand, grasp in sorted(agreement.by_type[a]):
+        cells = [Rate(*agreement.by_type[e][(hand, grasp)]).cell() for e in (a, b)]
+        rows.append([hand, grasp, *cells])
+    for hand in sorted(agreement.successes[a]):
+        rows.append([hand, "all", *[Rate(*agreement.successes[e][hand]).cell() for e in (a, b)]])
+    return Section(f"Engines: {a} vs {b}", text, header=["hand", "grasp type", a, b], rows=rows)
+
+
 def replay_section(frame, limit: int = 20) -> Section | None:
     """The one command that re-runs each failing trial (the first ``limit`` by key)."""
     if "replay" not in frame.columns:
@@ -459,7 +488,7 @@ def build_sections(frame, manifest: dict, out: Path, files: list[Path],
         "Ranking of hands", _overlap_notes(ranking), header=["rank", "hand", "success"],
         rows=[[str(k + 1), h, r.cell()] for k, (h, r) in enumerate(ranking)]))
     for extra in (planning_section(frame, results) if results is not None else None,
-                  replay_section(frame)):
+                  engines_section(frame), replay_section(frame)):
         if extra is not None:
             sections.append(extra)
     return sections, rates, ranking
@@ -467,9 +496,11 @@ def build_sections(frame, manifest: dict, out: Path, files: list[Path],
 
 def row_key(row) -> TrialKey:
     """The TrialKey of a stored row (its ``key`` column)."""
-    params = tuple((n, float(v)) for n, v in json.loads(row["key"])[4])
+    parts = json.loads(row["key"])
+    params = tuple((n, float(v)) for n, v in parts[4])
+    engine = parts[5] if len(parts) > 5 else DEFAULT_ENGINE
     return TrialKey(row["hand"], row["object"], row["grasp_type"], int(row["seed_index"]),
-                    params)
+                    params, engine)
 
 
 def row_request(row, manifest: dict):

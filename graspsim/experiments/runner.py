@@ -109,7 +109,8 @@ def manifest(spec: ExperimentSpec, fingerprints: Fingerprints | None = None,
     """
     data = {"name": spec.name, "spec_hash": spec.hash, "experiment_hash": experiment_hash(spec),
             "graspsim_version": __version__, "spec_file": str(spec.source),
-            "spec": spec.to_dict(), "schema": [f.name for f in schema(tuple(spec.sweep))]}
+            "spec": spec.to_dict(),
+            "schema": [f.name for f in schema(tuple(spec.sweep), spec.engine_column)]}
     if fingerprints is not None:
         data["inputs"] = fingerprints.to_manifest((old or {}).get("inputs"), set(keep))
     return data
@@ -179,8 +180,8 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend
     start = time.perf_counter()
     prints = Fingerprints(spec, keys)
     expected = prints.by_key
-    store = ResultsStore(out, manifest(spec), tuple(spec.sweep)).open(force=force,
-                                                                      expected=expected)
+    store = ResultsStore(out, manifest(spec), tuple(spec.sweep),
+                         spec.engine_column).open(force=force, expected=expected)
     summary = RunSummary(out, len(keys), 0, 0, 0, 0.0)
     try:
         _prepare(store, spec, prints, summary, rerun_changed)

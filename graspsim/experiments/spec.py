@@ -19,6 +19,9 @@ values). The schema::
                                  # planned once in the results folder's _plans/; library+search:
                                  # shipped plans where they exist, searched elsewhere
     search: {budget: 480}        # optional SearchConfig overrides of the planning
+    engine: pybullet             # optional physics engine, or a list run side by side
+                                 # ([pybullet, mujoco]; also as sweep: {engine: [...]}); a
+                                 # trial's seed is the same in every engine
 
 Parameters (``sweep:`` and ``trial:``), their units and ranges are the table of
 ``sim/parameters.py``.
@@ -35,12 +38,13 @@ from pathlib import Path
 
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.model.fields import read_yaml_mapping
+from graspsim.sim.engine import DEFAULT_ENGINE, ENGINES
 from graspsim.sim.parameters import PARAMETERS, TRIAL_PARAMETERS, check_values, split_values
 from graspsim.sim.trial import TrialConfig
 from graspsim.types import GRASP_TYPES
 
 _TOP_KEYS = ("name", "description", "hands", "objects", "grasp_types", "seeds", "sweep",
-             "trial", "plan", "search")
+             "trial", "plan", "search", "engine")
 #: Plan sources a spec may name (sim/request.py; ``glove`` needs a glove, files a case each).
 PLANS: tuple[str, ...] = ("rule", "library", "search", "library+search")
 #: The most seeds a spec may list (a count beyond it is a typo, not an experiment).
@@ -58,12 +62,17 @@ class TrialKey:
     grasp_type: str
     seed_index: int
     params: tuple[tuple[str, float], ...] = ()
+    engine: str = DEFAULT_ENGINE  # the physics engine (not part of the trial's seed)
 
     @property
     def id(self) -> str:
-        """A canonical string of the key (stable across runs, machines and orderings)."""
-        return json.dumps([self.hand, self.object, self.grasp_type, self.seed_index,
-                           [[k, float(v)] for k, v in self.params]], separators=(",", ":"))
+        """A canonical string of the key (stable across runs, machines and orderings; the
+        engine is named only when it is not the default, so older keys keep their id)."""
+        parts = [self.hand, self.object, self.grasp_type, self.seed_index,
+                 [[k, float(v)] for k, v in self.params]]
+        if self.engine != DEFAULT_ENGINE:
+            parts.append(self.engine)
+        return json.dumps(parts, separators=(",", ":"))
 
     def param(self, name: str, default: float | None = None) -> float | None:
         """The value of one swept parameter (``default`` when not swept)."""
@@ -85,6 +94,12 @@ class ExperimentSpec:
     plan: str = "rule"
     description: str = ""
     search: dict[str, int] = field(default_factory=dict)  # SearchConfig overrides
+    engines: tuple[str, ...] = (DEFAULT_ENGINE,)  # physics engines, each running every key
+
+    @property
+    def engine_column(self) -> bool:
+        """True when the rows name their engine (any engine but the default alone)."""
+        return self.engines != (DEFAULT_ENGINE,)
 
     def to_dict(self) -> dict:
         """The spec as plain JSON (what its hash covers)."""
@@ -95,6 +110,8 @@ class ExperimentSpec:
                "trial": dict(sorted(self.trial.items())), "plan": self.plan}
         if self.search:
             out["search"] = dict(sorted(self.search.items()))
+        if self.engine_column:
+            out["engine"] = list(self.engines)
         return out
 
     def search_config(self):
@@ -255,6 +272,27 @@ def _search(source: Path, value) -> dict[str, int]:
     return out
 
 
+def _engines(source: Path, data: dict, swept) -> tuple[str, ...]:
+    """The spec's engines: ``engine:`` (a name or a list) or ``sweep: {engine: [...]}``
+    (taken out of ``swept``, the numeric sweep)."""
+    where, value = "engine", data.get("engine", DEFAULT_ENGINE)
+    if isinstance(swept, dict) and "engine" in swept:
+        if "engine" in data:
+            raise SpecError(source, "sweep.engine", "also given as engine:; give it once")
+        where, value = "sweep.engine", swept.pop("engine")
+    names = [value] if isinstance(value, str) else value
+    if not isinstance(names, list) or not names:
+        raise SpecError(source, where, "expected an engine name or a list of them "
+                                       f"({', '.join(ENGINES)})")
+    for name in names:
+        if name not in ENGINES:
+            raise SpecError(source, where, f"unknown physics engine {name!r} (known: "
+                                           f"{', '.join(ENGINES)})")
+    if len(set(names)) != len(names):
+        raise SpecError(source, where, "an engine is listed twice")
+    return tuple(names)
+
+
 def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
     """Validate an experiment mapping read from ``source``."""
     from graspsim.hands import load_hand
@@ -274,7 +312,10 @@ def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
     if "seeds" not in data:
         raise SpecError(source, "seeds", "missing (a count or a list of seed indices)")
     seeds = _seeds(source, data["seeds"])
-    sweep = _parameters(source, data.get("sweep"), "sweep", sweep=True)
+    swept = dict(data.get("sweep") or {}) if isinstance(data.get("sweep"), dict) else \
+        data.get("sweep")
+    engines = _engines(source, data, swept)
+    sweep = _parameters(source, swept, "sweep", sweep=True)
     trial = _parameters(source, data.get("trial"), "trial", sweep=False)
     both = sorted(set(sweep) & set(trial))
     if both:
@@ -290,7 +331,7 @@ def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
     if not isinstance(description, str):
         raise SpecError(source, "description", "expected a string")
     spec = ExperimentSpec(name, source, hands, objects, grasp_types, seeds, sweep, trial, plan,
-                          description, search)
+                          description, search, engines)
     try:
         spec.trial_config(TrialKey("", "", "", 0, tuple((k, v[0]) for k, v in sweep.items())))
     except (TypeError, ValueError) as exc:
@@ -320,7 +361,7 @@ def trial_count(spec: ExperimentSpec) -> int:
         combos *= len(values)
     types = sum(len(spec.grasp_types or load_object(spec.objects[o]).grasp_types)
                 for o in spec.objects)
-    return len(spec.hands) * types * combos * len(spec.seeds)
+    return len(spec.hands) * types * combos * len(spec.seeds) * len(spec.engines)
 
 
 def expand(spec: ExperimentSpec) -> list[TrialKey]:
@@ -336,6 +377,7 @@ def expand(spec: ExperimentSpec) -> list[TrialKey]:
             types = spec.grasp_types or load_object(spec.objects[obj]).grasp_types
             for grasp_type in types:
                 for params in combos:
-                    for seed in spec.seeds:
-                        keys.append(TrialKey(hand, obj, grasp_type, seed, params))
+                    for engine in spec.engines:
+                        for seed in spec.seeds:
+                            keys.append(TrialKey(hand, obj, grasp_type, seed, params, engine))
     return keys

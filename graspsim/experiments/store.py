@@ -112,10 +112,12 @@ _RESULT_FIELDS: list[tuple[str, pa.DataType]] = [
 ]
 
 
-def schema(parameters: tuple[str, ...] | list[str] = ()) -> pa.Schema:
-    """The Parquet schema of an experiment sweeping ``parameters``."""
+def schema(parameters: tuple[str, ...] | list[str] = (), engine: bool = False) -> pa.Schema:
+    """The Parquet schema of an experiment sweeping ``parameters`` (``engine``: its rows name
+    their physics engine, an experiment run in more than one or not in the default)."""
     params = [(f"param_{p}", pa.float64()) for p in sorted(parameters)]
-    return pa.schema([*_BASE_FIELDS, *params, *_RESULT_FIELDS])
+    engines = [("engine", pa.string())] if engine else []
+    return pa.schema([*_BASE_FIELDS, *params, *engines, *_RESULT_FIELDS])
 
 
 def key_columns(key, seed: int, context: dict) -> dict:
@@ -128,6 +130,7 @@ def key_columns(key, seed: int, context: dict) -> dict:
            "inputs_hash": context.get("inputs_hash")}
     for name, value in key.params:
         row[f"param_{name}"] = float(value)
+    row["engine"] = key.engine  # stored when the schema has the column
     return row
 
 
@@ -254,10 +257,11 @@ class ResultsStore:
     stored key to its part, input hash and status, and ``notes`` says what was repaired.
     """
 
-    def __init__(self, root: str | os.PathLike, manifest: dict, parameters: tuple[str, ...] = ()):
+    def __init__(self, root: str | os.PathLike, manifest: dict, parameters: tuple[str, ...] = (),
+                 engine: bool = False):
         self.root = Path(root)
         self.manifest = manifest
-        self.schema = schema(parameters)
+        self.schema = schema(parameters, engine)
         self.previous: dict | None = None  # the manifest found in the folder
         self.rows: dict[str, StoredRow] = {}
         self.notes: list[str] = []
@@ -519,7 +523,7 @@ def read_results(root: str | os.PathLike, notes: list[str] | None = None):
         raise GraspSimError(f"{root}: no stored trials yet")
     params = tuple(c.removeprefix("param_") for c in manifest.get("schema", [])
                    if c.startswith("param_"))
-    want = schema(params)
+    want = schema(params, "engine" in manifest.get("schema", []))
     tables = []
     for part in parts:
         try:
