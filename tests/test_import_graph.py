@@ -19,9 +19,9 @@ MODULES = {_module_name(p): p for p in ROOT.rglob("*.py")}
 #: the physics engines' own packages: each is imported by one module of its engine only
 ENGINE_PACKAGES = ("pybullet", "pybullet_data", "mujoco")
 #: the PyBullet engine: its quiet import, the world, and the PyBullet-only tools (the tiny
-#: renderer, the URDF inspector, the friction rig, V-HACD), which take the module from it
+#: renderer, the URDF inspector, the friction rig), which take the module from it
 PYBULLET_ENGINE = {"graspsim.sim.bullet", "graspsim.sim.world", "graspsim.sim.render",
-                   "graspsim.sim.inspect", "graspsim.sim.pinch_rig", "graspsim.sim.decompose"}
+                   "graspsim.sim.inspect", "graspsim.sim.pinch_rig"}
 
 
 def _imports(name: str, path: Path) -> set[str]:
@@ -100,7 +100,8 @@ def test_only_the_pybullet_engine_imports_pybullet():
     importers = {m for m, deps in GRAPH.items() if any(d.startswith("pybullet") for d in deps)}
     assert importers == {"graspsim.sim.bullet"}
     takers = {m for m, deps in GRAPH.items() if "graspsim.sim.bullet" in deps}
-    assert takers and takers <= PYBULLET_ENGINE
+    # V-HACD is asked for by name: decompose takes a function, not the pybullet module
+    assert takers and takers - {"graspsim.sim.decompose"} <= PYBULLET_ENGINE
 
 
 def test_only_the_mujoco_engine_imports_mujoco():

@@ -15,7 +15,7 @@ import os
 import sys
 
 __all__ = ["pybullet", "pybullet_data", "connect_direct", "load_urdf", "quiet_output",
-           "quiet_stdout", "verbose"]
+           "quiet_stdout", "verbose", "vhacd"]
 
 
 def _libc_fflush() -> None:
@@ -75,6 +75,13 @@ def load_urdf(*args, **kwargs) -> int:
         return pybullet.loadURDF(*args, **kwargs)
     with quiet_output():
         return pybullet.loadURDF(*args, **kwargs)
+
+
+def vhacd(source: str, target: str, log: str, resolution: int) -> None:
+    """pybullet's V-HACD: the convex parts of the OBJ mesh ``source`` written to ``target``."""
+    with quiet_output():
+        pybullet.vhacd(source, target, log, resolution=resolution, maxNumVerticesPerCH=64,
+                       concavity=0.0025, pca=0, mode=0, convexhullApproximation=1)
 
 
 #: Older name of :func:`quiet_output`.

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import GraspSimError, SimulationError
-from graspsim.sim.bullet import pybullet, quiet_stdout
+from graspsim.sim.bullet import quiet_stdout, vhacd
 
 #: The choices of ``objects import --decompose``.
 DECOMPOSITIONS = ("none", "vhacd", "coacd")
@@ -52,9 +52,7 @@ def convex_decomposition(
         with open(src, "w") as fh:
             fh.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in vertices)
             fh.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces)
-        with quiet_stdout():
-            pybullet.vhacd(src, dst, log, resolution=resolution, maxNumVerticesPerCH=64,
-                           concavity=0.0025, pca=0, mode=0, convexhullApproximation=1)
+        vhacd(src, dst, log, resolution)
         if not os.path.isfile(dst):
             raise SimulationError("V-HACD produced no output")
         parts = _read_parts(Path(dst))

@@ -48,9 +48,18 @@ mujoco:
   # kg m^2 of rotor inertia per joint (0: the links' inertia, raised to min_link_inertia, as in
   # pybullet)
   armature: 0.0
-  # the palm weld: time constant 10 ms (>= 2 timesteps, MuJoCo's stability rule), critically
-  # damped; the weld has no force cap (pybullet's fixed constraint caps at palm_max_force)
-  palm_solref: [0.02, 1.0]
+  # the palm: its link slides along its own axes, each slide a position servo capped at
+  # PhysicsSettings.palm_max_force and carrying the hand's weight; its orientation is held
+  # rigidly (the body's orientation in the model is the target's). pybullet caps each row of
+  # its fixed constraint at maxForce: measured, SAH plans that press the thumb into the table
+  # saturate the z row at 500 N and the palm rises 7 cm; with the palm uncapped (maxForce 1e5)
+  # pybullet itself lost 4 of its 11 held SAH library cases (bottle_60 and can_66, power and
+  # cylindrical), as did an uncapped MuJoCo weld to a mocap body (tried first).
+  # rad/s: the palm servo's natural frequency, critically damped, its gains scaled by the
+  # hand's mass (kp = m omega^2, kv = 2 m omega): 50 rad/s is about the stiffness of a MuJoCo
+  # weld with the default time constant (0.02 s). Measured on the SAH library cases (seed 0):
+  # kp 5e4 N/m (134 rad/s) slipped 11 of 12 in the lift, 2e4 (84 rad/s) agreed on 8 of 12.
+  palm_omega: 84.0
   # equality: couplings as joint equality constraints (a coupled finger's linkage is rigid) and
   # only the leaders have servos; motor: every joint has its own servo, followers aiming at
   # ratio * leader target + offset, as in pybullet. A follower servo fighting a stiff equality

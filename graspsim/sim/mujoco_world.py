@@ -1,14 +1,15 @@
 """The MuJoCo engine (the optional ``graspsim[mujoco]`` extra): the world of
 graspsim/sim/engine.py built in code through ``MjSpec``.
 
-The hand is its own URDF (the same collision shapes and inertias PyBullet loads), given a
-free joint on the palm link and held by a weld to a mocap body that the caller moves (as
-PyBullet's fixed constraint). Every joint has a velocity servo like PyBullet's position
-motor: desired speed ``gain * (target - q)`` capped at the joint's velocity limit, force
-capped at the torque limit in force. Couplings (``<mimic>`` and hand.yaml couplings) are
-joint equality constraints. The object is built from its spec: primitives natively, meshes
-as the convex parts PyBullet collides with. Hand-object and object-table contacts are
-explicit pairs carrying pybullet's friction combination (torsional friction on the pads,
+The hand is its own URDF (the same collision shapes and inertias PyBullet loads). Its palm
+link slides along its own axes, each slide a position servo capped at the palm force (as
+PyBullet caps each row of the fixed constraint that holds the palm), its orientation held
+rigidly. Every finger joint follows PyBullet's position-motor law: speed ``gain * error`` up to
+the joint's velocity limit, torque up to the cap in force (a capped position servo on a joint
+damped by cap / velocity limit). Couplings (``<mimic>`` and hand.yaml couplings) are joint
+equality constraints. The object is built from its spec: primitives natively, meshes as the
+convex parts PyBullet collides with. Hand-object and object-table contacts are explicit pairs
+carrying PyBullet's friction combination (torsional friction on the pads,
 condim 4); every value and its reason stand in graspsim/sim/engine_protocol.yaml.
 """
 
@@ -39,6 +40,8 @@ __all__ = ["MujocoWorld", "protocol"]
 # collision filter bits: the hand meets the table by default; hand-object and
 # object-table contacts are explicit pairs (their friction is pybullet's combination)
 _HAND, _TABLE, _OBJECT = 2, 4, 8
+#: the palm's slides (along the palm link's own axes)
+_PALM_SLIDES = (("palm_x", (1, 0, 0)), ("palm_y", (0, 1, 0)), ("palm_z", (0, 0, 1)))
 
 
 @cache
@@ -127,6 +130,7 @@ class MujocoWorld:
         self._gravity_on = bool(on)
         if self.model is not None:
             self.model.opt.gravity[:] = (0.0, 0.0, -self.settings.gravity if on else 0.0)
+            self._hold_weight()
 
     # ------------------------------------------------------------------ building
     def _build(self) -> None:
@@ -164,16 +168,21 @@ class MujocoWorld:
         palm = spec.body(hand.palm_link)
         if palm is None:
             raise SimulationError(f"{hand.urdf_path}: no palm link {hand.palm_link!r}")
-        palm.add_freejoint(name="hand_free")
-        target = spec.worldbody.add_body(name="palm_target", mocap=True)
-        del target
-        weld = spec.add_equality(name="palm_weld", type=mujoco.mjtEq.mjEQ_WELD,
-                                 objtype=mujoco.mjtObj.mjOBJ_BODY, name1=hand.palm_link,
-                                 name2="palm_target")
-        weld.data[:] = 0.0
-        weld.data[6] = 1.0  # relative pose: identity (the palm link sits on the target)
-        weld.data[10] = 1.0  # torque scale
-        weld.solref = tuple(cfg["palm_solref"])
+        # the palm slides along its own x, y, z (the body's orientation is the target's,
+        # set in the model: rigid, as pybullet's 500 N m cap on the constraint's angular
+        # rows is in practice); each slide a position servo capped at palm_max_force, as
+        # pybullet caps each row of its fixed constraint
+        omega = float(cfg["palm_omega"])  # gains per kg of hand, scaled in _index_model
+        kp, kv = omega * omega, 2.0 * omega
+        cap = self.settings.palm_max_force
+        for name, axis in _PALM_SLIDES:
+            palm.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
+            act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            act.gainprm[0] = kp
+            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+            act.biasprm[:3] = (0.0, -kp, -kv)
+            act.forcelimited = True
+            act.forcerange = (-cap, cap)
         for eq in list(spec.equalities):  # the URDF's <mimic> tags: rebuilt from the spec
             if eq.type == mujoco.mjtEq.mjEQ_JOINT:
                 spec.delete(eq)
@@ -271,10 +280,13 @@ class MujocoWorld:
                     for n in hand.joint_names]
             self._driven = np.array([a >= 0 for a in acts])  # joints with their own servo
             self._act = np.array([a for a in acts if a >= 0])
-            free = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "hand_free")
-            self._hand_q, self._hand_v = m.jnt_qposadr[free], m.jnt_dofadr[free]
-            self._mocap = m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY,
-                                                           "palm_target")]
+            first = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, _PALM_SLIDES[0][0])
+            self._hand_q, self._hand_v = m.jnt_qposadr[first], m.jnt_dofadr[first]
+            self._palm_act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
+                                       for n, _ in _PALM_SLIDES])
+            self._hand_mass = float(sum(m.body_mass[i] for i in self._hand_bodies))
+            m.actuator_gainprm[self._palm_act, 0] *= self._hand_mass
+            m.actuator_biasprm[self._palm_act, 1:3] *= self._hand_mass
             self._link_id = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
                              for n in hand.link_names}
             floor = self.settings.min_link_inertia
@@ -388,21 +400,42 @@ class MujocoWorld:
         link = _matrix(xyz, quat) @ self._palm_from_link
         return link[:3, 3], _wxyz(matrix_to_quat(link))
 
+    def _palm_rotation(self) -> np.ndarray:
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, self.model.body_quat[self.hand_id])
+        return mat.reshape(3, 3)
+
     def set_palm_target(self, xyz, quat, max_force: float | None = None) -> None:
-        """Move the mocap target the palm is welded to (``max_force`` has no MuJoCo weld
-        counterpart: the weld is a stiff soft constraint)."""
+        """Move the target of the palm's capped slide servos (a new orientation turns the
+        hand at once: the palm's orientation is held rigidly)."""
         self._palm_target = (np.asarray(xyz, float), np.asarray(quat, float))
         pos, q = self._link_pose(xyz, quat)
-        self.data.mocap_pos[self._mocap] = pos
-        self.data.mocap_quat[self._mocap] = q
+        m = self.model
+        if not np.allclose(m.body_quat[self.hand_id], q, atol=1e-12):
+            now = self._palm_rotation() @ self.data.qpos[self._hand_q:self._hand_q + 3]
+            m.body_quat[self.hand_id] = q  # the palm keeps its world position, turned
+            self.data.qpos[self._hand_q:self._hand_q + 3] = self._palm_rotation().T @ now
+            self._hold_weight()
+        cap = float(max_force or self.settings.palm_max_force)
+        m.actuator_forcerange[self._palm_act] = (-cap, cap)
+        self.data.ctrl[self._palm_act] = self._palm_rotation().T @ pos
+
+    def _hold_weight(self) -> None:
+        """The palm servos' constant force that carries the hand's weight (gravity on)."""
+        if self.hand is None:
+            return
+        g = self.settings.gravity if self._gravity_on else 0.0
+        up = self._palm_rotation().T @ np.array([0.0, 0.0, self._hand_mass * g])
+        self.model.actuator_biasprm[self._palm_act, 0] = up
 
     def teleport_hand(self, xyz, quat) -> None:
         """Put the palm frame at a pose at once (and its target with it), at rest."""
         pos, q = self._link_pose(xyz, quat)
         d = self.data
-        d.qpos[self._hand_q:self._hand_q + 3] = pos
-        d.qpos[self._hand_q + 3:self._hand_q + 7] = q
-        d.qvel[self._hand_v:self._hand_v + 6] = 0.0
+        self.model.body_quat[self.hand_id] = q
+        d.qpos[self._hand_q:self._hand_q + 3] = self._palm_rotation().T @ pos
+        d.qvel[self._hand_v:self._hand_v + 3] = 0.0
+        self._hold_weight()
         self.set_palm_target(xyz, quat)
         mujoco.mj_forward(self.model, d)
 

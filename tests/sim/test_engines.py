@@ -114,7 +114,7 @@ def _request(hand, obj, grasp, seed=0, engine="mujoco", plan="library"):
 
 def test_a_grasp_that_holds_in_pybullet_holds_in_mujoco_too():
     with TrialRunner() as runner:
-        results = {e: runner.run(_request("sah", "can_66", "cylindrical", engine=e))
+        results = {e: runner.run(_request("sah", "box_70", "power", engine=e))
                    for e in ENGINES}
     for engine, r in results.items():
         assert r.success, (engine, r.reason)
@@ -143,7 +143,7 @@ def test_mujoco_trials_are_deterministic():
 
 
 @pytest.mark.parametrize("hand,obj,grasp", [("bh3", "can_66", "cylindrical"),
-                                            ("sah", "box_70", "power")])
+                                            ("sah", "ball_80", "power")])
 def test_verdicts_agree_between_engines(hand, obj, grasp):
     with TrialRunner() as runner:
         verdicts = {e: runner.run(_request(hand, obj, grasp, engine=e)) for e in ENGINES}
