@@ -123,6 +123,19 @@ def test_a_grasp_that_holds_in_pybullet_holds_in_mujoco_too():
     assert len(results["mujoco"].directions) == 6
 
 
+def test_mujoco_contact_normals_point_into_the_object():
+    with TrialRunner() as runner:
+        request = _request("sah", "box_70", "power")
+        runner.run(request)
+        world = runner.world(request)  # still holding the box
+        contacts = world.contacts()
+        assert len(contacts) >= 3
+        centre = world.object_com()
+        for c in contacts:
+            assert np.dot(c.normal, centre - c.position) > 0, c.link
+            assert np.linalg.norm(c.normal) == pytest.approx(1.0)
+
+
 def test_a_plan_that_misses_the_object_is_refused_in_both():
     with TrialRunner() as runner:
         for engine in ENGINES:

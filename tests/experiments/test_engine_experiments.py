@@ -54,6 +54,7 @@ def test_agreement_pairs_the_same_trial_across_engines():
     rows = []
     outcomes = [  # (hand, seed, pybullet, mujoco)
         ("bh3", 0, "held", "held"), ("bh3", 1, "held", "slipped_in_lift"),
+        ("bh3", 2, "slipped_in_lift", "no_contact"),
         ("sah", 0, "no_contact", "no_contact"), ("sah", 1, "held", "held"),
         ("sah", 2, "lost_under_+x", "held")]
     for hand, seed, a, b in outcomes:
@@ -63,14 +64,14 @@ def test_agreement_pairs_the_same_trial_across_engines():
     rows.append(_row(TrialKey("sah", "can_66", "cylindrical", 9, (), "mujoco"), True))  # alone
     a = engine_agreement(pd.DataFrame(rows))
     assert a.engines == ("pybullet", "mujoco")
-    assert a.trials == 5 and a.agree == 3 and a.success_agree == 3
+    assert a.trials == 6 and a.agree == 3 and a.success_agree == 4
     assert a.confusion[("held", "slipped_in_lift")] == 1
     assert a.confusion[("lost_under_+x", "held")] == 1
-    assert a.successes["pybullet"] == {"bh3": (2, 2), "sah": (1, 3)}
-    assert a.successes["mujoco"] == {"bh3": (1, 2), "sah": (2, 3)}
+    assert a.successes["pybullet"] == {"bh3": (2, 3), "sah": (1, 3)}
+    assert a.successes["mujoco"] == {"bh3": (1, 3), "sah": (2, 3)}
     assert a.rankings == {"pybullet": ["bh3", "sah"], "mujoco": ["sah", "bh3"]}
     assert not a.same_ranking
-    assert a.cases == [("bh3", "can_66", "cylindrical", 1, 2), ("sah", "can_66", "cylindrical",
+    assert a.cases == [("bh3", "can_66", "cylindrical", 2, 3), ("sah", "can_66", "cylindrical",
                                                                  1, 3)]
 
 
