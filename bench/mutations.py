@@ -259,6 +259,36 @@ MUTATIONS: tuple[Mutation, ...] = (
       ("tests/pipeline/test_glove_grasp.py",), "--closing mapped changes nothing"),
 )
 
+# -- the second physics engine (issue 24; appended as one block) ---------------------------
+ENGINE_TESTS = ("tests/sim/test_engines.py",)
+MUTATIONS += (
+    M("mujoco-couplings-dropped", "graspsim/sim/mujoco_world.py",
+      'if mode != "equality":', 'if mode == "equality":',
+      ENGINE_TESTS, "coupled joints no longer follow their leaders in MuJoCo"),
+    M("mujoco-no-velocity-limit", "graspsim/sim/mujoco_world.py",
+      "damping = caps / np.maximum(self._velocity[driven], 1e-6)", "damping = caps",
+      ENGINE_TESTS, "MuJoCo joints no longer run at their velocity limit when saturated"),
+    M("mujoco-friction-not-combined", "graspsim/sim/mujoco_world.py",
+      "mu, spin = mu_hand * lateral,", "mu, spin = max(mu_hand, lateral),",
+      ENGINE_TESTS, "hand-object friction is the larger coefficient, not pybullet's product"),
+    M("mujoco-pads-not-soft", "graspsim/sim/mujoco_world.py",
+      'pad = s.hand_spinning_friction if name.startswith("pad__") else 0.0', "pad = 0.0",
+      ENGINE_TESTS, "the finger pads lose their torsional (soft-finger) friction in MuJoCo"),
+    M("runner-ignores-engine", "graspsim/sim/request.py",
+      "world = open_world(request.engine, self.settings)",
+      'world = open_world("pybullet", self.settings)',
+      ENGINE_TESTS, "every request runs in PyBullet whatever engine it names"),
+    M("agreement-counts-success-only", "graspsim/experiments/agreement.py",
+      "agree += va == vb", 'agree += bool(ra["success"]) == bool(rb["success"])',
+      ("tests/experiments/test_engine_experiments.py",),
+      "two failures for different reasons count as the same verdict"),
+    M("experiment-one-engine", "graspsim/experiments/spec.py",
+      "keys.append(TrialKey(hand, obj, grasp_type, seed, params, engine))",
+      "keys.append(TrialKey(hand, obj, grasp_type, seed, params))",
+      ("tests/experiments/test_engine_experiments.py",),
+      "an experiment over two engines runs every key in PyBullet only"),
+)
+
 
 def copy_project(dest: Path) -> None:
     """Copy what the tests need into ``dest``."""

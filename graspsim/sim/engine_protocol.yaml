@@ -66,5 +66,10 @@ mujoco:
   # oscillated at +-100 rad/s (bh3 on can_66), so the two are never combined.
   couplings: equality
   coupling_solref: [0.01, 1.0]
-  # contact softness: MuJoCo's default solref (0.02 s, 1) and solimp (0.9, 0.95, 0.001)
+  # hand-object contact softness: MuJoCo's default solref (time constant s, damping ratio)
+  # and solimp (d0, dwidth, width m, midpoint, power). Measured (every suited case, 2 seeds):
+  # a 0.01 s time constant moved the agreement SAH 62 -> 67 %, BH3 83 -> 92 %, human
+  # 83 -> 71 %: no better overall, so the default stays.
+  contact_solref: [0.02, 1.0]
+  contact_solimp: [0.9, 0.95, 0.001, 0.5, 2.0]
   self_collision: off (hand geoms collide with the table only; hand-object contacts are pairs)

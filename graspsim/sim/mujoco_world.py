@@ -255,8 +255,10 @@ class MujocoWorld:
                 if not g.name:
                     g.name = f"hand_geom_{h}"
                 kind = "pad" if g.parent.name in pads else "link"
-                spec.add_pair(name=f"{kind}__{g.name}__object_{k}", geomname1=g.name,
-                              geomname2=f"object_{k}", condim=int(cfg["condim"]))
+                pair = spec.add_pair(name=f"{kind}__{g.name}__object_{k}", geomname1=g.name,
+                                     geomname2=f"object_{k}", condim=int(cfg["condim"]))
+                pair.solref = tuple(cfg["contact_solref"])
+                pair.solimp = tuple(cfg["contact_solimp"])
 
     def _index_model(self) -> None:
         m = self.model
