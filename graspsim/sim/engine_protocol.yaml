@@ -66,6 +66,10 @@ mujoco:
   # oscillated at +-100 rad/s (bh3 on can_66), so the two are never combined.
   couplings: equality
   coupling_solref: [0.01, 1.0]
+  # a follower, with no servo of its own, gets the damping its servo would have (cap / vmax;
+  # pybullet's follower motors damp it): undamped, the equality-coupled distal joints of the
+  # SAH oscillated at 2-4 rad/s against the object in a chuck grip (0.3 N instead of 3 N)
+  follower_damping: true
   # hand-object contact softness: MuJoCo's default solref (time constant s, damping ratio)
   # and solimp (d0, dwidth, width m, midpoint, power). Measured (every suited case, 2 seeds):
   # a 0.01 s time constant moved the agreement SAH 62 -> 67 %, BH3 83 -> 92 %, human

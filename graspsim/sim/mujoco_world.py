@@ -209,6 +209,7 @@ class MujocoWorld:
             act.forcerange = (-j.effort, j.effort)
             act.ctrllimited = False
         self._gain = gain
+        self._follower_damping = bool(cfg.get("follower_damping", False))
         for g in spec.geoms:
             if g.parent.name != "world":
                 g.contype, g.conaffinity = _HAND, _TABLE
@@ -471,6 +472,10 @@ class MujocoWorld:
         # at vmax; the servo kp = gain * damping aims at gain * error below it.
         damping = caps / np.maximum(self._velocity[driven], 1e-6)
         m.dof_damping[self._dadr[driven]] = damping
+        if self._follower_damping:  # a follower (its coupling an equality) is damped alike
+            free = ~driven
+            m.dof_damping[self._dadr[free]] = (np.maximum(f[free], 0.0)
+                                              / np.maximum(self._velocity[free], 1e-6))
         kp = self._gain * damping
         m.actuator_gainprm[self._act, 0] = kp
         m.actuator_biasprm[self._act, 1] = -kp
