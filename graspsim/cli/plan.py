@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from graspsim.cli._numbers import nonnegative_int, positive_int
+from graspsim.sim.engine import DEFAULT_ENGINE, ENGINES
 from graspsim.types import GRASP_TYPES
 
 
@@ -35,6 +36,9 @@ def register(subparsers) -> None:
                    help="plan again with the next search seeds (SEED+1, ...) while stage 2's "
                         "verified success is below 1, up to N searches, and keep the plan "
                         "that verified best (the first on a tie; default 1)")
+    p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                   help="physics engine of stage 2 (default pybullet; mujoco needs the "
+                        "graspsim[mujoco] extra)")
     p.add_argument("--posture-space", default="rule", metavar="SPACE",
                    help="what the search moves the fingers in (seed 000 IV.A): rule (default: "
                         "the rule's postures plus 3 offsets along the hand's PMD basis, as "
@@ -184,7 +188,8 @@ def _plan_one(args, cfg, bar: _Progress, hand, obj, g: str, target, n_cases: int
     for seed in range(args.seed, args.seed + args.tries):
         tried += 1
         got, got_stats = plan_case(hand, obj, g, cfg, seed=seed, space=space,
-                                   progress=bar.case(f"{hand.name}/{obj.name}/{g}"))
+                                   progress=bar.case(f"{hand.name}/{obj.name}/{g}"),
+                                   engine=args.engine)
         total_s += got_stats["stage1_s"] + got_stats["stage2_s"]
         if record is None or got.success > record.success:
             record, stats = got, got_stats

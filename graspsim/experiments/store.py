@@ -112,10 +112,12 @@ _RESULT_FIELDS: list[tuple[str, pa.DataType]] = [
 ]
 
 
-def schema(parameters: tuple[str, ...] | list[str] = ()) -> pa.Schema:
-    """The Parquet schema of an experiment sweeping ``parameters``."""
+def schema(parameters: tuple[str, ...] | list[str] = (), engine: bool = False) -> pa.Schema:
+    """The Parquet schema of an experiment sweeping ``parameters`` (``engine``: its rows name
+    their physics engine, an experiment run in more than one or not in the default)."""
     params = [(f"param_{p}", pa.float64()) for p in sorted(parameters)]
-    return pa.schema([*_BASE_FIELDS, *params, *_RESULT_FIELDS])
+    engines = [("engine", pa.string())] if engine else []
+    return pa.schema([*_BASE_FIELDS, *params, *engines, *_RESULT_FIELDS])
 
 
 def key_columns(key, seed: int, context: dict) -> dict:
@@ -128,6 +130,7 @@ def key_columns(key, seed: int, context: dict) -> dict:
            "inputs_hash": context.get("inputs_hash")}
     for name, value in key.params:
         row[f"param_{name}"] = float(value)
+    row["engine"] = key.engine  # stored when the schema has the column
     return row
 
 
@@ -136,12 +139,7 @@ def result_row(key, seed: int, context: dict, result, hand, wall_time: float,
     """One stored row from a TrialResult (``hand``: its HandSpec, to group links by finger;
     ``plan_file`` and ``replay``: the plan's file and the command that re-runs the row)."""
     row = key_columns(key, seed, context)
-    finger_of = {}
-    for finger in hand.fingers:
-        for joint in hand.all_joints:
-            if joint.name in finger.joints:
-                finger_of[joint.child] = finger.name
-        finger_of[finger.tip_link] = finger.name
+    finger_of = {link: finger for link, (finger, _) in hand.finger_chains().items()}
     per_finger: dict[str, int] = {}
     for link, n in result.contacts_per_link.items():
         name = finger_of.get(link, "palm")
@@ -259,10 +257,11 @@ class ResultsStore:
     stored key to its part, input hash and status, and ``notes`` says what was repaired.
     """
 
-    def __init__(self, root: str | os.PathLike, manifest: dict, parameters: tuple[str, ...] = ()):
+    def __init__(self, root: str | os.PathLike, manifest: dict, parameters: tuple[str, ...] = (),
+                 engine: bool = False):
         self.root = Path(root)
         self.manifest = manifest
-        self.schema = schema(parameters)
+        self.schema = schema(parameters, engine)
         self.previous: dict | None = None  # the manifest found in the folder
         self.rows: dict[str, StoredRow] = {}
         self.notes: list[str] = []
@@ -524,7 +523,7 @@ def read_results(root: str | os.PathLike, notes: list[str] | None = None):
         raise GraspSimError(f"{root}: no stored trials yet")
     params = tuple(c.removeprefix("param_") for c in manifest.get("schema", [])
                    if c.startswith("param_"))
-    want = schema(params)
+    want = schema(params, "engine" in manifest.get("schema", []))
     tables = []
     for part in parts:
         try:
