@@ -18,9 +18,9 @@ import numpy as np
 
 from graspsim.assets import data_dir
 from graspsim.hands import load_hand
-from graspsim.hands.pmd_fit import fit_basis, load_samples
-from graspsim.hands.pmd_report import write_report
 from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.fit import fit_basis, load_samples
+from graspsim.pmd.report import write_report
 
 N_CALLS = 20000
 
@@ -56,7 +56,7 @@ def main() -> None:
     p50_q, p99_q = _percentiles(coords, postures)
     p50_b, p99_b = _percentiles(boxed, postures)
     # the session's per-frame mapping step, glove angles -> SAH joint targets
-    from graspsim.mapping.pmd import PmdMapping
+    from graspsim.pmd.teleop import PmdMapping
 
     human = np.ascontiguousarray(samples.human[:2000])
     pmd3 = PmdMapping(mapping, basis, 3)

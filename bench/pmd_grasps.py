@@ -25,13 +25,13 @@ import numpy as np
 from graspsim.assets import data_dir
 from graspsim.glove.postures import OBJECTS_BY_TYPE
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import load_basis
-from graspsim.hands.pmd_analysis import closed_posture_errors
-from graspsim.hands.pmd_fit import load_samples
-from graspsim.hands.pmd_report import default_heldout
 from graspsim.mapping.agreement import FingertipComparer
 from graspsim.mapping.joints import compile_mapping
-from graspsim.mapping.pmd import mapping_for
+from graspsim.pmd.analysis import closed_posture_errors
+from graspsim.pmd.basis import load_basis
+from graspsim.pmd.fit import load_samples
+from graspsim.pmd.report import default_heldout
+from graspsim.pmd.teleop import mapping_for
 from graspsim.types import GRASP_TYPES
 
 

@@ -39,7 +39,7 @@ def evaluate(hand, obj, grasp, plan, seeds) -> int:
 
 def build_spaces(hand, labels) -> tuple[dict, dict]:
     """Each posture space of the hand (None: rule) and the seconds it took to build."""
-    from graspsim.mapping.posture_space import posture_space
+    from graspsim.pmd.posture_space import posture_space
 
     spaces, seconds = {}, {}
     for label in labels:

@@ -109,9 +109,9 @@ def _build(args: argparse.Namespace) -> int:
 
 def _build_synergy_hand(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
-    from graspsim.hands.pmd import load_basis
     from graspsim.hands.synergy_build import write_synergy_hand
-    from graspsim.mapping.pmd import basis_folder
+    from graspsim.pmd.basis import load_basis
+    from graspsim.pmd.teleop import basis_folder
 
     if not args.output:
         raise SpecError(args.hand, "--synergies", "give the new hand's folder with -o")

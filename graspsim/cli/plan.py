@@ -154,7 +154,7 @@ def _plan(args: argparse.Namespace) -> int:
         targets.append((hand, obj, g, target))
     spaces = {}
     if args.posture_space != "rule":  # unknown spaces and hands without a basis fail here
-        from graspsim.mapping.posture_space import posture_space
+        from graspsim.pmd.posture_space import posture_space
 
         for hand, _, _, _ in targets:
             spaces.setdefault(hand.name, posture_space(hand, args.posture_space))

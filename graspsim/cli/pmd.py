@@ -18,13 +18,13 @@ from graspsim.model.text import json_text
 
 
 def _params(args: argparse.Namespace):
-    from graspsim.glove.pmd_protocol import ProtocolParams
+    from graspsim.pmd.protocol import ProtocolParams
 
     return ProtocolParams(alpha=args.alpha, n=args.N, scale=args.scale, thin_deg=args.thin)
 
 
 def _groups(text: str | None):
-    from graspsim.glove.pmd_protocol import JOINT_GROUPS, group
+    from graspsim.pmd.protocol import JOINT_GROUPS, group
 
     if not text:
         return JOINT_GROUPS
@@ -36,7 +36,7 @@ def _groups(text: str | None):
 
 
 def _protocol_args(p: argparse.ArgumentParser) -> None:
-    from graspsim.glove.pmd_protocol import SEED_ALPHA, SEED_N, SESSION_PARAMS, THIN_DEG
+    from graspsim.pmd.protocol import SEED_ALPHA, SEED_N, SESSION_PARAMS, THIN_DEG
 
     p.add_argument("--alpha", type=positive_float, default=SEED_ALPHA,
                    help="Eq. (1) alpha (seed 0.8)")
@@ -50,7 +50,7 @@ def _protocol_args(p: argparse.ArgumentParser) -> None:
 
 
 def _synth(args: argparse.Namespace) -> int:
-    from graspsim.glove.pmd_synthetic import write_pmd_session
+    from graspsim.pmd.synthetic import write_pmd_session
 
     out = Path(args.output)
     if out.exists() and any(out.iterdir()) and not args.force:
@@ -64,7 +64,7 @@ def _synth(args: argparse.Namespace) -> int:
 
 
 def _record(args: argparse.Namespace) -> int:
-    from graspsim.glove.pmd_record import emulated_session, serial_session
+    from graspsim.pmd.record import emulated_session, serial_session
 
     params, groups = _params(args), _groups(args.groups)
     out = None if args.quiet else sys.stderr
@@ -83,8 +83,8 @@ def _record(args: argparse.Namespace) -> int:
 
 def _fit(args: argparse.Namespace) -> int:
     from graspsim.hands import load_hand
-    from graspsim.hands.pmd_fit import fit_basis, load_samples
     from graspsim.mapping.joints import compile_mapping
+    from graspsim.pmd.fit import fit_basis, load_samples
 
     mapping = compile_mapping(load_hand(args.hand))
     samples = load_samples(args.sessions, mapping.source_names, args.calibration)
@@ -102,8 +102,8 @@ def _fit(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from graspsim.hands.pmd import load_basis
-    from graspsim.hands.pmd_report import write_report
+    from graspsim.pmd.basis import load_basis
+    from graspsim.pmd.report import write_report
 
     basis = load_basis(args.basis)
     info = write_report(basis, args.output, heldout=args.heldout, force=args.force,

@@ -83,7 +83,7 @@ class SessionConfig:
     render_every: int = 0
 
     def __post_init__(self):
-        from graspsim.mapping.pmd import parse_mapping_kind
+        from graspsim.pmd.teleop import parse_mapping_kind
 
         parse_mapping_kind(self.mapping)
         if self.follow not in ("kinematic", "physics"):
@@ -219,7 +219,7 @@ class HandDriver:
 
 def build_mappings(hands: Iterable[str], kind: str = "direct") -> dict[str, JointMapping]:
     """Load each named hand and compile its glove mapping (``direct`` or ``pmd:M``)."""
-    from graspsim.mapping.pmd import mapping_for
+    from graspsim.pmd.teleop import mapping_for
 
     out = {}
     for name in hands:

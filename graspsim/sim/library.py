@@ -24,7 +24,7 @@ def plan_case(hand, obj, grasp_type: str, config: SearchConfig | None = None,
     """Search one case; returns the record (palm pose in the object frame) and statistics.
 
     Stage 2 runs through the trial request (sim/request.py). ``space``: a built
-    :class:`~graspsim.mapping.posture_space.PostureSpace` to search in (default:
+    :class:`~graspsim.pmd.posture_space.PostureSpace` to search in (default:
     ``config.posture_space``). ``progress``: passed to ``search_grasp``. The record's
     ``search`` block holds the chosen candidate's ``source`` (``search``, ``rule``) and, for a
     searched one, its score ``terms`` and the ``weights`` they were summed with.

@@ -20,7 +20,7 @@ whole population per batch.
 
 ``SearchConfig.posture_space`` chooses what the amplitudes ``a`` move (seed 000 §IV.A):
 ``rule`` (the default, as the shipped plans were made) offsets the rule's postures along the
-basis above; ``joints``, ``pmd:M`` and ``eigen:M`` (``mapping/posture_space.py``) search
+basis above; ``joints``, ``pmd:M`` and ``eigen:M`` (``pmd/posture_space.py``) search
 inside that space: the rule's pre-shape and closed posture are projected into it (coordinates
 held in its box) and ``a`` moves the closed coordinates by ``a`` steps and the pre-shape's
 by half, so every pre-shape and closed posture tried is a point of the space (clipped to the
@@ -37,7 +37,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from graspsim.errors import SimulationError
-from graspsim.mapping.posture_space import PostureSpace
+from graspsim.pmd.posture_space import PostureSpace
 from graspsim.sim.planner import GraspPlan, rule_plan
 from graspsim.sim.search_config import SearchConfig
 from graspsim.sim.stage1 import (

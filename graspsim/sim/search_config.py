@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from graspsim.mapping.posture_space import parse_posture_space
+from graspsim.pmd.posture_space import parse_posture_space
 
 
 @dataclass(frozen=True)

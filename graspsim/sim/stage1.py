@@ -28,7 +28,7 @@ from scipy.spatial.transform import Rotation
 from graspsim.errors import SimulationError
 from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
-from graspsim.mapping.posture_space import PostureSpace, posture_space
+from graspsim.pmd.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
 from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bound
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
@@ -102,7 +102,7 @@ def posture_basis(hand, m: int) -> np.ndarray:
     """
     folder = Path(hand.source).parent / "pmd"
     if (folder / "manifest.json").exists():
-        from graspsim.hands.pmd import load_basis
+        from graspsim.pmd.basis import load_basis
 
         basis = load_basis(folder)
         if tuple(basis.joint_names) == tuple(hand.independent_joints):

@@ -7,10 +7,10 @@ from graspsim.assets import data_dir
 from graspsim.errors import SpecError
 from graspsim.hands import load_hand
 from graspsim.hands.kinematics import HandKinematics
-from graspsim.hands.pmd import load_basis
 from graspsim.hands.synergy import parse_synergies
 from graspsim.hands.synergy_build import write_synergy_hand
 from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.basis import load_basis
 
 IND = load_hand("sah").independent_joints
 

@@ -8,11 +8,11 @@ import pytest
 from graspsim.assets import data_dir
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import load_basis
-from graspsim.hands.pmd_fit import load_samples
-from graspsim.hands.pmd_report import default_heldout
 from graspsim.mapping.joints import compile_mapping
-from graspsim.mapping.pmd import PmdMapping, mapping_for, parse_mapping_kind
+from graspsim.pmd.basis import load_basis
+from graspsim.pmd.fit import load_samples
+from graspsim.pmd.report import default_heldout
+from graspsim.pmd.teleop import PmdMapping, mapping_for, parse_mapping_kind
 
 BASIS = data_dir("models") / "sah" / "pmd"
 

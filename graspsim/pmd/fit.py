@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import RecordingError, SpecError
-from graspsim.hands.pmd import PmdBasis
 from graspsim.mapping.joints import JointMapping
+from graspsim.pmd.basis import PmdBasis
 
 #: Histogram bin width (deg) used for the per-joint mode (the seed's "most frequent" value).
 MODE_BIN_DEG = 2.0

@@ -7,11 +7,10 @@ import numpy as np
 import pytest
 
 from graspsim.errors import RecordingError, SpecError
-from graspsim.glove.pmd_protocol import ProtocolParams
-from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import line_angle_deg, load_basis
-from graspsim.hands.pmd_fit import (
+from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.basis import line_angle_deg, load_basis
+from graspsim.pmd.fit import (
     box_multiples,
     fit_basis,
     in_limits,
@@ -21,7 +20,8 @@ from graspsim.hands.pmd_fit import (
     mode_origin,
     pca,
 )
-from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.protocol import ProtocolParams
+from graspsim.pmd.synthetic import write_pmd_session
 
 
 @pytest.fixture(scope="module")

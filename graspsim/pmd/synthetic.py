@@ -19,7 +19,10 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import GraspSimError
-from graspsim.glove.pmd_protocol import (
+from graspsim.glove.postures import limits_for
+from graspsim.glove.recording_io import write_recording
+from graspsim.glove.synthetic import Subject, _min_jerk, _tremor, make_subject
+from graspsim.pmd.protocol import (
     JOINT_GROUPS,
     SESSION_PARAMS,
     JointGroup,
@@ -27,9 +30,6 @@ from graspsim.glove.pmd_protocol import (
     group_sizes,
     thin_mask,
 )
-from graspsim.glove.postures import limits_for
-from graspsim.glove.recording_io import write_recording
-from graspsim.glove.synthetic import Subject, _min_jerk, _tremor, make_subject
 from graspsim.types import CYBERGLOVE22_CHANNELS, Recording
 
 CHANNELS = CYBERGLOVE22_CHANNELS
@@ -37,7 +37,7 @@ _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _LO = np.array([limits_for(c)[0] for c in CHANNELS])
 _HI = np.array([limits_for(c)[1] for c in CHANNELS])
 _ABDUCTION = {"index": "middle_index.abduction", "ring": "ring_middle.abduction"}
-GENERATOR = "graspsim.glove.pmd_synthetic"
+GENERATOR = "graspsim.pmd.synthetic"
 
 
 class PmdSubject:

@@ -6,8 +6,8 @@ import pytest
 from graspsim.assets import data_dir
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import load_basis
-from graspsim.mapping.posture_space import (
+from graspsim.pmd.basis import load_basis
+from graspsim.pmd.posture_space import (
     default_grasp_recordings,
     eigen_space,
     joint_space,
@@ -77,7 +77,7 @@ def test_joint_space_is_the_identity_over_the_limits(sah):
 
 
 def test_eigengrasps_are_the_pca_of_hold_postures(sah, eigen):
-    from graspsim.mapping.posture_space import grasp_postures
+    from graspsim.pmd.posture_space import grasp_postures
 
     h = grasp_postures(sah, default_grasp_recordings()[::40])
     assert len(h) > 100

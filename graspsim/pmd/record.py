@@ -1,5 +1,5 @@
 """The guided PMD session: group by group, tell the person what to move, count the frames
-that differ from the last counted one (the thinning rule of ``pmd_protocol``) and write one
+that differ from the last counted one (the thinning rule of ``pmd.protocol``) and write one
 graspsim CSV per group with the group id and protocol parameters in its metadata.
 
 Frames are read from a serial CyberGlove or from an emulated one on a pseudo-terminal that
@@ -20,7 +20,8 @@ import numpy as np
 
 from graspsim.errors import GloveError, GraspSimError
 from graspsim.glove.calibration import Calibration
-from graspsim.glove.pmd_protocol import (
+from graspsim.glove.recording_io import RecordingWriter
+from graspsim.pmd.protocol import (
     JOINT_GROUPS,
     SESSION_PARAMS,
     THIN_COUNTS,
@@ -29,8 +30,7 @@ from graspsim.glove.pmd_protocol import (
     Thinner,
     group_sizes,
 )
-from graspsim.glove.pmd_synthetic import group_filename, group_meta
-from graspsim.glove.recording_io import RecordingWriter
+from graspsim.pmd.synthetic import group_filename, group_meta
 from graspsim.types import GloveFrame
 
 GroupFrames = Callable[[JointGroup], Iterator[GloveFrame]]
@@ -153,8 +153,8 @@ def emulated_session(out_dir: str | Path, params: ProtocolParams,
     ``speed`` > 1 streams the ``rate_hz`` data faster than real time (tests).
     """
     from graspsim.glove.emulator import GloveEmulator
-    from graspsim.glove.pmd_synthetic import group_stream, make_pmd_subject
     from graspsim.glove.serial_glove import SerialGlove
+    from graspsim.pmd.synthetic import group_stream, make_pmd_subject
 
     rng = np.random.default_rng(seed)
     subject = make_pmd_subject("emulated", rng)

@@ -4,20 +4,20 @@ import numpy as np
 import pytest
 
 from graspsim.errors import SpecError
-from graspsim.glove.pmd_protocol import TABLE_II_JOINTS, ProtocolParams
-from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import PmdBasis
-from graspsim.hands.pmd_analysis import (
+from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.analysis import (
     finger_capture,
     finger_lines,
     line_angles,
     pmd_loadings,
     reconstruction_errors,
 )
-from graspsim.hands.pmd_fit import fit_basis, load_samples
-from graspsim.hands.pmd_report import FIGURES, write_report
-from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.basis import PmdBasis
+from graspsim.pmd.fit import fit_basis, load_samples
+from graspsim.pmd.protocol import TABLE_II_JOINTS, ProtocolParams
+from graspsim.pmd.report import FIGURES, write_report
+from graspsim.pmd.synthetic import write_pmd_session
 
 J = len(TABLE_II_JOINTS)
 
@@ -87,7 +87,7 @@ def small_basis(tmp_path_factory):
 
 
 def test_report_writes_figures_and_the_seed_table(small_basis, tmp_path):
-    from graspsim.hands.pmd_report import default_heldout
+    from graspsim.pmd.report import default_heldout
 
     heldout = default_heldout()[:2]
     info = write_report(small_basis, tmp_path / "r", heldout=heldout)

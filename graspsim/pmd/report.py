@@ -8,8 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import SpecError
-from graspsim.hands.pmd import PmdBasis
-from graspsim.hands.pmd_analysis import (
+from graspsim.pmd.analysis import (
     SEED,
     closed_posture_errors,
     finger_capture,
@@ -21,6 +20,7 @@ from graspsim.hands.pmd_analysis import (
     reconstruction_errors,
     zero_point,
 )
+from graspsim.pmd.basis import PmdBasis
 
 FIGURES = ("fig3_histograms.png", "fig4_variance.png", "fig5_pmd3.png", "fig6_lines.png",
            "fig7_joints.png", "fig9_box.png", "reconstruction.png")

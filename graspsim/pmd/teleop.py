@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import GraspSimError, SpecError
-from graspsim.hands.pmd import PmdBasis, load_basis
 from graspsim.hands.spec import HandSpec
 from graspsim.mapping.joints import JointMapping
+from graspsim.pmd.basis import PmdBasis, load_basis
 from graspsim.types import JointTargets
 
 MAPPING_KINDS = ("direct", "pmd:M")

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 
 from graspsim.assets import data_dir
-from graspsim.glove.pmd_protocol import JOINT_GROUPS, SESSION_PARAMS, group_sizes
-from graspsim.glove.pmd_synthetic import write_pmd_session
 from graspsim.glove.recording_io import read_recording
 from graspsim.hands import load_hand
-from graspsim.hands.pmd import load_basis
-from graspsim.hands.pmd_fit import fit_basis, load_samples
 from graspsim.mapping.joints import compile_mapping
+from graspsim.pmd.basis import load_basis
+from graspsim.pmd.fit import fit_basis, load_samples
+from graspsim.pmd.protocol import JOINT_GROUPS, SESSION_PARAMS, group_sizes
+from graspsim.pmd.synthetic import write_pmd_session
 
 SESSION = data_dir("recordings") / "pmd"
 BASIS = data_dir("models") / "sah" / "pmd"

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import SpecError
-from graspsim.glove.pmd_protocol import JOINT_GROUPS
-from graspsim.hands.pmd import PmdBasis, line_angle_deg
 from graspsim.mapping.joints import JointMapping
+from graspsim.pmd.basis import PmdBasis, line_angle_deg
+from graspsim.pmd.protocol import JOINT_GROUPS
 
 #: Seed 000's published figures (§III, Tables II–IV).
 SEED = {
@@ -94,7 +94,7 @@ def zero_point(basis: PmdBasis, mapping: JointMapping, m: int = 3) -> np.ndarray
 def heldout_postures(files: list[Path], mapping: JointMapping) -> tuple[np.ndarray, np.ndarray]:
     """Robot joints (clipped, as the direct mapping drives the hand) of held-out recordings,
     and which frames are in the ``hold`` phase."""
-    from graspsim.hands.pmd_fit import load_samples
+    from graspsim.pmd.fit import load_samples
 
     parts, holds = [], []
     from graspsim.glove.recording_io import read_recording

@@ -106,7 +106,7 @@ def joint_space(hand: HandSpec) -> PostureSpace:
 
 def pmd_space(hand: HandSpec, m: int, basis=None) -> PostureSpace:
     """The first m PMDs of the hand's fitted basis (``pmd/`` beside its hand.yaml), 90 % box."""
-    from graspsim.hands.pmd import load_basis
+    from graspsim.pmd.basis import load_basis
 
     folder = Path(hand.source).parent / "pmd"
     if basis is None:
@@ -136,8 +136,8 @@ def default_grasp_recordings() -> list[Path]:
 
 def grasp_postures(hand: HandSpec, files: list[Path]) -> np.ndarray:
     """The hand's postures (independent joints, directly mapped, clipped) in hold frames."""
-    from graspsim.hands.pmd_analysis import heldout_postures
     from graspsim.mapping.joints import compile_mapping
+    from graspsim.pmd.analysis import heldout_postures
 
     if not files:
         raise GraspSimError("--posture-space eigen:M: no grasp recordings to derive "
@@ -149,7 +149,7 @@ def grasp_postures(hand: HandSpec, files: list[Path]) -> np.ndarray:
 def eigen_space(hand: HandSpec, m: int, files: list[Path] | None = None,
                 coverage: float = 0.9) -> PostureSpace:
     """The first m eigengrasps: PCA of the hand's hold postures over the grasp recordings."""
-    from graspsim.hands.pmd_fit import box_multiples, pca
+    from graspsim.pmd.fit import box_multiples, pca
 
     files = default_grasp_recordings() if files is None else [Path(f) for f in files]
     h = grasp_postures(hand, files)

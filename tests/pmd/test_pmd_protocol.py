@@ -8,7 +8,8 @@ import pytest
 
 from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.glove.calibration import Calibration
-from graspsim.glove.pmd_protocol import (
+from graspsim.glove.recording_io import read_recording
+from graspsim.pmd.protocol import (
     JOINT_GROUPS,
     TABLE_II_JOINTS,
     ProtocolParams,
@@ -18,9 +19,8 @@ from graspsim.glove.pmd_protocol import (
     group_sizes,
     thin_mask,
 )
-from graspsim.glove.pmd_record import emulated_session
-from graspsim.glove.pmd_synthetic import make_pmd_subject, synthesize_group, write_pmd_session
-from graspsim.glove.recording_io import read_recording
+from graspsim.pmd.record import emulated_session
+from graspsim.pmd.synthetic import make_pmd_subject, synthesize_group, write_pmd_session
 
 
 def test_table_one_has_17_groups_with_the_seeds_joint_counts():
@@ -134,8 +134,8 @@ def test_cli_synth_refuses_to_overwrite(tmp_path, capsys):
 
 def test_guided_session_on_a_serial_port_with_calibration(tmp_path):
     from graspsim.glove.emulator import GloveEmulator
-    from graspsim.glove.pmd_record import serial_session
-    from graspsim.glove.pmd_synthetic import group_stream
+    from graspsim.pmd.record import serial_session
+    from graspsim.pmd.synthetic import group_stream
 
     params = ProtocolParams(scale=2e-5)
     rng = np.random.default_rng(8)
