@@ -3,8 +3,8 @@ from glove recordings (issue 21 item 5). Plans a few human cases with each basis
 posture space: offsets along the basis around the rule's postures) and scores every plan on
 held-out trial seeds. One process, one core; a few minutes.
 
-    .venv/bin/python bench/human_basis.py                          # hand.yaml PCA vs models/human/pmd
-    .venv/bin/python bench/human_basis.py --basis /tmp/b1 /tmp/b2  # other fitted bases too
+    .venv/bin/python bench/human_basis.py            # hand.yaml PCA vs models/human/pmd
+    .venv/bin/python bench/human_basis.py --basis /tmp/b1 /tmp/b2   # other bases too
     .venv/bin/python bench/human_basis.py --per-type 2 --search-seeds 2
 
 Each basis is tried on a copy of models/human in a temporary folder (with or without its

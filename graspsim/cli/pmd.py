@@ -88,7 +88,7 @@ def _fit(args: argparse.Namespace) -> int:
 
     mapping = compile_mapping(load_hand(args.hand))
     samples = load_samples(args.sessions, mapping.source_names, args.calibration)
-    basis = fit_basis(mapping, samples, args.origin, args.coverage)
+    basis = fit_basis(mapping, samples, args.origin, args.coverage, limits=args.limits)
     basis.save(args.output, force=args.force)
     ex = basis.explained()
     info = {"output": args.output, "hand": basis.hand, "samples": basis.sample_count,
@@ -164,6 +164,8 @@ def register(subparsers) -> None:
     f.add_argument("--origin", choices=("mode", "mean"), default="mode",
                    help="PMD origin: the most frequent posture (seed 000, default) or the mean")
     f.add_argument("--coverage", type=fraction, default=0.9, help="workspace box coverage")
+    f.add_argument("--limits", choices=("clip", "drop"), default="clip",
+                   help="mapped samples past a joint limit: clipped onto it (default) or dropped")
     f.add_argument("--calibration", help="calibration for raw recordings (default: "
                    "calibration.yaml beside each)")
     f.add_argument("--force", action="store_true", help="replace a basis already in the folder")

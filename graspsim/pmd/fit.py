@@ -1,5 +1,6 @@
-"""Fitting a PMD basis (seed 000 §II.C–D): glove samples → the hand's direct mapping → keep
-in-limit configurations → per-joint histograms and mode → PCA by numpy SVD → 90 % box.
+"""Fitting a PMD basis (seed 000 §II.C–D): glove samples → the hand's direct mapping → clip
+out-of-limit joints onto the limits (``limits="clip"``, as the hand is driven; or keep only
+in-limit configurations, ``"drop"``) → per-joint histograms and mode → PCA by numpy SVD → 90 % box.
 """
 
 from __future__ import annotations
@@ -177,23 +178,38 @@ def box_multiples(scores: np.ndarray, coverage: float = 0.9) -> tuple[np.ndarray
     return mu, sd, ks
 
 
+#: What the fit does with mapped samples outside the joint limits.
+LIMIT_RULES = ("clip", "drop")
+
+
 def fit_basis(mapping: JointMapping, samples: GloveSamples, origin: str = "mode",
-              coverage: float = 0.9, protocol: dict | None = None) -> PmdBasis:
-    """Fit the PMD basis of ``mapping.hand`` from calibrated glove samples."""
+              coverage: float = 0.9, protocol: dict | None = None,
+              limits: str = "clip") -> PmdBasis:
+    """Fit the PMD basis of ``mapping.hand`` from calibrated glove samples.
+
+    ``limits="clip"`` puts out-of-limit joints on their limits (the hand is driven so; a thumb
+    in full opposition, often past the SAH's abduction limit, stays in the data), ``"drop"``
+    keeps only configurations entirely within the limits.
+    """
     if origin not in ("mode", "mean"):
         raise SpecError("--origin", None, f"expected mode or mean, got {origin!r}")
+    if limits not in LIMIT_RULES:
+        raise SpecError("--limits", None, f"expected clip or drop, got {limits!r}")
     if tuple(samples.channels) != tuple(mapping.source_names):
         raise SpecError(mapping.hand.source, "mapping", "samples are not over the mapping's "
                         "source channels")
     lower, upper = independent_limits(mapping)
     h_all = map_unclipped(mapping, samples.human)
     keep, out = in_limits(h_all, lower, upper)
+    counts, edges = histograms(h_all, lower, upper)  # Fig. 3: out-of-limit values too
+    if limits == "clip":
+        h_all = np.clip(h_all, lower, upper)
+        keep = np.ones(len(h_all), dtype=bool)
     names = mapping.target_names
     h = h_all[keep]
     if len(h) < len(names) + 1:
         raise SpecError(mapping.hand.source, "limits", f"only {len(h)} of {len(h_all)} mapped "
                         f"samples are within the joint limits; need at least {len(names) + 1}")
-    counts, edges = histograms(h_all, lower, upper)
     mean, comps, var = pca(h)
     h0 = mode_origin(h) if origin == "mode" else mean
     mu, sd, ks = box_multiples((h - h0) @ comps.T, coverage)

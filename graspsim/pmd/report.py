@@ -243,9 +243,10 @@ def _markdown(d: dict, timings: dict) -> str:
     lines, angles = d["lines"], d["angles"]
     thumb = [v for (a, c), v in angles.items() if "thumb" in (a, c)]
     im = angles.get(("index", "middle"))
+    within = 1 - sum(b.out_of_limits.values()) / max(1, b.samples_read * b.dim)
     out = [f"# PMD report: {b.hand}", "",
-           f"Basis fitted on {b.sample_count} of {b.samples_read} mapped glove samples (the "
-           f"rest were out of the joint limits), origin = per-joint {b.origin_kind}; protocol "
+           f"Basis fitted on {b.sample_count} of {b.samples_read} mapped glove samples (out-of-"
+           f"limit joints {'clipped' if b.sample_count == b.samples_read else 'dropped'}), origin = per-joint {b.origin_kind}; protocol "
            f"{b.protocol}; {len(b.sources)} recordings, sha256 {b.source_hash[:16]}…", ""]
     out += ["## Seed 000 vs ours", "", "| figure | seed 000 | ours |", "| --- | --- | --- |",
             f"| variance in 3 PMDs | {100 * SEED['explained_3']:.2f} % | "
@@ -256,8 +257,7 @@ def _markdown(d: dict, timings: dict) -> str:
     if im is not None:
         out.append(f"| index–middle lines | 5.8° | {im:.1f}° |")
     out += [f"| \"0\" configuration in 3-PMD | {_vec(SEED['zero_point'])} | {_vec(d['zero'])} |",
-            f"| samples within joint limits | \"most\" | "
-            f"{100 * b.sample_count / b.samples_read:.1f} % |",
+            f"| joint values within the limits | \"most\" | {100 * within:.1f} % |",
             f"| 90 % box (3-PMD) | multiples of σ | mean ± {b.box_k[2]:.2f}·σ |", ""]
     out += ["Where and why ours differ: see *Differences* at the end.", ""]
     out += ["## Variance per PMD (Fig. 4)", "", "![variance](fig4_variance.png)", "",
@@ -346,24 +346,24 @@ def _differences(d: dict) -> str:
         f"group's 3-PMD variance along its line: {shares}). How much of each finger's flexion "
         f"direction the 3-PMD space holds: {captured}. Two fingers whose flexion lies wholly in "
         "the space keep, as lines, the angle their directions have in joint space: 90°, since "
-        "their joints are disjoint. The seed's index–middle 5.8° says its 3-PMD space held "
-        "only the *sum* of index and middle flexion — a coupling specific to those two fingers "
-        "in its data (subjects, glove or calibration), which our generator does not model: it "
-        "couples fingers moved together symmetrically (enslaving ρ, 0.3–0.7 per subject), and "
-        "with ρ fixed at 0 or 0.95 for every subject (`graspsim pmd synth --enslaving 0.95 "
-        "...`, fit, report) the index–middle angle stayed 88–90°. The seed's thumb at ~89° from "
-        "every finger says one of its 3 PMDs was the thumb's own; in ours the thumb's flexion "
-        "is mostly outside the first 3 PMDs, and what is left of its line leans on the "
-        "fingers'.",
+        "their joints are disjoint; the seed's index–middle 5.8° says its 3-PMD space held only "
+        "the *sum* of index and middle flexion. The synthetic subjects model that coupling "
+        "(graspsim/pmd/synthetic.py: index and middle share κ = 0.7–0.9 of their curl and a "
+        "moved one drags its still partner by κ) and move the thumb's roll, abduction and "
+        "flexion along one opposition level (τ = 0.6–0.8), so one PMD is the thumb's own, as "
+        "the seed's thumb line at ~89° from every finger says.",
         "- **Origin**: the seed's h̄ holds negative flexions (thumb roll −0.7 rad) outside the "
         "SAH's limits as graspsim models them (facts.md §2): its glove calibration and joint "
-        "zeroes differ from ours. Ours is the per-joint mode of the in-limit samples, i.e. "
-        "where the still joints rest.",
-        f"- **Limits**: {100 * b.sample_count / b.samples_read:.0f} % of our samples map inside "
-        "all the limits: the human ranges the synthetic subjects sweep (up to 115° PIP, 80° "
-        "thumb abduction) exceed the SAH's, and one joint out drops a sample"
-        + (f"; {worst} is out in {b.out_of_limits[worst]} of the {dropped} dropped samples."
-           if worst else "."),
+        "zeroes differ from ours. Ours is the per-joint mode of the samples, i.e. where the "
+        "still joints rest.",
+        f"- **Limits**: {100 * (1 - dropped / b.samples_read):.0f} % of our samples are fitted"
+        + (" (the rest fell outside a joint limit and were dropped"
+           + (f"; {worst} was out in {b.out_of_limits[worst]} of them)." if worst else ").")
+           if dropped else
+           "; a joint past its limit (the synthetic subjects sweep human ranges, up to 115° "
+           "PIP and 80° thumb abduction, wider than the SAH's) is clipped onto it, as the "
+           "hand is driven, so a thumb in full opposition stays in the data"
+           + (f" ({worst}: {b.out_of_limits[worst]} samples clipped)." if worst else ".")),
     ]
     return "\n".join(text)
 

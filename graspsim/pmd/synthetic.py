@@ -6,10 +6,20 @@ random waypoints reached along minimum-jerk paths (0.4–1.2 s apart). A finger'
 joints share a "curl" level (MCP and PIP ± 15 % of the range each, DIP ≈ 2/3 PIP as a
 human's); when several fingers move, their curls share a common part with weight ``ρ``
 (finger enslaving, drawn per subject in 0.3–0.7); abduction wanders independently within a
-range that narrows as the finger curls; the thumb's roll and abduction share an "opposition"
-level. The little finger, which the SAH lacks, follows half the ring finger's curl. Still
-joints hold the subject's rest posture with tremor and drift. Joints travel across a
-subject-specific comfortable part (80–100 %) of the human range of ``glove.postures``.
+range that narrows as the finger curls. The little finger, which the SAH lacks, follows half
+the ring finger's curl. Still joints hold the subject's rest posture with tremor and drift.
+Joints travel across a subject-specific comfortable part (80–100 %) of the human range of
+``glove.postures``.
+
+Two couplings follow what seed 000 reads off its data (§III.B, Tables III–IV, Fig. 7):
+
+- **index–middle**: the two fingers move as one. Their curls share a part ``κ`` (drawn per
+  subject in 0.8–0.95), and a moved finger drags its still partner by ``κ`` of its own
+  motion (the glove sees the partner move). Their 3-PMD lines are then nearly parallel
+  (seed: 5.8°), while ring and thumb keep lines of their own (seed: 86–89°).
+- **thumb**: roll (opposition), abduction and flexion follow one "opposition" level with a
+  shared part ``τ`` (drawn per subject in 0.75–0.9): the thumb's joint segments point the same
+  way (Fig. 7), so its motion is one PMD instead of spreading over several.
 """
 
 from __future__ import annotations
@@ -38,6 +48,8 @@ _LO = np.array([limits_for(c)[0] for c in CHANNELS])
 _HI = np.array([limits_for(c)[1] for c in CHANNELS])
 _ABDUCTION = {"index": "middle_index.abduction", "ring": "ring_middle.abduction"}
 GENERATOR = "graspsim.pmd.synthetic"
+#: spread (share of the range, 1 σ) of each flexion joint around its finger's curl level
+JOINT_SPREAD = 0.3
 
 
 class PmdSubject:
@@ -48,6 +60,8 @@ class PmdSubject:
         self.subject = subject
         drawn = float(rng.uniform(0.3, 0.7))
         self.enslaving = drawn if enslaving is None else float(enslaving)
+        self.index_middle = float(rng.uniform(0.7, 0.9))  # κ: index and middle move as one
+        self.thumb_synergy = float(rng.uniform(0.6, 0.8))  # τ: thumb joints share opposition
         span = _HI - _LO
         self.lo = _LO + span * rng.uniform(0.0, 0.1, len(CHANNELS))
         self.hi = _HI - span * rng.uniform(0.0, 0.1, len(CHANNELS))
@@ -67,6 +81,11 @@ class PmdSubject:
         for f in grp.fingers:
             curls[f] = float(np.clip(self.enslaving * common
                                      + (1 - self.enslaving) * rng.uniform(), 0, 1))
+        kappa = self.index_middle
+        if "index" in curls and "middle" in curls:  # one shared curl, a little apart
+            pair = 0.5 * (curls["index"] + curls["middle"])
+            for f in ("index", "middle"):
+                curls[f] = kappa * pair + (1 - kappa) * curls[f]
 
         def put(channel: str, level: float) -> None:
             if channel in moving:
@@ -75,23 +94,29 @@ class PmdSubject:
 
         for f, c in curls.items():
             if f == "thumb":
+                tau = self.thumb_synergy
                 opp = rng.uniform()
-                put("thumb.rotation", opp + rng.normal(0, 0.2))
-                put("thumb_index.abduction", opp + rng.normal(0, 0.25))
-                put("thumb.mcp", c + rng.normal(0, 0.15))
-                put("thumb.ip", c + rng.normal(0, 0.15))
+                put("thumb.rotation", opp + rng.normal(0, 0.05))
+                put("thumb_index.abduction", tau * opp + (1 - tau) * rng.uniform())
+                put("thumb.mcp", tau * opp + (1 - tau) * c + rng.normal(0, JOINT_SPREAD))
+                put("thumb.ip", tau * opp + (1 - tau) * c + rng.normal(0, JOINT_SPREAD))
                 continue
-            put(f"{f}.mcp", c + rng.normal(0, 0.15))
-            put(f"{f}.pip", c + rng.normal(0, 0.15))
+            put(f"{f}.mcp", c + rng.normal(0, JOINT_SPREAD))
+            put(f"{f}.pip", c + rng.normal(0, JOINT_SPREAD))
             if f"{f}.dip" in moving:
                 i, p = _IDX[f"{f}.dip"], _IDX[f"{f}.pip"]
                 q[i] = 2.0 / 3.0 * q[p] + rng.normal(0.0, 3.0)
             if f in _ABDUCTION:
                 put(_ABDUCTION[f], rng.uniform() * (1.0 - 0.5 * c))
-            if f == "ring":  # the little finger is dragged along by half the ring's curl
+        for leader, partner in (("index", "middle"), ("middle", "index")):
+            if leader in curls and partner not in curls:  # the still partner is dragged along
                 for j in ("mcp", "pip", "dip"):
-                    li, ri = _IDX[f"little.{j}"], _IDX[f"ring.{j}"]
-                    q[li] = self.rest[li] + 0.5 * (q[ri] - self.rest[ri])
+                    li, pi = _IDX[f"{leader}.{j}"], _IDX[f"{partner}.{j}"]
+                    q[pi] = self.rest[pi] + kappa * (q[li] - self.rest[li])
+        if "ring" in curls:  # the little finger is dragged along by half the ring's curl
+            for j in ("mcp", "pip", "dip"):
+                li, ri = _IDX[f"little.{j}"], _IDX[f"ring.{j}"]
+                q[li] = self.rest[li] + 0.5 * (q[ri] - self.rest[ri])
         return np.clip(q, _LO, _HI)
 
     def trajectory(self, grp: JointGroup, n_waypoints: int, rng: np.random.Generator,

@@ -83,12 +83,17 @@ def test_box_holds_the_coverage_and_no_smaller_box_does():
         assert inside.mean() >= 0.9 > smaller.mean()
 
 
-def test_fit_keeps_in_limit_configurations_and_counts_the_rest(basis, session, sah_mapping):
+def test_fit_clips_out_of_limit_joints_and_counts_them(basis, session, sah_mapping):
     samples = load_samples([session], sah_mapping.source_names)
     h = map_unclipped(sah_mapping, samples.human)
     lo, hi = independent_limits(sah_mapping)
     keep, out = in_limits(h, lo, hi)
-    assert basis.sample_count == keep.sum() < basis.samples_read == len(h)
+    assert basis.sample_count == basis.samples_read == len(h) > keep.sum()
+    assert np.allclose(basis.samples, np.clip(h, lo, hi), atol=1e-5)
+    dropped = fit_basis(sah_mapping, samples, limits="drop")
+    assert dropped.sample_count == keep.sum() and np.all(in_limits(dropped.samples, lo, hi)[0])
+    with pytest.raises(SpecError, match="clip or drop"):
+        fit_basis(sah_mapping, samples, limits="keep")
     assert basis.out_of_limits == dict(zip(basis.joint_names, out.sum(0).tolist(), strict=True))
     assert basis.out_of_limits["middle.abduction"] == 0 and basis.out_of_limits[
         "thumb.abduction"] > 0

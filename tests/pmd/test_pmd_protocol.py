@@ -84,7 +84,10 @@ def test_synthetic_group_moves_its_joints_keeps_the_rest_still_and_is_thinned():
     spread = dict(zip(rec.channels, np.percentile(deg, 99, 0) - np.percentile(deg, 1, 0),
                       strict=True))
     assert spread["index.mcp"] > 40 and spread["index.pip"] > 40
-    still = [c for c in rec.channels if not c.startswith("index") and "abduction" not in c]
+    # the middle finger is dragged along by the index (seed 000: index and middle move as one)
+    assert 0.5 * spread["index.mcp"] < spread["middle.mcp"] < spread["index.mcp"]
+    still = [c for c in rec.channels if not c.startswith(("index", "middle"))
+             and "abduction" not in c]
     assert max(spread[c] for c in still) < 12, spread
     step = np.abs(np.diff(deg, axis=0)).max(axis=1)
     assert step.min() >= params.thin_deg - 1e-9

@@ -38,3 +38,32 @@ def test_shipped_basis_is_the_fit_of_the_shipped_session():
     again = fit_basis(mapping, samples)
     assert np.allclose(again.components, basis.components, atol=1e-9)
     assert np.allclose(again.origin, basis.origin) and again.sample_count == basis.sample_count
+
+
+def _table_iv_and_thumb_reach(basis):
+    from graspsim.pmd.analysis import SEED, finger_lines, line_angles
+
+    angles = line_angles(finger_lines(basis))
+    lo, hi = basis.box(3)
+    grid = np.stack(np.meshgrid(*[np.linspace(a, b, 9) for a, b in zip(lo, hi, strict=True)]),
+                    -1).reshape(-1, 3)
+    h = np.clip(basis.reconstruct(grid), basis.lower, basis.upper)
+    roll = h[:, basis.joint_names.index("thumb.roll")]
+    return {k: abs(v - SEED["angles"][k]) for k, v in angles.items()}, roll.max() - roll.min()
+
+
+@pytest.mark.skipif(not BASIS.is_dir(), reason="no shipped basis")
+def test_shipped_basis_reproduces_table_iv_and_keeps_the_thumb_roll():
+    off, roll_span = _table_iv_and_thumb_reach(load_basis(BASIS))
+    assert max(off.values()) < 10, off  # every finger-line angle within 10° of seed 000's
+    assert roll_span > 1.1  # the 90 % box of 3 PMDs swings the thumb into opposition
+
+
+def test_a_fresh_generated_session_reproduces_table_iv(tmp_path):
+    write_pmd_session(tmp_path, n_subjects=2, seed=404)
+    mapping = compile_mapping(load_hand("sah"))
+    basis = fit_basis(mapping, load_samples([tmp_path], mapping.source_names))
+    off, roll_span = _table_iv_and_thumb_reach(basis)
+    assert max(off.values()) < 10, off
+    assert roll_span > 1.0
+    assert 0.65 < basis.variances[:3].sum() / basis.variances.sum() < 0.85  # seed: 70.54 %
