@@ -63,8 +63,7 @@ def closed_posture_trials(seeds: int) -> dict:
                     for seed in range(seeds):
                         world.reset()
                         plan = plan_grasp(world, gtype, closed=closed)
-                        res = trial_in(world, gtype, plan,
-                                        rng=np.random.default_rng(seed))
+                        res = trial_in(world, gtype, plan, seed=seed)
                         table[gtype][variant] += int(bool(res.success))
             finally:
                 world.close()

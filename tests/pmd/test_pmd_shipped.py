@@ -67,3 +67,19 @@ def test_a_fresh_generated_session_reproduces_table_iv(tmp_path):
     assert max(off.values()) < 10, off
     assert roll_span > 1.0
     assert 0.65 < basis.variances[:3].sum() / basis.variances.sum() < 0.85  # seed: 70.54 %
+
+
+HUMAN_BASIS = data_dir("models") / "human" / "pmd"
+
+
+@pytest.mark.skipif(not HUMAN_BASIS.is_dir(), reason="no shipped human basis")
+def test_human_basis_is_the_fit_of_its_documented_session(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the README's commands run in a scratch folder
+    write_pmd_session("human_pmd_session", seed=2121)
+    mapping = compile_mapping(load_hand("human"))
+    samples = load_samples([tmp_path / "human_pmd_session"], mapping.source_names)
+    shipped = load_basis(HUMAN_BASIS)
+    assert shipped.source_hash == samples.source_hash and shipped.hand == "human"
+    again = fit_basis(mapping, samples)
+    assert np.allclose(again.components, shipped.components, atol=1e-9)
+    assert np.allclose(again.box_k, shipped.box_k) and again.sample_count == shipped.sample_count
