@@ -244,9 +244,10 @@ def _markdown(d: dict, timings: dict) -> str:
     thumb = [v for (a, c), v in angles.items() if "thumb" in (a, c)]
     im = angles.get(("index", "middle"))
     within = 1 - sum(b.out_of_limits.values()) / max(1, b.samples_read * b.dim)
+    rule = "clipped" if b.sample_count == b.samples_read else "dropped"
     out = [f"# PMD report: {b.hand}", "",
            f"Basis fitted on {b.sample_count} of {b.samples_read} mapped glove samples (out-of-"
-           f"limit joints {'clipped' if b.sample_count == b.samples_read else 'dropped'}), origin = per-joint {b.origin_kind}; protocol "
+           f"limit joints {rule}), origin = per-joint {b.origin_kind}; protocol "
            f"{b.protocol}; {len(b.sources)} recordings, sha256 {b.source_hash[:16]}…", ""]
     out += ["## Seed 000 vs ours", "", "| figure | seed 000 | ours |", "| --- | --- | --- |",
             f"| variance in 3 PMDs | {100 * SEED['explained_3']:.2f} % | "
