@@ -51,6 +51,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--basis", nargs="*", type=Path, default=None,
                     help="fitted basis folders (default: models/human/pmd)")
+    ap.add_argument("--skip-pca", action="store_true", help="only the fitted bases")
     ap.add_argument("--per-type", type=int, default=1, help="shipped cases per grasp type")
     ap.add_argument("--search-seeds", type=int, default=1)
     ap.add_argument("--heldout", type=int, default=10, help="held-out trial seeds per plan")
@@ -61,7 +62,7 @@ def main(argv=None) -> int:
     from graspsim.sim.request import trial_in
     from graspsim.sim.world import World
 
-    bases = {"hand.yaml PCA": None}
+    bases: dict = {} if args.skip_pca else {"hand.yaml PCA": None}
     for b in args.basis if args.basis is not None else [data_dir("models") / "human" / "pmd"]:
         bases[str(b)] = b
     cases = _cases(args.per_type)
