@@ -18,7 +18,9 @@ import warnings
 
 import numpy as np
 
-from graspsim.estimate.personal import StretchEstimator, synthetic_population
+from graspsim.estimate.bones import zero_pose_signal
+from graspsim.estimate.kalman import KalmanFilter, fit_kalman
+from graspsim.estimate.personal import StretchEstimator, rest_signal, synthetic_population
 from graspsim.estimate.thumb import identify_offsets
 from graspsim.glove import stretch_synthetic as ss
 from graspsim.hands.hand10 import DEFAULT_DIP_RATIO, fingertip_positions
@@ -65,6 +67,22 @@ def main(argv=None) -> int:
                                                  q_hat, DEFAULT_DIP_RATIO, truth),
                 "true DIP ratio": _tip_error(r["refined_mm"], a, g, q_hat, s.dip_ratio, truth),
                 "true angles": _tip_error(r["refined_mm"], a, g, q, DEFAULT_DIP_RATIO, truth)}
+        # the angle estimator's limits: the exact sensor model (linearised observation), and a
+        # Kalman model fitted on the wearer's own calibration session (true angles: a bound)
+        lin = StretchEstimator("linearised").fit([p for j, p in enumerate(pop) if j != i])
+        r_lin = lin.personalise(pop[i].session)
+        q_lin = lin.joint_filter(r_lin["group"]).run(lin.observe(counts, zero, rest,
+                                                                 r_lin["hand_length_mm"]))
+        case["linearised sensor"] = _tip_error(r["refined_mm"], a, g, q_lin,
+                                               DEFAULT_DIP_RATIO, truth)
+        own = pop[i].session
+        free = np.asarray(own.labels) == "free"
+        y_own = est.observe(own.values[free], zero_pose_signal(own), rest_signal(own),
+                            r["hand_length_mm"])
+        own_kf = KalmanFilter(fit_kalman([pop[i].angles[free]], [y_own]))
+        q_own = own_kf.run(est.observe(counts, zero, rest, r["hand_length_mm"]))
+        case["own-session Kalman"] = _tip_error(r["refined_mm"], a, g, q_own,
+                                                DEFAULT_DIP_RATIO, truth)
         for k, name in enumerate(STRETCH_JOINTS):
             qk = q_hat.copy()
             qk[:, k] = q[:, k]
