@@ -54,6 +54,7 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-pca", action="store_true", help="only the fitted bases")
     ap.add_argument("--per-type", type=int, default=1, help="shipped cases per grasp type")
     ap.add_argument("--search-seeds", type=int, default=1)
+    ap.add_argument("--cases", default=None, help="object/grasp,... instead of --per-type")
     ap.add_argument("--heldout", type=int, default=10, help="held-out trial seeds per plan")
     args = ap.parse_args(argv)
 
@@ -65,7 +66,8 @@ def main(argv=None) -> int:
     bases: dict = {} if args.skip_pca else {"hand.yaml PCA": None}
     for b in args.basis if args.basis is not None else [data_dir("models") / "human" / "pmd"]:
         bases[str(b)] = b
-    cases = _cases(args.per_type)
+    cases = ([tuple(c.split("/")) for c in args.cases.split(",")] if args.cases
+             else _cases(args.per_type))
     heldout = range(20_000, 20_000 + args.heldout)
     figures: dict = {"cases": [f"{o}/{g}" for o, g in cases], "heldout_seeds": args.heldout,
                      "search_seeds": args.search_seeds, "bases": {}}
