@@ -69,7 +69,7 @@ def test_a_fresh_generated_session_reproduces_table_iv(tmp_path):
     assert 0.65 < basis.variances[:3].sum() / basis.variances.sum() < 0.85  # seed: 70.54 %
 
 
-HUMAN_BASIS = data_dir("models") / "human" / "pmd"
+HUMAN_BASIS = data_dir("models") / "human" / "pmd_glove"
 
 
 @pytest.mark.skipif(not HUMAN_BASIS.is_dir(), reason="no shipped human basis")

@@ -1,7 +1,5 @@
 """Grasp search: determinism, named score terms, rejection reasons, posture spaces, plans."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -117,7 +115,7 @@ def test_a_hand_placed_in_collision_is_rejected_with_its_reason(sah_pen):
     assert scorer.clearance(lifted, every).min() > 0 and scorer.table_clearance(lifted)[0] > 0
 
 
-def test_posture_basis_is_the_hands_glove_fitted_pmd_basis():
+def test_posture_basis_pmd_for_sah_pca_for_the_human_hand():
     sah = load_hand("sah")
     basis = posture_basis(sah, 3)
     assert basis.shape == (3, len(sah.independent_joints))
@@ -126,10 +124,6 @@ def test_posture_basis_is_the_hands_glove_fitted_pmd_basis():
     human = load_hand("human")
     hb = posture_basis(human, 3)
     assert hb.shape == (3, len(human.independent_joints)) and np.all(np.isfinite(hb))
-    from graspsim.pmd.basis import load_basis
-
-    fitted = load_basis(Path(human.source).parent / "pmd")  # from glove recordings (issue 21)
-    assert np.allclose(hb, fitted.components[:3] * fitted.score_std[:3, None])
     assert POSE_DIMS == 6
 
 
@@ -179,7 +173,7 @@ def test_the_rule_plan_competes_as_a_marked_candidate():
 
 @pytest.fixture(scope="module")
 def spaces():
-    from graspsim.pmd.posture_space import (
+    from graspsim.mapping.posture_space import (
         default_grasp_recordings,
         eigen_space,
         joint_space,
