@@ -173,7 +173,7 @@ def test_the_rule_plan_competes_as_a_marked_candidate():
 
 @pytest.fixture(scope="module")
 def spaces():
-    from graspsim.mapping.posture_space import (
+    from graspsim.pmd.posture_space import (
         default_grasp_recordings,
         eigen_space,
         joint_space,
