@@ -89,9 +89,9 @@ def write_design(spec: DesignSpec, values: dict[str, float], folder: str | Path)
     if motors is None:
         _write_yaml(folder / "hand.yaml", design_data(spec, values, folder.name), header)
         return load_hand(folder)
-    from graspsim.hands.pmd import load_basis
     from graspsim.hands.synergy_build import write_synergy_hand
-    from graspsim.mapping.pmd import basis_folder
+    from graspsim.pmd.basis import load_basis
+    from graspsim.pmd.teleop import basis_folder
 
     base = load_hand(spec.base, write_urdf=False)
     # the geometry first, under the base's name so the base's PMD basis fits its joints

@@ -8,7 +8,8 @@ import pytest
 
 from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.glove.calibration import Calibration
-from graspsim.glove.pmd_protocol import (
+from graspsim.glove.recording_io import read_recording
+from graspsim.pmd.protocol import (
     JOINT_GROUPS,
     TABLE_II_JOINTS,
     ProtocolParams,
@@ -18,9 +19,8 @@ from graspsim.glove.pmd_protocol import (
     group_sizes,
     thin_mask,
 )
-from graspsim.glove.pmd_record import emulated_session
-from graspsim.glove.pmd_synthetic import make_pmd_subject, synthesize_group, write_pmd_session
-from graspsim.glove.recording_io import read_recording
+from graspsim.pmd.record import emulated_session
+from graspsim.pmd.synthetic import make_pmd_subject, synthesize_group, write_pmd_session
 
 
 def test_table_one_has_17_groups_with_the_seeds_joint_counts():
@@ -84,7 +84,10 @@ def test_synthetic_group_moves_its_joints_keeps_the_rest_still_and_is_thinned():
     spread = dict(zip(rec.channels, np.percentile(deg, 99, 0) - np.percentile(deg, 1, 0),
                       strict=True))
     assert spread["index.mcp"] > 40 and spread["index.pip"] > 40
-    still = [c for c in rec.channels if not c.startswith("index") and "abduction" not in c]
+    # the middle finger is dragged along by the index (seed 000: index and middle move as one)
+    assert 0.5 * spread["index.mcp"] < spread["middle.mcp"] < spread["index.mcp"]
+    still = [c for c in rec.channels if not c.startswith(("index", "middle"))
+             and "abduction" not in c]
     assert max(spread[c] for c in still) < 12, spread
     step = np.abs(np.diff(deg, axis=0)).max(axis=1)
     assert step.min() >= params.thin_deg - 1e-9
@@ -134,8 +137,8 @@ def test_cli_synth_refuses_to_overwrite(tmp_path, capsys):
 
 def test_guided_session_on_a_serial_port_with_calibration(tmp_path):
     from graspsim.glove.emulator import GloveEmulator
-    from graspsim.glove.pmd_record import serial_session
-    from graspsim.glove.pmd_synthetic import group_stream
+    from graspsim.pmd.record import serial_session
+    from graspsim.pmd.synthetic import group_stream
 
     params = ProtocolParams(scale=2e-5)
     rng = np.random.default_rng(8)
