@@ -1,4 +1,4 @@
-"""`graspsim hands …`: list, build, check and render hands."""
+"""`graspsim hands …`: list, build, check, render and import hands."""
 
 from __future__ import annotations
 
@@ -149,6 +149,33 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _import(args: argparse.Namespace) -> int:
+    from graspsim.handimport.refine import RefineConfig
+    from graspsim.handimport.run import import_hand
+
+    types = [t.strip() for t in (args.grasp_types or "").split(",") if t.strip()] or None
+    refine = None if args.no_search else RefineConfig(
+        budget=args.budget, trial_seeds=args.seeds, max_objects=args.objects)
+    quiet = args.json or args.quiet
+    report = import_hand(args.urdf, args.output, name=args.name,
+                         **({"grasp_types": types} if types else {}),
+                         collision=args.collision, force=args.force, refine=refine,
+                         progress=None if quiet else (lambda line: print(f"  {line}")))
+    out = {"hand_yaml": str(report.hand_yaml), "urdf": str(report.urdf),
+           "fingers": list(report.fingers), "grasps": report.grasps, "shapes": report.shapes,
+           "mapping_fingertip_m": {"before": round(report.mapping_before_m, 5),
+                                   "after": round(report.mapping_after_m, 5)},
+           "not_inferred": list(report.notes)}
+    if args.json:
+        print(json_text(out))
+        return 0
+    print(f"wrote {report.hand_yaml} and {report.urdf}: fingers {', '.join(report.fingers)}")
+    for note in report.notes:
+        print(f"  not inferred: {note}")
+    print(f"  check it with: graspsim hands check {report.folder}")
+    return 0
+
+
 def _posture(hand, args: argparse.Namespace):
     """The joint vector and its label for --pose, or --grasp with --stage."""
     from graspsim.errors import UnknownNameError
@@ -191,6 +218,8 @@ def _render(args: argparse.Namespace) -> int:
             raise SpecError("hands render", "hand", "name a hand (or --compare A,B,...)")
         names = [args.hand]
     hands = [load_hand(n) for n in names]
+    if args.grasp == "all":
+        return _render_all_grasps(hands, names, args)
     postures = [_posture(h, args) for h in hands]
     pictures = [hand_picture(h, q) for h, (q, _) in zip(hands, postures, strict=True)]
     if len(hands) == 1:
@@ -205,6 +234,31 @@ def _render(args: argparse.Namespace) -> int:
                               + " - same scale")
     path = write_png(args.output, image)
     print(f"wrote {path}")
+    return 0
+
+
+def _render_all_grasps(hands, names: list[str], args: argparse.Namespace) -> int:
+    """One row per grasp type the hands share, the hands side by side at one scale."""
+    import numpy as np
+
+    from graspsim.sim.render import hand_picture, panel, sheet, write_png
+    from graspsim.types import GRASP_TYPES
+
+    types = [t for t in GRASP_TYPES if all(t in h.grasps for h in hands)]
+    if not types:
+        raise SpecError(",".join(names), "--grasp all", "the hands share no grasp type")
+    rows = []
+    for gtype in types:
+        args.grasp = gtype
+        postures = [_posture(h, args) for h in hands]
+        pictures = [hand_picture(h, q) for h, (q, _) in zip(hands, postures, strict=True)]
+        common = min(_fit_scale(p, args.width, args.height) for p in pictures)
+        panels = [panel(p, args.width, args.height, _title(h, label), px_per_m=common)
+                  for p, h, (_, label) in zip(pictures, hands, postures, strict=True)]
+        rows.append(sheet(panels, f"{', '.join(names)}: {gtype.replace('_', ' ')} "
+                                  f"({args.stage or 'closed'}) - same scale"))
+    path = write_png(args.output, np.concatenate(rows, axis=0))
+    print(f"wrote {path} ({len(types)} grasp types)")
     return 0
 
 
@@ -250,7 +304,8 @@ def register(subparsers) -> None:
     r.add_argument("hand", nargs="?", help="hand name in models/ or a path")
     r.add_argument("--pose", default=None,
                    help="zero (default), open, closed or another named pose")
-    r.add_argument("--grasp", help="a grasp type: render its pre-shape or closed posture")
+    r.add_argument("--grasp", help="a grasp type: render its pre-shape or closed posture "
+                                   "(all: one row per grasp type)")
     r.add_argument("--stage", choices=("preshape", "closed"),
                    help="with --grasp: which posture (default closed)")
     r.add_argument("--compare", metavar="A,B,...",
@@ -260,3 +315,30 @@ def register(subparsers) -> None:
     r.add_argument("--width", type=positive_int, default=640, help="image width in pixels")
     r.add_argument("--height", type=positive_int, default=480, help="image height in pixels")
     r.set_defaults(func=_render)
+
+    i = sub.add_parser(
+        "import", help="a hand.yaml inferred from a URDF (fingers, palm, approach, postures)",
+        description="Reads the URDF's kinematic tree (mimic joints included) and infers the "
+                    "fingers, tips, joint roles, palm frame and approach axis, each grasp "
+                    "type's postures (the planner in joint space on the shipped objects of "
+                    "that type) and a glove mapping (fingertip agreement with the human hand). "
+                    "Writes OUTPUT/hand.yaml (every inferred field commented), hand.urdf and "
+                    "meshes/.")
+    i.add_argument("urdf", help="the hand's URDF file")
+    i.add_argument("-o", "--output", required=True, help="the new hand's folder")
+    i.add_argument("--name", help="hand name (default: the folder's name)")
+    i.add_argument("--grasp-types", metavar="A,B", help="grasp types to infer (default all)")
+    i.add_argument("--collision", choices=("primitives", "mesh"), default="mesh",
+                   help="keep collision meshes (default) or replace them by fitted primitives")
+    i.add_argument("--no-search", action="store_true",
+                   help="keep the first-guess postures from the joint roles (no planner)")
+    i.add_argument("--budget", type=positive_int, default=96,
+                   help="stage-1 candidates per posture search (default 96)")
+    i.add_argument("--seeds", type=positive_int, default=2,
+                   help="seeds per object when choosing a grasp type's posture (default 2)")
+    i.add_argument("--objects", type=positive_int, default=4,
+                   help="reference objects per grasp type at most (default 4)")
+    add_force_arg(i, "an existing hand.yaml in the folder")
+    i.add_argument("--json", action="store_true", help="print JSON only")
+    i.add_argument("--quiet", action="store_true", help="no progress lines")
+    i.set_defaults(func=_import)
