@@ -241,7 +241,7 @@ def _render_all_grasps(hands, names: list[str], args: argparse.Namespace) -> int
     """One row per grasp type the hands share, the hands side by side at one scale."""
     import numpy as np
 
-    from graspsim.sim.render import hand_picture, panel, sheet, write_png
+    from graspsim.sim.render import panel, sheet, upright_hand_picture, write_png
     from graspsim.types import GRASP_TYPES
 
     types = [t for t in GRASP_TYPES if all(t in h.grasps for h in hands)]
@@ -251,7 +251,7 @@ def _render_all_grasps(hands, names: list[str], args: argparse.Namespace) -> int
     for gtype in types:
         args.grasp = gtype
         postures = [_posture(h, args) for h in hands]
-        pictures = [hand_picture(h, q) for h, (q, _) in zip(hands, postures, strict=True)]
+        pictures = [upright_hand_picture(h, q) for h, (q, _) in zip(hands, postures, strict=True)]
         common = min(_fit_scale(p, args.width, args.height) for p in pictures)
         panels = [panel(p, args.width, args.height, _title(h, label), px_per_m=common)
                   for p, h, (_, label) in zip(pictures, hands, postures, strict=True)]

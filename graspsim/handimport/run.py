@@ -13,7 +13,7 @@ from graspsim.handimport.postures import first_guesses, named_poses
 from graspsim.handimport.refine import RefineConfig, refine_postures
 from graspsim.handimport.roles import infer_frame
 from graspsim.handimport.structure import check_structure
-from graspsim.handimport.tree import read_tree
+from graspsim.handimport.tree import flatten_mimics, read_tree
 from graspsim.handimport.writer import GraspEntry, ImportedHand, hand_yaml
 from graspsim.model.urdf import read_urdf
 from graspsim.types import GRASP_TYPES
@@ -61,7 +61,7 @@ def import_hand(urdf: str | Path, folder: str | Path, name: str | None = None,
             raise SpecError("--grasp-types", g, f"unknown grasp type (known: {GRASP_TYPES})")
     _refuse_overwrite(folder, force)
     check_structure(urdf)
-    model = resolve_meshes(read_urdf(urdf))
+    model = flatten_mimics(resolve_meshes(read_urdf(urdf)))
     name = name or folder.name
     folder.mkdir(parents=True, exist_ok=True)
     prepared, counts = prepare_shapes(model, collision, folder)

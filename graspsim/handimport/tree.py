@@ -11,7 +11,7 @@ origin to its shapes' centre (or the incoming joint's offset, for a shape centre
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -65,10 +65,36 @@ def _joint_specs(model: UrdfModel) -> tuple[tuple[JointSpec, ...], dict[str, Cou
         if c.follows not in movable:
             raise SpecError(model.path, f"joint {follower}.mimic",
                             f"mimics {c.follows!r}, which does not move")
-        if c.follows in couplings:  # a chain of mimics: follow it to its leader
+        if c.follows in couplings:  # pragma: no cover - flatten_mimics ran first
             raise SpecError(model.path, f"joint {follower}.mimic",
                             f"mimics {c.follows!r}, itself a mimic joint (give the leader)")
     return tuple(joints), couplings
+
+
+def flatten_mimics(model: UrdfModel) -> UrdfModel:
+    """The model with every mimic chain (a mimics b, b mimics c) resolved to its leader
+    (a = r_a (r_b c + o_b) + o_a): graspsim couples a joint to an independent one only.
+    SpecError naming the joint for a mimic of an unknown joint or a mimic cycle."""
+    by_name = {j.name: j for j in model.joints}
+    out = []
+    for j in model.joints:
+        if j.mimic is None:
+            out.append(j)
+            continue
+        leader, ratio, offset = j.mimic
+        seen = [j.name]
+        while leader in by_name and by_name[leader].mimic is not None:
+            if leader in seen:
+                raise SpecError(model.path, f"joint {j.name}.mimic",
+                                f"mimic joints form a cycle: {' -> '.join([*seen, leader])}")
+            seen.append(leader)
+            up, r2, o2 = by_name[leader].mimic
+            leader, ratio, offset = up, ratio * r2, ratio * o2 + offset
+        if leader not in by_name:
+            raise SpecError(model.path, f"joint {j.name}.mimic",
+                            f"mimics unknown joint {leader!r}")
+        out.append(replace(j, mimic=(leader, ratio, offset)))
+    return replace(model, joints=tuple(out))
 
 
 def _direction(model: UrdfModel, link: str, parent_joint: JointSpec | None) -> np.ndarray:

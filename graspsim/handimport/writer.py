@@ -42,12 +42,22 @@ def _flow(values: dict) -> str:
     return yaml.safe_dump(values, default_flow_style=True, width=10 ** 6, sort_keys=False).strip()
 
 
-def _deg(posture: dict[str, float]) -> dict[str, float]:
-    return {k: round(math.degrees(v), 2) for k, v in posture.items()}
+def _deg(posture: dict[str, float], spec) -> dict[str, float]:
+    """Degrees to 0.01, rounded inward at a joint limit (the file must stay inside them)."""
+    out = {}
+    for k, v in posture.items():
+        j = spec.joint(k)
+        d = round(math.degrees(v), 2)
+        if math.radians(d) < j.lower:
+            d = math.ceil(math.degrees(j.lower) * 100.0) / 100.0
+        if math.radians(d) > j.upper:
+            d = math.floor(math.degrees(j.upper) * 100.0) / 100.0
+        out[k] = d
+    return out
 
 
 def _vec(values, digits: int = 6) -> str:
-    return "[" + ", ".join(f"{round(float(v), digits):g}" for v in values) + "]"
+    return "[" + ", ".join(f"{round(float(v), digits) + 0.0:g}" for v in values) + "]"
 
 
 def hand_yaml(h: ImportedHand) -> str:
@@ -113,12 +123,12 @@ def hand_yaml(h: ImportedHand) -> str:
     lines.append("poses:  # open: every joint at 0 clipped into its limits; closed: the power "
                  "grasp's closed posture")
     for pose, values in h.poses.items():
-        lines.append(f"  {pose}: {_flow(_deg(values))}")
+        lines.append(f"  {pose}: {_flow(_deg(values, spec))}")
     lines.append("grasps:")
     for gtype, g in h.grasps.items():
         lines += [f"  {gtype}:  # {g.how}",
-                  f"    preshape: {_flow(_deg(g.preshape))}",
-                  f"    closed: {_flow(_deg(g.closed))}"]
+                  f"    preshape: {_flow(_deg(g.preshape, spec))}",
+                  f"    closed: {_flow(_deg(g.closed, spec))}"]
     if h.mapping:
         lines.append(f"mapping:  # {h.mapping_how}")
         body = yaml.safe_dump(h.mapping, sort_keys=False, width=100, default_flow_style=None)

@@ -314,3 +314,27 @@ def trial_picture(hand, obj, trace, result, size: int = 1024) -> Picture:
     k = squeeze_end_sample(trace, result)
     base = trace.palm[k] @ np.linalg.inv(transform(*hand.palm_frame))
     return grasp_picture(hand, trace.joints[k], base, obj, trace.object_pose[k], size)
+
+
+def upright_hand_picture(hand, q, size: int = 1024) -> Picture:
+    """As :func:`hand_picture`, with the palm frame's z (the fingers) up in the picture, so
+    hands whose URDFs point their fingers along other axes show alike (``--grasp all``)."""
+    from graspsim.hands.kinematics import HandKinematics
+    from graspsim.model.transforms import transform
+    from graspsim.sim.inspect import LoadedHand
+
+    poses = HandKinematics(hand).link_poses(np.asarray(q, dtype=float))
+    pts = np.array([p[:3, 3] for p in poses.values()])
+    lo, hi = pts.min(axis=0) - 0.02, pts.max(axis=0) + 0.02
+    centre, radius = (lo + hi) / 2.0, float(np.linalg.norm(hi - lo)) / 2.0
+    palm = transform(*hand.palm_frame)
+    view_dir = palm[:3, :3] @ np.asarray(hand.approach_axis, dtype=float)
+    view_dir /= max(np.linalg.norm(view_dir), 1e-9)
+    up = palm[:3, 2] - view_dir * float(palm[:3, 2] @ view_dir)
+    up /= max(np.linalg.norm(up), 1e-9)
+    side = np.cross(up, view_dir)
+    direction = 0.8 * view_dir + 0.45 * side + 0.35 * up
+    eye = centre + 2.6 * radius * direction / np.linalg.norm(direction)
+    with LoadedHand(hand) as loaded:
+        loaded.set_joints(q)
+        return _look(loaded.client, eye, centre, up, size, (loaded.body,))
