@@ -8,6 +8,8 @@ in the root link's frame:
 - *flexion*: the axis parallel (within 30 deg) to the axis of the finger's last joint and
   across the lever; *abduction*: across both the flexion axis and the lever; *roll*: the
   axis along the lever: it turns the finger about itself;
+- the thumb's *opposed* roll and abduction values: those at which its flexion closes most
+  straight toward the other fingertips when they make a loose fist;
 - the *thumb*: a finger named so (``thumb``, or a name token ``th``), else the finger whose
   flexion closes most against the others' (it opposes them), else the one whose base is
   farthest from the others';
@@ -142,19 +144,34 @@ def _named_thumb(spec: HandSpec, tree: HandTree, order: list[int]) -> int | None
     return None
 
 
+def _half_closed(spec: HandSpec, roles: dict, thumb: int) -> dict[str, float]:
+    """The other fingers' flexion joints half-way to their closing limits (a loose fist)."""
+    out = {}
+    for k, finger in enumerate(spec.fingers):
+        if k == thumb:
+            continue
+        for name in finger.joints:
+            if roles[name].role == "flexion" and name not in spec.couplings:
+                j = spec.joint(name)
+                open_ = min(max(0.0, j.lower), j.upper)
+                end = j.upper if roles[name].sign > 0 else j.lower
+                out[name] = open_ + 0.5 * (end - open_)
+    return out
+
+
 def _opposition(spec: HandSpec, roles: dict, thumb: int) -> dict[str, float]:
     """Values of the thumb's roll and abduction joints at which its flexion closes most
-    straight toward the other fingertips (at the zero posture), from 9 samples of each
-    joint's range, base joint first."""
+    straight toward the other fingertips of a loose fist, from 9 samples of each joint's
+    range, base joint first."""
     chosen: dict[str, float] = {}
+    fist = _half_closed(spec, roles, thumb)
     for name in spec.fingers[thumb].joints:
         if roles[name].role == "flexion" or name in spec.couplings:
             continue
         j = spec.joint(name)
         best, value = None, 0.0
         for v in np.linspace(j.lower, j.upper, 9):
-            trial = dict(chosen, **{name: float(v)})
-            q = spec.expand(trial)
+            q = spec.expand({**fist, **chosen, name: float(v)})
             tips = _tips(spec, q)
             target = _unit(np.delete(tips, thumb, axis=0).mean(axis=0) - tips[thumb])
             score = float(closing_directions(spec, roles, q)[thumb] @ target)

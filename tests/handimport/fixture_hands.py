@@ -187,7 +187,7 @@ def quad4() -> HandDesign:
                                 (-10, 95), length, radius=0.0095))
         return segs
 
-    thumb = [Segment("joint_12", "link_12", (0, 0, 1), (0, 95), 0.02, radius=0.01),
+    thumb = [Segment("joint_12", "link_12", (0, 0, -1), (0, 95), 0.02, radius=0.01),
              Segment("joint_13", "link_13", (0, 1, 0), (-10, 90), 0.045, radius=0.0095),
              Segment("joint_14", "link_14", (0, 1, 0), (-10, 90), 0.035, radius=0.0095)]
     fingers = [
