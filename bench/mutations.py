@@ -48,6 +48,7 @@ class Mutation:
 M = Mutation
 TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
                "tests/sim/test_trial.py")
+IMPORT_INFERENCE = ("tests/handimport/test_import_inference.py",)
 MUTATIONS: tuple[Mutation, ...] = (
     # -- trial verdicts -----------------------------------------------------------------------
     M("verdict-boundary", "graspsim/sim/verdict.py",
@@ -257,6 +258,38 @@ MUTATIONS: tuple[Mutation, ...] = (
       'closed = mapped if self.config.closing == "mapped" else None',
       "closed = None",
       ("tests/pipeline/test_glove_grasp.py",), "--closing mapped changes nothing"),
+    # -- hands import (issue 27) -------------------------------------------------------------
+    M("import-closing-sign", "graspsim/handimport/roles.py",
+      "return 1.0 if j.upper >= -j.lower else -1.0", "return 1.0 if j.upper <= -j.lower else -1.0",
+      IMPORT_INFERENCE, "a joint closes toward the smaller side of its range"),
+    M("import-approach-flipped", "graspsim/handimport/roles.py",
+      "approach = np.mean(closing[others], axis=0)", "approach = -np.mean(closing[others], axis=0)",
+      IMPORT_INFERENCE, "the approach axis points away from the side the fingers close to"),
+    M("import-tip-nearest", "graspsim/handimport/tree.py",
+      "along = vertices @ direction", "along = -(vertices @ direction)",
+      IMPORT_INFERENCE, "the tip is the collision point nearest the joint, not the farthest"),
+    M("import-thumb-opposition", "graspsim/handimport/roles.py",
+      "if agree[k] < OPPOSES:", "if agree[k] > OPPOSES:",
+      IMPORT_INFERENCE, "an unnamed thumb is never found by opposition"),
+    M("import-roll-abduction-swapped", "graspsim/handimport/roles.py",
+      "elif abs(axis @ along) < ALONG:", "elif abs(axis @ along) > ALONG:",
+      IMPORT_INFERENCE, "abduction and roll joints swap roles"),
+    M("import-mimic-one-hop", "graspsim/handimport/tree.py",
+      "while leader in by_name and by_name[leader].mimic is not None:",
+      "while False:", IMPORT_INFERENCE, "a mimic of a mimic keeps its first leader"),
+    M("import-two-parents", "graspsim/handimport/structure.py",
+      'if ends["child"] in parent_of:', "if False:",
+      ("tests/handimport/test_import_structure.py",), "a link with two parent joints passes"),
+    M("import-overwrites", "graspsim/handimport/run.py",
+      "if target.exists() and not force:", "if False:",
+      ("tests/handimport/test_import_cli.py",), "hand.yaml replaced without --force"),
+    M("import-primitives-ignored", "graspsim/handimport/meshes.py",
+      'and tag == "collisions" and collision == "primitives":',
+      'and tag == "collisions" and collision == "mesh":',
+      ("tests/handimport/test_import_meshes.py",), "--collision primitives keeps the meshes"),
+    M("import-rounds-past-limit", "graspsim/handimport/writer.py",
+      "if math.radians(d) < j.lower:", "if False:",
+      ("tests/handimport/test_import_cli.py",), "a posture at a joint limit is written past it"),
 )
 
 

@@ -52,11 +52,11 @@ def _spread_sign(frame: HandFrame, joint: str, centre: np.ndarray) -> float:
     spec = frame.spec
     kin = HandKinematics(spec)
     k = [f.name for f in spec.fingers].index(frame.roles[joint].finger)
-    zero = spec.expand({})
-    bumped = spec.expand({joint: min(0.05, spec.joint(joint).upper)})
-    before, after = kin.fingertip_positions(zero)[k], kin.fingertip_positions(bumped)[k]
-    sign = 1.0 if np.linalg.norm(after - centre) > np.linalg.norm(before - centre) else -1.0
-    return sign
+    j = spec.joint(joint)
+    low, high = max(j.lower, -0.05), min(j.upper, 0.05)  # a small turn about zero
+    before = kin.fingertip_positions(spec.expand({joint: low}))[k]
+    after = kin.fingertip_positions(spec.expand({joint: high}))[k]
+    return 1.0 if np.linalg.norm(after - centre) > np.linalg.norm(before - centre) else -1.0
 
 
 def first_mapping(frame: HandFrame) -> dict:

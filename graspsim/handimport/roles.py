@@ -132,9 +132,8 @@ def closing_directions(spec: HandSpec, roles: dict[str, JointRole], q: np.ndarra
     return np.array(out)
 
 
-def _named_thumb(spec: HandSpec, tree: HandTree, order: list[int]) -> int | None:
-    for pos, k in enumerate(order):
-        f = tree.fingers[k]
+def _named_thumb(tree: HandTree) -> int | None:
+    for pos, f in enumerate(tree.fingers):
         words = [f.leaf, f.tip_link, *f.joints]
         for w in words:
             low = w.lower()
@@ -192,8 +191,7 @@ def infer_frame(tree: HandTree, name: str = "imported") -> HandFrame:
     frames = _joint_frames(spec, q0)
     bases = np.array([frames[f.joints[0]][0] for f in spec.fingers])
     n = len(spec.fingers)
-    order = list(range(n))
-    thumb = _named_thumb(spec, tree, order)
+    thumb = _named_thumb(tree)
     thumb_how = "named so in the URDF"
     if thumb is None and n >= 2:
         agree = [float(closing[k] @ _unit(np.delete(closing, k, axis=0).mean(axis=0)))
@@ -254,8 +252,7 @@ def infer_frame(tree: HandTree, name: str = "imported") -> HandFrame:
     spec = draft_spec(tree, names, order, palm_frame, approach_palm, name)
     roles = {k: replace(r, finger=names[order.index(_finger_of(tree, k))])
              for k, r in roles.items()}
-    thumb_pos = 0 if thumb is not None else None
-    opposition = _opposition(spec, roles, 0) if thumb_pos is not None else {}
+    opposition = _opposition(spec, roles, 0) if thumb is not None else {}  # thumb first now
     return HandFrame(spec, roles, "thumb" if thumb is not None else None, thumb_how,
                      approach_how, palm_how, opposition, tuple(notes))
 
