@@ -6,17 +6,29 @@ type (the shipped objects whose ``grasp_types`` name it), centred on the first g
 ``postures.py``. Every searched posture and the first guess are then tried as the type's
 posture on every reference object (rule plans, a few seeds each), and the one holding most
 often is kept (ties: the earlier candidate, the first guess first): a type has one posture
-for all its objects.
+for all its objects. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``:
+the hand flipped about the approach, pitched 17 deg either way; a hook from below) are tried
+with the kept posture the same way, and one is kept only when it holds more often than the
+default rule.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
 from graspsim.handimport.writer import GraspEntry
+
+#: grasp type -> approach-rule overrides tried with the kept posture (hand.yaml ``approach:``)
+_TURNS = ({"flip": True}, {"tilt": 0.3}, {"tilt": -0.3}, {"flip": True, "tilt": 0.3},
+          {"flip": True, "tilt": -0.3})
+APPROACH_VARIANTS: dict[str, tuple[dict, ...]] = {
+    "hook": ({"orient": "palm_up", "move": "fingers", "standoff": 0.08},),
+    "power": _TURNS, "cylindrical": _TURNS, "lateral_pinch": ({"flip": True},),
+    "chuck": ({"flip": True},),
+}
 
 
 @dataclass(frozen=True)
@@ -28,6 +40,7 @@ class RefineConfig:
     trial_seeds: int = 2  # seeds per (candidate posture, object) in the final choice
     max_objects: int = 4  # reference objects per grasp type
     seed: int = 0
+    approach_variants: bool = True  # also try APPROACH_VARIANTS with the kept posture
 
 
 def reference_objects(grasp_type: str, limit: int) -> list[str]:
@@ -81,8 +94,48 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
             total = len(objects) * config.trial_seeds
             tried = ", ".join(f"{s}/{total}" for s in scores)
             how, p, c = candidates[k]
-            out[gtype] = GraspEntry(p, c, f"{how}; held {scores[k]}/{total} rule trials on "
-                                          f"{', '.join(objects)} (candidates: {tried})")
+            entry = GraspEntry(p, c, f"{how}; held {scores[k]}/{total} rule trials on "
+                                     f"{', '.join(objects)} (candidates: {tried})")
+            if config.approach_variants:
+                entry = _best_approach(runner, hand, gtype, objects, entry, scores[k], config)
+            out[gtype] = entry
             if progress:
                 progress(f"{gtype}: {out[gtype].how}")
     return out
+
+
+def _best_approach(runner, hand: str, gtype: str, objects: list[str], entry: GraspEntry,
+                   held: int, config: RefineConfig) -> GraspEntry:
+    """The entry with the approach variant that holds most often, if any beats the default."""
+    from graspsim.hands.spec import GraspPosture
+    from graspsim.sim.planner import rule_plan
+    from graspsim.sim.request import TrialRequest
+
+    spec = runner.hand(hand)
+    best, best_held, results = None, held, []
+    for variant in APPROACH_VARIANTS.get(gtype, ()):
+        grasps = dict(spec.grasps)
+        grasps[gtype] = GraspPosture(entry.preshape, entry.closed, dict(variant))
+        turned = replace(spec, grasps=grasps)
+        count = 0
+        for obj in objects:
+            plan = rule_plan(turned, runner.object(obj), gtype, entry.preshape, entry.closed)
+            for s in range(config.trial_seeds):
+                count += bool(runner.run(TrialRequest(hand, obj, gtype, s, plan=plan)).success)
+        results.append(f"{_label(variant)} {count}")
+        if count > best_held:
+            best, best_held = variant, count
+    if not results:
+        return entry
+    total = len(objects) * config.trial_seeds
+    tried = ", ".join(results)
+    if best is None:
+        return replace(entry, how=f"{entry.how}; approach: the planner's default rule (variants "
+                                  f"held no more: {tried} of {total})")
+    return replace(entry, approach=dict(best),
+                   how=f"{entry.how}; approach {_label(best)}: held {best_held}/{total} "
+                       f"(variants: {tried})")
+
+
+def _label(variant: dict) -> str:
+    return "+".join(f"{k}={v}" for k, v in variant.items())

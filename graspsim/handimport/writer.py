@@ -19,6 +19,7 @@ class GraspEntry:
     preshape: dict[str, float]
     closed: dict[str, float]
     how: str
+    approach: dict = field(default_factory=dict)  # planner approach overrides (lengths m, rad)
 
 
 @dataclass
@@ -69,8 +70,9 @@ def hand_yaml(h: ImportedHand) -> str:
         "# in metres. Each inferred field says how it was found (re-run the import, or edit a",
         "# field and run `graspsim hands check` on this folder).",
         "# Not inferred:",
-        "# - grasps.*.approach: no per-hand approach overrides (offset, tilt, flip); the",
-        "#   planner's default rules place the hand (graspsim.sim.planner.APPROACH)",
+        "# - grasps.*.approach offset: where the object sits in the palm frame comes from the",
+        "#   planner's default rules (graspsim.sim.planner.APPROACH); only a flip, a tilt or a",
+        "#   hook from below are tried, and kept where they hold more often",
         "# - joint efforts, masses and inertias: as the URDF gives them",
     ]
     lines += [f"# - {n}" for n in notes]
@@ -129,6 +131,10 @@ def hand_yaml(h: ImportedHand) -> str:
         lines += [f"  {gtype}:  # {g.how}",
                   f"    preshape: {_flow(_deg(g.preshape, spec))}",
                   f"    closed: {_flow(_deg(g.closed, spec))}"]
+        if g.approach:
+            shown = {k: round(math.degrees(v), 2) if k == "tilt" else v
+                     for k, v in g.approach.items()}
+            lines.append(f"    approach: {_flow(shown)}  # tried with this posture (see above)")
     if h.mapping:
         lines.append(f"mapping:  # {h.mapping_how}")
         body = yaml.safe_dump(h.mapping, sort_keys=False, width=100, default_flow_style=None)
