@@ -102,7 +102,7 @@ def test_posture_search_on_one_case(tmp_path):
     small = RefineConfig(budget=16, search_seeds=1, trial_seeds=1, max_objects=1)
     report = import_hand(BH3, tmp_path / "s", grasp_types=["cylindrical"], refine=small)
     how = report.grasps["cylindrical"]
-    assert "rule trials on bottle_60" in how and "candidates: " in how
+    assert "rule trials on bottle_60" in how and "candidates: " in how and "approach" in how
     hand = load_hand(tmp_path / "s")
     assert list(hand.grasps) == ["cylindrical"]
     assert "held" in (tmp_path / "s" / "hand.yaml").read_text()
@@ -118,3 +118,25 @@ def test_render_compare_every_grasp_type(tmp_path):
 
     with Image.open(png) as im:  # five rows (one per grasp type), two panels each
         assert im.size[0] == 320 and im.size[1] > 5 * 160
+
+
+def test_approach_overrides_round_trip_through_hand_yaml(tmp_path):
+    """A kept approach variant is written in degrees and read back in radians."""
+    from graspsim.handimport.meshes import resolve_meshes
+    from graspsim.handimport.postures import first_guesses, named_poses
+    from graspsim.handimport.roles import infer_frame
+    from graspsim.handimport.tree import read_tree
+    from graspsim.handimport.writer import GraspEntry, ImportedHand, hand_yaml
+    from graspsim.model.urdf import read_urdf
+
+    tree = read_tree(resolve_meshes(read_urdf(BH3)))
+    frame = infer_frame(tree, "t")
+    pre, closed = first_guesses(frame, ("power",))["power"]
+    entry = GraspEntry(pre, closed, "test", {"flip": True, "tilt": 0.3})
+    text = hand_yaml(ImportedHand("t", str(BH3), "mesh", "as given", tree, frame,
+                                  named_poses(frame), {"power": entry}, None, "none"))
+    (tmp_path / "hand.urdf").write_text(BH3.read_text())
+    (tmp_path / "hand.yaml").write_text(text)
+    assert "approach: {flip: true, tilt: 17.19}" in text
+    hand = load_hand(tmp_path)
+    assert hand.grasps["power"].approach == {"flip": True, "tilt": pytest.approx(0.3, abs=1e-4)}
