@@ -77,3 +77,34 @@ def named_poses(frame: HandFrame) -> dict[str, dict[str, float]]:
     spec = frame.spec
     opened = {n: _open(frame, n) for n in spec.independent_joints}
     return {"zero": {}, "open": opened, "closed": posture(frame, "power", 1)}
+
+
+def alternatives(frame: HandFrame) -> dict[str, list[tuple[str, dict, dict]]]:
+    """Other first guesses per grasp type, tried beside the first guess (refine.py).
+
+    A key pinch with a thumb that rolls: the fingers curled (proximal 0.6, distal 0.8 of
+    their range), the thumb a straight post (proximal 0.47, distal open) that rolls from a
+    third of the way to opposition onto the side of the index.
+    """
+    spec = frame.spec
+    thumb = next((f for f in spec.fingers if f.name == frame.thumb), None)
+    rolls = [n for n in (thumb.joints if thumb else ()) if frame.roles[n].role == "roll"
+             and n in frame.opposition]
+    if not rolls:
+        return {}
+    pre = {n: _open(frame, n) for n in spec.independent_joints}
+    for finger in spec.fingers:
+        flex = [n for n in finger.joints if frame.roles[n].role == "flexion"
+                and n not in spec.couplings]
+        for i, name in enumerate(flex):
+            if finger is thumb:
+                pre[name] = _value(frame, name, 0.47 if i == 0 else 0.0)
+            else:
+                pre[name] = _value(frame, name, 0.6 if i == 0 else 0.8)
+    closed = dict(pre)
+    for name in rolls:
+        start = _open(frame, name)
+        pre[name] = start + (frame.opposition[name] - start) / 3.0
+        closed[name] = start + 5.0 * (frame.opposition[name] - start) / 6.0
+    return {"lateral_pinch": [("a key pinch rolling the straight thumb onto the index",
+                               pre, closed)]}

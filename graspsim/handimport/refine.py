@@ -3,11 +3,12 @@
 For each grasp type, the two-stage search (``sim/search.py`` through the trial door,
 ``sim/request.py``; posture space ``joints``) plans the hand on each reference object of that
 type (the shipped objects whose ``grasp_types`` name it), centred on the first guess of
-``postures.py``. Every searched posture and the first guess are then tried as the type's
+``postures.py``. Every searched posture and the first guesses are then tried as the type's
 posture on every reference object (rule plans, a few seeds each), and the one holding most
-often is kept (ties: the earlier candidate, the first guess first): a type has one posture
+often is kept (ties: the earlier candidate, the first guesses first): a type has one posture
 for all its objects. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``:
-the hand flipped about the approach, pitched 17 deg either way; a hook from below) are tried
+the hand flipped about the approach, pitched 17 deg either way; a hook from below; a key
+pinch with the finger bases along the plate's thin side) are tried
 with the kept posture the same way, and one is kept only when it holds more often than the
 default rule.
 """
@@ -26,7 +27,9 @@ _TURNS = ({"flip": True}, {"tilt": 0.3}, {"tilt": -0.3}, {"flip": True, "tilt": 
           {"flip": True, "tilt": -0.3})
 APPROACH_VARIANTS: dict[str, tuple[dict, ...]] = {
     "hook": ({"orient": "palm_up", "move": "fingers", "standoff": 0.08},),
-    "power": _TURNS, "cylindrical": _TURNS, "lateral_pinch": ({"flip": True},),
+    "power": _TURNS, "cylindrical": _TURNS,
+    "lateral_pinch": ({"flip": True}, {"orient": "spread_thin"},
+                      {"orient": "spread_thin", "flip": True}),
     "chuck": ({"flip": True},),
 }
 
@@ -51,9 +54,12 @@ def reference_objects(grasp_type: str, limit: int) -> list[str]:
 
 
 def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config: RefineConfig,
-                    progress: Callable[[str], None] | None = None) -> dict[str, GraspEntry]:
+                    progress: Callable[[str], None] | None = None,
+                    others: dict[str, list[tuple[str, dict, dict]]] | None = None,
+                    ) -> dict[str, GraspEntry]:
     """The kept posture of each grasp type, with how it was found (the hand at ``folder``
-    must load, holding the first guesses as its grasp postures)."""
+    must load, holding the first guesses as its grasp postures); ``others`` adds labelled
+    alternative first guesses per type (``postures.alternatives``)."""
     from graspsim.sim.request import TrialRequest, TrialRunner
     from graspsim.sim.search import SearchConfig
 
@@ -69,7 +75,8 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                 out[gtype] = GraspEntry(pre, closed, "first guess from the joint roles (no "
                                                      "shipped object of this type to plan on)")
                 continue
-            candidates = [("the first guess from the joint roles", pre, closed)]
+            candidates = [("the first guess from the joint roles", pre, closed),
+                          *((others or {}).get(gtype, []))]
             for obj in objects:
                 request = TrialRequest(hand, obj, gtype, 0, plan="search", search=cfg,
                                        search_seed=config.seed)

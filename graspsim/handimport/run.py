@@ -9,7 +9,7 @@ from pathlib import Path
 from graspsim.errors import GraspSimError, SpecError
 from graspsim.handimport.glove import fitted_mapping
 from graspsim.handimport.meshes import model_urdf, prepare_shapes, resolve_meshes
-from graspsim.handimport.postures import first_guesses, named_poses
+from graspsim.handimport.postures import alternatives, first_guesses, named_poses
 from graspsim.handimport.refine import RefineConfig, refine_postures
 from graspsim.handimport.roles import infer_frame
 from graspsim.handimport.structure import check_structure
@@ -90,7 +90,8 @@ def import_hand(urdf: str | Path, folder: str | Path, name: str | None = None,
     with atomic_output(target) as tmp:
         tmp.write_text(hand_yaml(imported))
     if refine is not None:
-        imported.grasps = refine_postures(folder, guesses, refine, progress)
+        imported.grasps = refine_postures(folder, guesses, refine, progress,
+                                          alternatives(frame))
         with atomic_output(target) as tmp:
             tmp.write_text(hand_yaml(imported))
     hand = load_hand(folder)  # what `hands check` reads: refused here if it does not load
