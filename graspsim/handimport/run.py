@@ -62,6 +62,7 @@ def import_hand(urdf: str | Path, folder: str | Path, name: str | None = None,
     _refuse_overwrite(folder, force)
     check_structure(urdf)
     model = flatten_mimics(resolve_meshes(read_urdf(urdf)))
+    read_tree(model)  # no fingers, bad mimics: refused before anything is written
     name = name or folder.name
     folder.mkdir(parents=True, exist_ok=True)
     prepared, counts = prepare_shapes(model, collision, folder)

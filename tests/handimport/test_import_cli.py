@@ -140,3 +140,12 @@ def test_approach_overrides_round_trip_through_hand_yaml(tmp_path):
     assert "approach: {flip: true, tilt: 17.19}" in text
     hand = load_hand(tmp_path)
     assert hand.grasps["power"].approach == {"flip": True, "tilt": pytest.approx(0.3, abs=1e-4)}
+
+
+def test_a_hand_without_fingers_writes_nothing(tmp_path, capsys):
+    path = tmp_path / "stick.urdf"
+    path.write_text('<robot name="s"><link name="a"/><link name="b"/><joint name="f" '
+                    'type="fixed"><parent link="a"/><child link="b"/></joint></robot>')
+    assert main(["hands", "import", str(path), "-o", str(tmp_path / "out"), "--no-search"]) == 2
+    assert "stick.urdf: joint: no fingers found" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
