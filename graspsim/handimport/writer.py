@@ -71,8 +71,9 @@ def hand_yaml(h: ImportedHand) -> str:
         "# field and run `graspsim hands check` on this folder).",
         "# Not inferred:",
         "# - grasps.*.approach offset: where the object sits in the palm frame comes from the",
-        "#   planner's default rules (graspsim.sim.planner.APPROACH); only a flip, a tilt or a",
-        "#   hook from below are tried, and kept where they hold more often",
+        "#   planner's default rules (graspsim.sim.planner.APPROACH); only a flip, a tilt, a",
+        "#   hook from below or a key pinch across the thin side are tried, and kept where",
+        "#   they hold more often (see each grasp's comment)",
         "# - joint efforts, masses and inertias: as the URDF gives them",
     ]
     lines += [f"# - {n}" for n in notes]
