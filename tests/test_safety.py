@@ -18,6 +18,42 @@ from graspsim.safety import OutputError, claim_output
 
 GRASPSIM = [sys.executable, "-m", "graspsim"]
 RERUN = Path(sys.executable).parent / "rerun"
+#: ``python -c`` code: the CLI with ``module`` ``Class.method`` held after N calls (at the
+#: start of the next call, "held" is flushed on stdout, then a sleep the test's signal
+#: interrupts), so a test synchronised on that line signals a command that cannot have
+#: finished, however loaded the machine is. Arguments: module, Class.method, N, then the
+#: graspsim command line.
+HELD = """
+import importlib, sys, time
+module, attr, after = sys.argv[1], sys.argv[2], int(sys.argv[3])
+owner, name = attr.split(".")
+cls = getattr(importlib.import_module(module), owner)
+real, calls = getattr(cls, name), [0]
+def held(self, *args, **kwargs):
+    if calls[0] == after:
+        print("held", flush=True)
+        while True:
+            time.sleep(0.05)
+    calls[0] += 1
+    return real(self, *args, **kwargs)
+setattr(cls, name, held)
+from graspsim.cli import main
+sys.exit(main(sys.argv[4:]))
+"""
+
+
+def _held(where: str, after: int, argv: list[str]) -> subprocess.Popen:
+    module, attr = where.split(":")
+    return subprocess.Popen([sys.executable, "-c", HELD, module, attr, str(after), *argv],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_held(proc: subprocess.Popen) -> None:
+    """Block until the held command says so (pytest's timeout guards a hang)."""
+    line = proc.stdout.readline()
+    if line.strip() != "held":
+        _, err = proc.communicate()
+        raise AssertionError(f"ended (rc {proc.returncode}) before it was held: {line}{err}")
 
 
 def _wait_for(predicate, proc: subprocess.Popen, what: str, limit_s: float = 240.0) -> None:
@@ -123,18 +159,17 @@ def test_cli_numbers_refused_in_one_line(capsys):
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
 def test_demo_killed_keeps_results_and_a_valid_rrd(tmp_path, sig):
     out = tmp_path / "demo"
-    proc = subprocess.Popen([*GRASPSIM, "demo", "--out", str(out), "--hands", "bh3",
-                             "--per-type", "3", "--quiet"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    # held after its first results row: the signal lands in a demo that has not finished
+    proc = _held("graspsim.pipeline.report:ResultsWriter.on_trial", 1,
+                 ["demo", "--out", str(out), "--hands", "bh3", "--per-type", "3", "--quiet"])
     try:
-        # a second writer on the same folder fails at once, and says why (checked while the
-        # first is still starting, so the first cannot finish before the signal below)
+        # a second writer on the same folder fails at once, and says why
         _wait_for(lambda: (out / ".graspsim.lock").exists(), proc, "the output lock")
         second = subprocess.run([*GRASPSIM, "demo", "--out", str(out), "--force", "--quiet"],
                                 capture_output=True, text=True, timeout=120)
         assert second.returncode == 2 and "is writing it" in second.stderr
         assert second.stderr.count("\n") == 1
-        _wait_for(lambda: len(_rows(out / "results.csv")) >= 1, proc, "a first results row")
+        _wait_held(proc)
         proc.send_signal(sig)
         _, err = proc.communicate(timeout=120)
     finally:
@@ -238,12 +273,11 @@ def test_two_sigterms_5_ms_apart_leave_no_lock_and_no_traceback(tmp_path):
     spec.write_text("name: sig\nhands: [bh3]\nobjects: [can_66]\ngrasp_types: [cylindrical]\n"
                     "seeds: 40\n")
     out = tmp_path / "res"
-    proc = subprocess.Popen([*GRASPSIM, "experiment", "run", str(spec), "-o", str(out),
-                             "--quiet"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    # held after its first committed chunk, inside the run (not while the folder opens)
+    proc = _held("graspsim.experiments.store:ResultsStore.commit", 1,
+                 ["experiment", "run", str(spec), "-o", str(out), "--quiet"])
     try:
-        _wait_for(lambda: (out / ".lock").exists(), proc, "the results folder's lock")
-        time.sleep(0.5)  # the workers run their first chunk
+        _wait_held(proc)
         proc.send_signal(signal.SIGTERM)
         time.sleep(0.005)
         proc.send_signal(signal.SIGTERM)
@@ -253,6 +287,7 @@ def test_two_sigterms_5_ms_apart_leave_no_lock_and_no_traceback(tmp_path):
             proc.kill()
     assert proc.returncode == 143, err
     assert "Traceback" not in err and "interrupted by SIGTERM" in err, err
+    assert "run the same command again" in err  # stopped before the end: the rest is to run
     assert not (out / ".lock").exists()
 
 

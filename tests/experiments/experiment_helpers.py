@@ -23,3 +23,51 @@ def stable(frame):
     """Rows without the columns that vary between runs, sorted by key."""
     return (frame.drop(columns=[c for c in VOLATILE if c in frame])
             .sort_values("key").reset_index(drop=True))
+
+
+#: ``python -c`` code running the CLI with the results store held after N commits
+#: (``GRASPSIM_TEST_HOLD_AFTER``): when the run is about to commit its next chunk (the N
+#: parts on disk and counted), a line "held after N parts" is flushed on stdout and the run
+#: waits, in a sleep the signal interrupts, until the test signals or kills it. A test
+#: synchronised on that line cannot race the run's end: the run has exactly N parts when the
+#: signal lands, however loaded the machine is.
+HELD = """
+import os, sys, time
+from graspsim.experiments import store
+{prelude}
+_after = int(os.environ["GRASPSIM_TEST_HOLD_AFTER"])
+_commit, _done = store.ResultsStore.commit, [0]
+def commit(self, rows):
+    if _done[0] == _after:
+        print(f"held after {{_after}} parts", flush=True)
+        while True:
+            time.sleep(0.05)
+    _commit(self, rows)
+    _done[0] += 1
+store.ResultsStore.commit = commit
+from graspsim.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def start_held(spec: Path, out: Path, after: int, jobs: int = 1, prelude: str = ""):
+    """``experiment run`` in its own session, held after ``after`` committed parts."""
+    import os
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-c", HELD.format(prelude=prelude), "experiment", "run", str(spec),
+           "-o", str(out), "--jobs", str(jobs), "--chunk", "1", "--quiet"]
+    env = {**os.environ, "GRASPSIM_TEST_HOLD_AFTER": str(after)}
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, env=env)
+
+
+def wait_held(proc) -> None:
+    """Block until the held run says it is held (pytest's timeout guards a hang); fail with
+    its stderr if it ended first."""
+    line = proc.stdout.readline()
+    if not line.startswith("held after"):
+        _, err = proc.communicate()
+        raise AssertionError(f"the run ended (rc {proc.returncode}) before it was held: "
+                             f"{line}{err}")

@@ -1,46 +1,41 @@
-"""Crash safety with real processes: kill -9 loses only trials in flight; a re-run finishes."""
+"""Crash safety with real processes: kill -9 loses only trials in flight; a re-run finishes.
+
+The runs are held after a known number of committed parts (experiment_helpers.HELD) and
+signalled then, so the outcome does not depend on how fast the machine runs the trials.
+"""
 
 import os
 import signal
 import subprocess
-import sys
-import time
 
 import pyarrow.parquet as pq
-from experiment_helpers import stable
+from experiment_helpers import stable, start_held, wait_held
 
 from graspsim.experiments.runner import run_experiment
 from graspsim.experiments.spec import expand, load_experiment
 from graspsim.experiments.store import read_results
 
 
-def _start(spec, out):
-    cmd = [sys.executable, "-m", "graspsim", "experiment", "run", str(spec), "-o", str(out),
-           "--jobs", "1", "--chunk", "1", "--quiet"]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
-
-
-def _wait_for_parts(proc, out, n, timeout=240.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if len(list(out.glob("part-*.parquet"))) >= n:
-            return
-        assert proc.poll() is None, proc.communicate()
-        time.sleep(0.05)
-    raise AssertionError(f"no {n} parts within {timeout} s")
+def _end(proc) -> None:
+    """Never leave a run behind (a failed assertion, pytest's timeout)."""
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
 
 
 def test_kill_9_then_rerun_finishes_without_redoing_stored_trials(spec_file, tmp_path):
     spec = spec_file(seeds=5)
     out = tmp_path / "r"
-    proc = _start(spec, out)
-    _wait_for_parts(proc, out, 2)
-    os.killpg(proc.pid, signal.SIGKILL)  # the run and its worker, no chance to clean up
-    proc.wait()
+    proc = start_held(spec, out, after=2)
+    try:
+        wait_held(proc)
+        os.killpg(proc.pid, signal.SIGKILL)  # the run and its worker, no chance to clean up
+        proc.wait()
+    finally:
+        _end(proc)
     assert proc.returncode == -signal.SIGKILL
     kept = {p.name: pq.read_table(p) for p in out.glob("part-*.parquet")}
-    assert 2 <= len(kept) < 5
+    assert len(kept) == 2
     assert (out / ".lock").exists()  # left behind by the killed writer: a stale lock
     summary = run_experiment(load_experiment(spec), out, quiet=True)
     assert summary.skipped == len(kept) and summary.ran == 5 - len(kept)
@@ -57,14 +52,17 @@ def test_kill_9_then_rerun_finishes_without_redoing_stored_trials(spec_file, tmp
 def test_sigterm_ends_cleanly_and_says_what_was_kept(spec_file, tmp_path):
     spec = spec_file(seeds=5)
     out = tmp_path / "r"
-    proc = _start(spec, out)
-    _wait_for_parts(proc, out, 1)
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 128 + signal.SIGTERM
-    stored = len(read_results(out))
-    assert "interrupted by SIGTERM" in err and f"{stored}/5 in {out}" in err
-    assert "run the same command again" in err
+    proc = start_held(spec, out, after=1)
+    try:
+        wait_held(proc)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate()
+    finally:
+        _end(proc)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert len(read_results(out)) == 1  # the committed part; the chunks in flight are not
+    assert "interrupted by SIGTERM" in err and f"1/5 in {out}" in err
+    assert "run the same command again to finish the other 4" in err
     assert not (out / ".lock").exists()
     children = subprocess.run(["pgrep", "-s", str(proc.pid)], capture_output=True, text=True)
     assert children.stdout.strip() == ""  # no worker left running
