@@ -25,40 +25,44 @@ def stable(frame):
             .sort_values("key").reset_index(drop=True))
 
 
-#: ``python -c`` code running the CLI with the results store held after N commits
-#: (``GRASPSIM_TEST_HOLD_AFTER``): when the run is about to commit its next chunk (the N
-#: parts on disk and counted), a line "held after N parts" is flushed on stdout and the run
-#: waits, in a sleep the signal interrupts, until the test signals or kills it. A test
-#: synchronised on that line cannot race the run's end: the run has exactly N parts when the
-#: signal lands, however loaded the machine is.
+#: ``python -c`` code running the CLI with one method held after N calls (``GRASPSIM_TEST_HOLD``
+#: = ``module:Class.method:N``; by default the results store's commit): at the start of the
+#: next call (the N parts on disk and counted) a line "held after N calls" is flushed on
+#: stdout and the process waits, in a sleep a signal interrupts, until the test signals or
+#: kills it. A test synchronised on that line cannot race the run's end: the run has exactly
+#: N parts (or planned cases) when the signal lands, however loaded the machine is.
 HELD = """
-import os, sys, time
-from graspsim.experiments import store
+import importlib, os, sys, time
 {prelude}
-_after = int(os.environ["GRASPSIM_TEST_HOLD_AFTER"])
-_commit, _done = store.ResultsStore.commit, [0]
-def commit(self, rows):
-    if _done[0] == _after:
-        print(f"held after {{_after}} parts", flush=True)
+_module, _attr, _after = os.environ["GRASPSIM_TEST_HOLD"].split(":")
+_owner, _name = _attr.split(".")
+_cls = getattr(importlib.import_module(_module), _owner)
+_real, _calls = getattr(_cls, _name), [0]
+def _held(self, *args, **kwargs):
+    if _calls[0] == int(_after):
+        print(f"held after {{_after}} calls", flush=True)
         while True:
             time.sleep(0.05)
-    _commit(self, rows)
-    _done[0] += 1
-store.ResultsStore.commit = commit
+    _calls[0] += 1
+    return _real(self, *args, **kwargs)
+setattr(_cls, _name, _held)
 from graspsim.cli import main
 sys.exit(main(sys.argv[1:]))
 """
+COMMIT = "graspsim.experiments.store:ResultsStore.commit"
 
 
-def start_held(spec: Path, out: Path, after: int, jobs: int = 1, prelude: str = ""):
-    """``experiment run`` in its own session, held after ``after`` committed parts."""
+def start_held(spec: Path, out: Path, after: int, jobs: int = 1, prelude: str = "",
+               where: str = COMMIT):
+    """``experiment run`` in its own session, held after ``after`` calls of ``where``
+    (``module:Class.method``; a method the pool's workers run is held in each worker)."""
     import os
     import subprocess
     import sys
 
     cmd = [sys.executable, "-c", HELD.format(prelude=prelude), "experiment", "run", str(spec),
            "-o", str(out), "--jobs", str(jobs), "--chunk", "1", "--quiet"]
-    env = {**os.environ, "GRASPSIM_TEST_HOLD_AFTER": str(after)}
+    env = {**os.environ, "GRASPSIM_TEST_HOLD": f"{where}:{after}"}
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, env=env)
 

@@ -4,11 +4,9 @@ import json
 import os
 import shlex
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
+from experiment_helpers import start_held, wait_held
 
 from graspsim.cli import main
 from graspsim.errors import SpecError
@@ -112,22 +110,17 @@ def test_planning_resumes_after_kill_without_replanning_finished_cases(spec_file
     path = spec_file(objects=["can_66", "bottle_60", "box_70"], grasp_types=["power"],
                      seeds=1, plan="search", search={**TINY, "budget": 16})
     out = tmp_path / "r"
-    cmd = [sys.executable, "-m", "graspsim", "experiment", "run", str(path), "-o", str(out),
-           "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    # one worker, held as it starts its second case: exactly one case is planned when killed
+    proc = start_held(path, out, after=1, where="graspsim.experiments.planning:PlanChunk.run")
     plans = out / "_plans"
     try:
-        deadline = time.monotonic() + 240
-        while not list(plans.glob("*.json")):  # synchronised on what the run has written
-            assert proc.poll() is None, "the run ended before planning one case"
-            assert time.monotonic() < deadline
-            time.sleep(0.05)
+        wait_held(proc)
     finally:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
     kept = {p.name: p.stat().st_mtime_ns for p in plans.glob("*.json")}
-    assert 1 <= len(kept) < 3
+    assert len(kept) == 1
     summary = run_experiment(load_experiment(path), out, quiet=True)
     assert summary.planned == 3 - len(kept)
     assert {p.name: p.stat().st_mtime_ns for p in plans.glob("*.json") if p.name in kept} == kept

@@ -41,7 +41,8 @@ def rows_per_entity(path: Path) -> Counter:
     return out
 
 
-def wait_for_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> None:
+def wait_for_port(port: int, proc: subprocess.Popen, timeout: float = 120.0) -> None:
+    """Poll until something listens on ``port`` (the deadline only guards against a hang)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         assert proc.poll() is None, proc.stderr.read().decode(errors="replace")
@@ -74,7 +75,7 @@ def stop(proc: subprocess.Popen) -> None:
     """Ctrl-C the receiver: it finishes its file and exits."""
     proc.send_signal(signal.SIGINT)
     try:
-        proc.wait(timeout=20)
+        proc.wait(timeout=120)  # a hang guard: a loaded machine may take long to write
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()

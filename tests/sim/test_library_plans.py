@@ -10,8 +10,19 @@ from graspsim.sim.request import TrialRequest, TrialRunner, trial_in
 from graspsim.sim.world import World
 
 
+def _outcome(r):
+    return r.success, r.reason, r.lift_displacement, r.lift_rotation
+
+
 def test_sah_pen_cap_chuck_plan_holds_nine_of_ten_seeds():
-    """Before issue 12 no SAH chuck held (rule plan: 0/10); the shipped plan holds >= 9/10."""
+    """Before issue 12 no SAH chuck held (rule plan: 0/10); the shipped plan holds 10/10.
+
+    The figure is deterministic (same seeds, same results: checked below in a second world,
+    seeds in another order, after a rule trial; also the same with PYTHONHASHSEED, BLAS
+    thread counts and one CPU, measured), so it is asserted exactly: 9/10 would pass the
+    acceptance figure but means the grip or the plan changed (a finger's grip force not
+    shared between its contact points gives 9/10).
+    """
     hand, obj = load_hand("sah"), load_object("pen_cap")
     record = load_plan(plan_path(hand, "pen_cap", "chuck"), hand)
     plan = record.to_plan(obj.rest_pose)
@@ -20,9 +31,15 @@ def test_sah_pen_cap_chuck_plan_holds_nine_of_ten_seeds():
         world.add_object(obj)
         planned = [trial_in(world, "chuck", plan, seed=s) for s in range(10)]
         rule = [trial_in(world, "chuck", "rule", seed=s) for s in range(3)]
-    assert sum(r.success for r in planned) >= 9, [r.reason for r in planned]
+    with World() as world:  # a fresh world, another order, after another plan's trial
+        world.add_hand(hand)
+        world.add_object(obj)
+        trial_in(world, "chuck", "rule", seed=5)
+        again = {s: trial_in(world, "chuck", plan, seed=s) for s in (7, 3, 0)}
+    assert {s: _outcome(r) for s, r in again.items()} == {s: _outcome(planned[s]) for s in again}
+    assert sum(r.success for r in planned) == 10, [r.reason for r in planned]
     assert not any(r.success for r in rule)  # the negative control: the rule's pose fails
-    assert all(r.lift_displacement < 0.02 for r in planned if r.success)
+    assert max(r.lift_displacement for r in planned) < 0.01  # measured 6.4 mm at worst
 
 
 def test_trial_runner_and_cli_use_the_shipped_plan(tmp_path, capsys):
