@@ -49,8 +49,8 @@ M = Mutation
 TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
                "tests/sim/test_trial.py")
 REPORT_TESTS = ("tests/experiments/test_report.py",)
-STORE_TESTS = ("tests/experiments/test_run.py", "tests/experiments/test_store_integrity.py",
-               "tests/experiments/test_resume_grow.py")
+STORE_TESTS = ("tests/experiments/test_row_units.py", "tests/experiments/test_store_integrity.py",
+               "tests/experiments/test_run.py", "tests/experiments/test_resume_grow.py")
 SAFETY_TESTS = ("tests/test_safety.py",)
 READER_TESTS = ("tests/glove/test_raw_range.py", "tests/glove/test_block_reader.py",
                 "tests/glove/test_glove_recordings.py")

@@ -221,20 +221,23 @@ def test_record_killed_keeps_every_frame(tmp_path):
         emu.wait(timeout=10)
 
 
-def test_a_signal_while_outputs_close_is_held_until_they_are_closed():
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
+def test_a_signal_while_outputs_close_is_held_until_they_are_closed(sig):
+    """Ctrl-C (SIGINT), SIGTERM or SIGHUP while outputs close is noted, not raised."""
     import os
 
     from graspsim.safety import interrupt_signals, interrupts_deferred, signal_name
 
     with interrupt_signals():
-        before = signal.getsignal(signal.SIGTERM)
+        before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
         with interrupts_deferred() as late:
-            os.kill(os.getpid(), signal.SIGTERM)  # delivered here: noted, not raised
+            os.kill(os.getpid(), sig)  # delivered here: noted, not raised
             os.kill(os.getpid(), signal.SIGHUP)  # a second one changes nothing
             closed = True
-        assert closed and len(late) == 1 and signal_name(late[0]) == "SIGTERM"
+        assert closed and len(late) == 1 and signal_name(late[0]) == signal.Signals(sig).name
         assert isinstance(late[0], KeyboardInterrupt)
-        assert signal.getsignal(signal.SIGTERM) is before  # the handlers are back
+        # the handlers are back
+        assert {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)} == before
 
 
 # ------------------------------------------------------------------ issue 22

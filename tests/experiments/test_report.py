@@ -8,7 +8,7 @@ from graspsim.errors import GraspSimError
 from graspsim.experiments.report import wilson_interval, write_report
 from graspsim.experiments.runner import manifest, run_experiment
 from graspsim.experiments.spec import expand, load_experiment
-from graspsim.experiments.store import ResultsStore, key_columns, not_supported_row
+from graspsim.experiments.store import ResultsStore, failed_row, key_columns, not_supported_row
 from graspsim.seeds import trial_seed
 
 
@@ -36,6 +36,9 @@ def _fake_results(folder, spec, outcomes):
         verdict = outcomes(key)
         if verdict == "not_supported":
             rows.append(not_supported_row(key, seed, ctx))
+            continue
+        if verdict == "error":
+            rows.append(failed_row(key, seed, ctx, "RuntimeError: the world diverged"))
             continue
         rows.append({**key_columns(key, seed, ctx), "status": "ok", "success": verdict == "ok",
                      "reason": "" if verdict == "ok" else verdict, "epsilon": 0.05,
@@ -78,6 +81,28 @@ def test_report_tables_plots_and_ranking(spec_file, tmp_path):
     with pytest.raises(GraspSimError, match="--force"):
         write_report(tmp_path / "r", tmp_path / "rep")
     write_report(tmp_path / "r", tmp_path / "rep", force=True)
+
+
+def test_failed_rows_stay_out_of_the_rates_and_overlapping_ranks_are_said(spec_file, tmp_path):
+    """A trial that raised is not a grasp that slipped: 6 held, 2 slipped and 2 errors is
+    6/8 (75 %), not 6/10; the two hands' intervals overlap, and the report says so."""
+    spec = load_experiment(spec_file(hands=["bh3", "sah"], seeds=10))
+
+    def outcomes(key):
+        if key.hand == "bh3":
+            return ("ok",) * 6 + ("error", "error") + ("slipped_in_lift",) * 2
+        return ("ok",) * 5 + ("slipped_in_lift",) * 5
+
+    _fake_results(tmp_path / "r", spec, lambda k: outcomes(k)[k.seed_index])
+    report = write_report(tmp_path / "r", tmp_path / "rep")
+    md = (tmp_path / "rep" / "report.md").read_text()
+    bh3, sah = report.by_hand_type["bh3"]["cylindrical"], report.by_hand_type["sah"]["cylindrical"]
+    assert (bh3.successes, bh3.n, sah.successes, sah.n) == (6, 8, 5, 10)
+    lo, hi = wilson_interval(6, 8)
+    assert f"75 % [{100 * lo:.0f}, {100 * hi:.0f}] n=8" in md and "50 % [" in md
+    assert "2 failed with an error" in md
+    assert [h for h, _ in report.ranking] == ["bh3", "sah"]
+    assert "intervals overlap" in md and "non-overlapping" not in md
 
 
 def test_rrd_failures_rerun_the_stored_failure(spec_file, tmp_path):

@@ -35,6 +35,21 @@ def test_out_of_range_csv_is_refused_with_line_and_column(tmp_path, value):
     assert rec.values[13, 4] == value
 
 
+def test_a_long_recording_is_checked_to_its_last_row(tmp_path):
+    """The reader works in blocks of rows: a bad value deep in a 10 000-frame take (third
+    block) is refused at its own line, like one in the first rows."""
+    rows = np.full((10_000, 22), 100.0)
+    rows[9_000, 1] = 300.0
+    rec = Recording(np.arange(10_000) / 100, rows, CYBERGLOVE22_CHANNELS, "raw", "cyberglove22",
+                    100.0)
+    path = write_recording(rec, tmp_path / "long.csv")
+    lines = path.read_text().splitlines()
+    line = next(i for i, t in enumerate(lines, 1) if t.startswith("90.0,") or t.startswith("90,"))
+    with pytest.raises(RecordingError, match=rf"long\.csv:{line}: column 3 \(thumb\.mcp\): raw "
+                       rf"value 300 outside"):
+        read_recording(path)
+
+
 def test_in_range_and_declared_range_are_accepted(tmp_path):
     assert read_recording(_csv(tmp_path, 255)).values[13, 4] == 255
     rec = read_recording(_csv(tmp_path, 1000, "# raw_range: 0 1023"))
