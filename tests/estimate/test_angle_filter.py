@@ -54,3 +54,36 @@ def test_run_replay_with_a_filter_fitted_from_the_subjects_calibration_session(c
                  "--filter-session", str(s02 / "calibration.csv")]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["grasps"] == 1 and report["rows"][0]["recognised"] == "cylindrical"
+
+
+def _calibration_in(units: str):
+    rng = np.random.default_rng(1)
+    subject = sy.make_subject("k", rng)
+    rec = sy.synthesize_calibration(subject, rng, rate_hz=50.0)
+    cal = subject.sensor.true_calibration()
+    angles = cal.apply(rec.values, rec.channels)
+    values = np.rad2deg(angles) if units == "deg" else angles
+    return type(rec)(rec.times, values, rec.channels, units, rec.layout, rec.rate_hz,
+                     rec.labels, rec.phases, {}, f"cal-{units}.csv"), cal
+
+
+def test_a_calibration_session_in_degrees_fits_the_same_filter_as_in_radians():
+    rad, cal = _calibration_in("rad")
+    deg, _ = _calibration_in("deg")
+    a, b = fit_from_calibration(rad, cal), fit_from_calibration(deg, cal)
+    assert np.allclose(a.R, b.R, rtol=1e-6) and np.allclose(a.K, b.K, rtol=1e-5, atol=1e-9)
+
+
+def test_the_filtered_stream_starts_at_the_first_reading_not_at_zero():
+    """A filter started from zero angles would swing in from a flat hand over its first
+    frames; it starts from the glove's first posture instead."""
+    rng = np.random.default_rng(3)
+    t = np.arange(2000) / 100.0
+    truth = np.column_stack([0.8 + 0.1 * np.sin(0.7 * t), 1.1 + 0.1 * np.cos(0.4 * t)])
+    noisy = truth + rng.normal(0, 0.01, truth.shape)
+    model = fit_angle_kalman(noisy, (t % 4) < 1.5, lags=3)
+    frames = [GloveFrame(float(x), i, v, ("a", "b")) for i, (x, v) in enumerate(
+        zip(t[:20], noisy[:20], strict=True))]
+    out = np.array([f.values for f in filtered(iter(frames), model)])
+    assert np.array_equal(out[0], noisy[0])
+    assert np.abs(out - truth[:20]).max() < 0.05  # 5 noise sigmas, never near zero
