@@ -51,6 +51,19 @@ def test_symmetry_read_from_the_shape():
     assert symmetry_of_parts(spheres).kind == "axis"  # a dumbbell along z
 
 
+def test_a_t_handle_turning_about_its_stem_has_turned():
+    """Two round parts on crossed axes (a T handle) are no body of revolution: a turn about
+    the stem counts in full against the rotation limit."""
+    stem = Geometry("cylinder", (0, 0, 0), (0, 0, 0), radius=0.01, length=0.1)
+    bar = Geometry("cylinder", (0, 0, 0.05), (np.pi / 2, 0, 0), radius=0.008, length=0.08)
+    tee = symmetry_of_parts([stem, bar])
+    assert tee == NO_SYMMETRY
+    turn = Rotation.from_euler("z", 30, degrees=True).as_matrix()
+    assert np.degrees(counted_rotation(turn, tee)) == pytest.approx(30.0)
+    tilted = Geometry("cylinder", (0, 0, 0.05), (0.3, 0, 0), radius=0.008, length=0.08)
+    assert symmetry_of_parts([stem, tilted]) == NO_SYMMETRY
+
+
 def test_a_ball_spinning_in_place_has_not_moved():
     """A bead spun about z on the table turns far past 15 degrees but stays put: with its
     symmetry it counts as not rotated; without, as rotated."""
