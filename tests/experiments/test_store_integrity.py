@@ -172,6 +172,33 @@ def test_duplicate_keys_are_read_once_with_a_note_and_removed_by_run(spec_file, 
     assert sorted(keys) == sorted(set(keys)) and len(keys) == 2
 
 
+def test_of_a_key_stored_ok_and_failed_the_ok_row_is_kept(spec_file, tmp_path):
+    """A key stored twice, once failed (an earlier run's error) and once ok (its retry, the
+    failed row not yet retired when the run was killed): a resume keeps the ok trial,
+    whichever part is read first, and neither retries nor reruns it. (read_results before
+    that resume reads the first stored copy, here the failed one, and says a key is stored
+    twice.)"""
+    import pyarrow as pa
+
+    out = tmp_path / "r"
+    path = spec_file(seeds=1)
+    _run(path, out)
+    (good,) = parts(out)
+    table = pq.read_table(good)
+    status = table.schema.get_field_index("status")
+    success = table.schema.get_field_index("success")
+    failed = table.set_column(status, "status", pa.array(["failed"]))
+    failed = failed.set_column(success, "success", pa.array([False]))
+    pq.write_table(failed.replace_schema_metadata(table.schema.metadata),
+                   out / "part-000000-1.parquet")  # read before the ok part
+    notes = []
+    assert len(read_results(out, notes=notes)) == 1 and "stored twice" in notes[0]
+    summary = _run(path, out)
+    assert summary.ran == 0 and summary.retried == 0 and "duplicate" in summary.text()
+    frame = read_results(out)
+    assert list(frame["status"]) == ["ok"] and bool(frame["success"].iloc[0])
+
+
 def test_a_stored_key_is_never_written_again(spec_file, tmp_path):
     from graspsim.experiments.runner import manifest
     from graspsim.experiments.store import ResultsStore, failed_row
