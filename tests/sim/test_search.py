@@ -294,3 +294,20 @@ def test_a_hand_starting_inside_the_object_is_rejected_for_it(hand, obj, grasp):
         (candidate,) = scorer.evaluate(np.zeros((1, scorer.dims)))
     assert candidate.reason == REJECT_START_OBJECT and candidate.plan is None
     assert candidate.score == float("-inf")
+
+
+def test_the_cross_entropy_steps_find_more_grasps_than_sampling_the_same_budget(sah_pen):
+    """The search narrows onto poses the hand can close on: at the same budget (192) its
+    batches of 24 yield well over 1.5x the accepted candidates of one batch of 192 drawn
+    around the prior (measured 97/40, 111/37, 154/46 for seeds 0-2), and a best score at
+    least as high."""
+    for seed in (0, 1, 2):
+        found = []
+        for population in (24, 192):
+            cfg = SearchConfig(budget=192, population=population)
+            ranked = cross_entropy(stage1_scorer(sah_pen, "chuck", cfg),
+                                   np.random.default_rng(seed))
+            found.append([c.score for c in ranked if c.reason is None and c.source == "search"])
+        stepped, sampled = found
+        assert len(stepped) > 1.5 * len(sampled), (seed, len(stepped), len(sampled))
+        assert max(stepped) >= max(sampled) - 0.01, seed
