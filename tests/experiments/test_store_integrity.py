@@ -113,6 +113,29 @@ def test_a_part_copied_from_another_spec_is_refused_naming_it(spec_file, tmp_pat
     assert _run(path, mine).ran == 0 and len(read_results(mine)) == 2
 
 
+def test_a_part_merged_with_another_experiments_rows_is_refused(spec_file, tmp_path, capsys):
+    """Rows merged into one part with pyarrow (concat_tables keeps the first table's
+    metadata: ours) still carry their own experiment hash: the part is refused, named."""
+    import pyarrow as pa
+
+    mine, other = tmp_path / "mine", tmp_path / "other"
+    path = spec_file(seeds=2)
+    _run(path, mine)
+    (tmp_path / "o").mkdir()
+    _run(write_spec(tmp_path / "o", seeds=2, trial={"accel": 200.0}), other)
+    ours, theirs = pq.read_table(parts(mine)[0]), pq.read_table(parts(other)[0])
+    merged = pa.concat_tables([ours.slice(0, 1), theirs.slice(1, 1)])
+    assert merged.schema.metadata == ours.schema.metadata
+    for part in parts(mine):
+        part.unlink()
+    stray = mine / "part-000009-1.parquet"
+    pq.write_table(merged, stray)
+    line = refusal(capsys, ["experiment", "run", str(path), "-o", str(mine), "--quiet"])
+    assert str(stray) in line and "another experiment" in line
+    line = refusal(capsys, ["experiment", "report", str(mine), "-o", str(tmp_path / "rep")])
+    assert str(stray) in line
+
+
 def test_a_part_with_keys_the_spec_does_not_list_is_refused(spec_file, tmp_path):
     out = tmp_path / "r"
     _run(spec_file(seeds=3), out)
