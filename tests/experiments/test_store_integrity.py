@@ -86,6 +86,20 @@ def test_an_edited_object_file_is_refused_naming_it(spec_file, tmp_path):
         _run(path, out)
 
 
+def test_an_edited_collision_mesh_in_a_subfolder_is_refused_naming_it(spec_file, tmp_path):
+    """The physics reads bottle_60's collision/part_00.obj: editing it changes the stored
+    trials as much as editing object.yaml does."""
+    obj = tmp_path / "bottle"
+    shutil.copytree(graspsim.assets.data_dir("objects") / "bottle_60", obj)
+    path = spec_file(objects=[str(obj)], seeds=1)
+    out = tmp_path / "r"
+    _run(path, out)
+    mesh = obj / "collision" / "part_00.obj"
+    mesh.write_text(mesh.read_text() + "# re-exported\n")
+    with pytest.raises(GraspSimError, match=str(mesh)):
+        _run(path, out)
+
+
 def test_another_graspsim_version_is_refused(spec_file, tmp_path, monkeypatch):
     out = tmp_path / "r"
     _run(spec_file(seeds=1), out)
