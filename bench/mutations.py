@@ -54,6 +54,7 @@ STORE_TESTS = ("tests/experiments/test_row_units.py", "tests/experiments/test_st
 SAFETY_TESTS = ("tests/test_safety.py",)
 READER_TESTS = ("tests/glove/test_raw_range.py", "tests/glove/test_block_reader.py",
                 "tests/glove/test_glove_recordings.py")
+LOADING_TESTS = ("tests/glove/test_calibration_lookup.py", "tests/pipeline/test_pipeline.py")
 STRETCH_TESTS = ("tests/glove/test_stretch_protocol.py",)
 ESTIMATE_TESTS = ("tests/estimate/test_angle_filter.py",
                   "tests/estimate/test_stretch_estimation.py")
@@ -352,6 +353,14 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("reader-range-line-is-row-in-block", "graspsim/glove/recording_io.py",
       'f"{path}:{lines[r]}", channels[c]', 'f"{path}:{r + 1}", channels[c]',
       READER_TESTS, "an out-of-range value refused at the wrong line"),
+    M("loading-calibration-beside-only", "graspsim/glove/loading.py",
+      "for folder in (p.parent, p.parent.parent, p.parent.parent.parent):",
+      "for folder in (p.parent,):",
+      LOADING_TESTS, "a subject's calibration above its session folders is not found"),
+    M("loading-found-calibration-beats-given", "graspsim/glove/loading.py",
+      "cal_path = Path(calibration_path) if calibration_path else find_calibration(p)",
+      "cal_path = find_calibration(p) or (Path(calibration_path) if calibration_path else None)",
+      LOADING_TESTS, "--calibration ignored when a calibration lies beside the recording"),
     M("loading-degrees-read-as-radians", "graspsim/estimate/angle_filter.py",
       'rec.values if rec.units == "rad" else np.deg2rad(rec.values))',
       "rec.values)",
