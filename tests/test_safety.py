@@ -230,10 +230,13 @@ def test_a_signal_while_outputs_close_is_held_until_they_are_closed(sig):
 
     with interrupt_signals():
         before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
-        with interrupts_deferred() as late:
-            os.kill(os.getpid(), sig)  # delivered here: noted, not raised
-            os.kill(os.getpid(), signal.SIGHUP)  # a second one changes nothing
-            closed = True
+        try:
+            with interrupts_deferred() as late:
+                os.kill(os.getpid(), sig)  # delivered here: noted, not raised
+                os.kill(os.getpid(), signal.SIGHUP)  # a second one changes nothing
+                closed = True
+        except KeyboardInterrupt:  # a failure of this test, not a Ctrl-C of pytest
+            pytest.fail(f"{signal.Signals(sig).name} was raised while the outputs closed")
         assert closed and len(late) == 1 and signal_name(late[0]) == signal.Signals(sig).name
         assert isinstance(late[0], KeyboardInterrupt)
         # the handlers are back
