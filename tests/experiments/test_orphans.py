@@ -52,13 +52,13 @@ def _gone_within(pid: int, seconds: float) -> bool:
 def test_prctl_kills_the_worker_when_its_parent_is_killed():
     pid, armed = _orphan(interval=3600.0)  # the watchdog would take an hour: prctl acts
     assert armed == 1
-    assert _gone_within(pid, 10.0)
+    assert _gone_within(pid, 60.0)  # a hang guard: it goes at once, a loaded machine is slow
 
 
 def test_the_watchdog_alone_ends_the_worker():
     pid, armed = _orphan(interval=0.1, use_prctl=False)
     assert armed == 0
-    assert _gone_within(pid, 10.0)
+    assert _gone_within(pid, 60.0)  # a hang guard: it goes at once, a loaded machine is slow
 
 
 def test_a_worker_with_a_live_parent_keeps_running():

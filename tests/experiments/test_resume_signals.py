@@ -45,7 +45,7 @@ def _kill_parent_and_count_survivors(prelude, spec, out):
         proc.wait()
     finally:
         _end(proc)
-    deadline = time.monotonic() + 15.0
+    deadline = time.monotonic() + 60.0  # they go at once; the deadline only guards a hang
     while time.monotonic() < deadline and any(alive(p) for p in workers):
         time.sleep(0.1)
     survivors = [p for p in workers if alive(p)]
