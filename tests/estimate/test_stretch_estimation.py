@@ -44,6 +44,26 @@ def test_refinement_moves_toward_the_truth_and_shrinks_covariance(population):
     assert np.trace(P_lit) < np.trace(P)
 
 
+def test_refined_bones_of_held_out_subjects_are_nearer_their_true_lengths(population):
+    """Leave one subject out, refine from its refinement poses: on average over two held-out
+    subjects the refined bone lengths are nearer the truth than the initial guess (measured
+    1.74 -> 1.22 mm mean error), and within 3 mm for each (a refinement that forgets the
+    signal model's intercept lands ~25 mm off)."""
+    _, pop = population
+    before, after = [], []
+    for i in range(2):
+        est = StretchEstimator().fit(pop[:i] + pop[i + 1:])
+        session = pop[i].session
+        x0 = est.initial_bones(session)
+        poses = np.isin(np.asarray(session.labels), list(ss.REFINEMENT_POSES))
+        traj, _ = refine.refine(x0, np.diag(est.prior_var_), session.values[poses],
+                                est.likelihood_)
+        before.append(np.abs(x0 - pop[i].bones_mm).mean())
+        after.append(np.abs(traj[-1] - pop[i].bones_mm).mean())
+    assert np.mean(after) < np.mean(before), (before, after)
+    assert max(after) < 3.0, after
+
+
 def test_kalman_recovers_a_known_linear_system():
     rng = np.random.default_rng(0)
     n, d = 3000, 2
