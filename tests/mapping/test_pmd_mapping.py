@@ -51,6 +51,28 @@ def test_pmd_mapping_projects_into_the_box(human):
     assert m.targets(human[0]).names == sah.joint_names
 
 
+def test_postures_beyond_the_recorded_range_land_inside_the_box_on_both_sides(human):
+    """A hand more flexible than the recorded ones (each joint at the recorded minimum or
+    maximum, widened by 0.5 rad): its pmd:3 coordinates leave the 90 % box below and above,
+    and are clipped back on both sides, the same whether the frames come one at a time or
+    as a batch."""
+    sah = load_hand("sah")
+    m = mapping_for(sah, "pmd:3")
+    basis = load_basis(BASIS)
+    lo, hi = basis.box(3)
+    rng = np.random.default_rng(0)
+    wide = np.where(rng.random((400, human.shape[1])) < 0.5, human.min(0) - 0.5,
+                    human.max(0) + 0.5)
+    raw = basis.project(compile_mapping(sah).independent(wide), 3)
+    assert (raw < lo).any() and (raw > hi).any()  # the case this test is about
+    q = m.coordinates(wide)
+    assert np.all(q >= lo - 1e-12) and np.all(q <= hi + 1e-12)
+    inside = np.all((raw >= lo) & (raw <= hi), axis=1)
+    assert np.allclose(q[inside], raw[inside])  # what lies in the box is not moved
+    for i in np.flatnonzero(~inside)[:10]:
+        assert np.allclose(m.independent(wide[i]), m.independent(wide)[i])
+
+
 def test_all_pmds_without_the_box_is_the_direct_mapping(human):
     direct = compile_mapping(load_hand("sah"))
     full = PmdMapping(direct, load_basis(BASIS), 13, box=False)
