@@ -86,6 +86,20 @@ def test_an_edited_object_file_is_refused_naming_it(spec_file, tmp_path):
         _run(path, out)
 
 
+def test_an_edited_collision_mesh_in_a_subfolder_is_refused_naming_it(spec_file, tmp_path):
+    """The physics reads bottle_60's collision/part_00.obj: editing it changes the stored
+    trials as much as editing object.yaml does."""
+    obj = tmp_path / "bottle"
+    shutil.copytree(graspsim.assets.data_dir("objects") / "bottle_60", obj)
+    path = spec_file(objects=[str(obj)], seeds=1)
+    out = tmp_path / "r"
+    _run(path, out)
+    mesh = obj / "collision" / "part_00.obj"
+    mesh.write_text(mesh.read_text() + "# re-exported\n")
+    with pytest.raises(GraspSimError, match=str(mesh)):
+        _run(path, out)
+
+
 def test_another_graspsim_version_is_refused(spec_file, tmp_path, monkeypatch):
     out = tmp_path / "r"
     _run(spec_file(seeds=1), out)
@@ -111,6 +125,29 @@ def test_a_part_copied_from_another_spec_is_refused_naming_it(spec_file, tmp_pat
     assert str(stray) in line
     stray.unlink()
     assert _run(path, mine).ran == 0 and len(read_results(mine)) == 2
+
+
+def test_a_part_merged_with_another_experiments_rows_is_refused(spec_file, tmp_path, capsys):
+    """Rows merged into one part with pyarrow (concat_tables keeps the first table's
+    metadata: ours) still carry their own experiment hash: the part is refused, named."""
+    import pyarrow as pa
+
+    mine, other = tmp_path / "mine", tmp_path / "other"
+    path = spec_file(seeds=2)
+    _run(path, mine)
+    (tmp_path / "o").mkdir()
+    _run(write_spec(tmp_path / "o", seeds=2, trial={"accel": 200.0}), other)
+    ours, theirs = pq.read_table(parts(mine)[0]), pq.read_table(parts(other)[0])
+    merged = pa.concat_tables([ours.slice(0, 1), theirs.slice(1, 1)])
+    assert merged.schema.metadata == ours.schema.metadata
+    for part in parts(mine):
+        part.unlink()
+    stray = mine / "part-000009-1.parquet"
+    pq.write_table(merged, stray)
+    line = refusal(capsys, ["experiment", "run", str(path), "-o", str(mine), "--quiet"])
+    assert str(stray) in line and "another experiment" in line
+    line = refusal(capsys, ["experiment", "report", str(mine), "-o", str(tmp_path / "rep")])
+    assert str(stray) in line
 
 
 def test_a_part_with_keys_the_spec_does_not_list_is_refused(spec_file, tmp_path):
@@ -170,6 +207,33 @@ def test_duplicate_keys_are_read_once_with_a_note_and_removed_by_run(spec_file, 
     assert summary.ran == 0 and "duplicate" in summary.text()
     keys = [k for p in parts(out) for k in pq.read_table(p).column("key").to_pylist()]
     assert sorted(keys) == sorted(set(keys)) and len(keys) == 2
+
+
+def test_of_a_key_stored_ok_and_failed_the_ok_row_is_kept(spec_file, tmp_path):
+    """A key stored twice, once failed (an earlier run's error) and once ok (its retry, the
+    failed row not yet retired when the run was killed): a resume keeps the ok trial,
+    whichever part is read first, and neither retries nor reruns it. (read_results before
+    that resume reads the first stored copy, here the failed one, and says a key is stored
+    twice.)"""
+    import pyarrow as pa
+
+    out = tmp_path / "r"
+    path = spec_file(seeds=1)
+    _run(path, out)
+    (good,) = parts(out)
+    table = pq.read_table(good)
+    status = table.schema.get_field_index("status")
+    success = table.schema.get_field_index("success")
+    failed = table.set_column(status, "status", pa.array(["failed"]))
+    failed = failed.set_column(success, "success", pa.array([False]))
+    pq.write_table(failed.replace_schema_metadata(table.schema.metadata),
+                   out / "part-000000-1.parquet")  # read before the ok part
+    notes = []
+    assert len(read_results(out, notes=notes)) == 1 and "stored twice" in notes[0]
+    summary = _run(path, out)
+    assert summary.ran == 0 and summary.retried == 0 and "duplicate" in summary.text()
+    frame = read_results(out)
+    assert list(frame["status"]) == ["ok"] and bool(frame["success"].iloc[0])
 
 
 def test_a_stored_key_is_never_written_again(spec_file, tmp_path):
