@@ -512,8 +512,9 @@ def read_manifest(root: str | os.PathLike) -> dict:
 def read_results(root: str | os.PathLike, notes: list[str] | None = None):
     """Every stored trial of a results folder as a pandas DataFrame (one row per key).
 
-    A corrupt or foreign part is refused in one line; a key stored twice is read once (the
-    first), and said so: appended to ``notes``, or printed on stderr when none is given.
+    A corrupt or foreign part is refused in one line; a key stored twice is read once (its
+    first ``ok`` copy, as a resumed run keeps it; the first copy when none ran), and said so:
+    appended to ``notes``, or printed on stderr when none is given.
     """
     import pandas as pd
 
@@ -540,11 +541,14 @@ def read_results(root: str | os.PathLike, notes: list[str] | None = None):
     frame = pd.concat(tables, ignore_index=True)
     twice = int(frame["key"].duplicated().sum())
     if twice:
-        text = (f"{root}: {twice} key(s) are stored twice; each is read once (the first "
-                f"stored); 'graspsim experiment run' on this folder removes the copies")
+        text = (f"{root}: {twice} key(s) are stored twice; each is read once (its first "
+                f"copy that ran); 'graspsim experiment run' on this folder removes the copies")
         if notes is None:
             print(f"note: {text}", file=sys.stderr)
         else:
             notes.append(text)
     frame.attrs["store_notes"] = [] if notes is None else list(notes)
-    return frame.drop_duplicates("key", keep="first").reset_index(drop=True)
+    ran_first = frame.assign(_failed=frame["status"] != "ok").sort_values(
+        "_failed", kind="stable")
+    kept = ran_first.drop_duplicates("key", keep="first").sort_index()
+    return kept.drop(columns="_failed").reset_index(drop=True)

@@ -212,9 +212,8 @@ def test_duplicate_keys_are_read_once_with_a_note_and_removed_by_run(spec_file, 
 def test_of_a_key_stored_ok_and_failed_the_ok_row_is_kept(spec_file, tmp_path):
     """A key stored twice, once failed (an earlier run's error) and once ok (its retry, the
     failed row not yet retired when the run was killed): a resume keeps the ok trial,
-    whichever part is read first, and neither retries nor reruns it. (read_results before
-    that resume reads the first stored copy, here the failed one, and says a key is stored
-    twice.)"""
+    whichever part is read first, and neither retries nor reruns it; read_results, before and
+    after that resume, reads the ok copy (a report never counts the failed one)."""
     import pyarrow as pa
 
     out = tmp_path / "r"
@@ -229,7 +228,9 @@ def test_of_a_key_stored_ok_and_failed_the_ok_row_is_kept(spec_file, tmp_path):
     pq.write_table(failed.replace_schema_metadata(table.schema.metadata),
                    out / "part-000000-1.parquet")  # read before the ok part
     notes = []
-    assert len(read_results(out, notes=notes)) == 1 and "stored twice" in notes[0]
+    before = read_results(out, notes=notes)
+    assert len(before) == 1 and "stored twice" in notes[0]
+    assert list(before["status"]) == ["ok"] and bool(before["success"].iloc[0])
     summary = _run(path, out)
     assert summary.ran == 0 and summary.retried == 0 and "duplicate" in summary.text()
     frame = read_results(out)
