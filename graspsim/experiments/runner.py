@@ -201,6 +201,7 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             previous[sig] = signal.signal(sig, stop)
     executor = progress = None
+    stored_before = set(store.rows)
     try:
         todo = [k for k in keys if k.id not in store.rows]
         summary.skipped = len(keys) - len(todo)
@@ -219,6 +220,10 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, jobs: int = 1, backend
                 progress.update(len(rows), summary.failed)
     except Interrupted as exc:
         summary.interrupted = signal.Signals(exc.signum).name
+        # the signal may land between a commit and the counting after it: what this run
+        # kept is what the store now holds that it did not hold before
+        new = [row for key, row in store.rows.items() if key not in stored_before]
+        summary.ran, summary.failed = len(new), sum(r.status == "failed" for r in new)
     finally:
         stopping.append(0)  # from here on a signal no longer interrupts the cleanup
         try:
