@@ -158,9 +158,10 @@ def test_a_spec_value_outside_its_declared_range_is_refused(spec_file, block, wh
 
 
 def test_a_trial_without_force_closure_stores_no_epsilon(spec_file, tmp_path):
-    """Issue 22: epsilon was -1.0 (the quality code's sentinel) where there is none (the
-    shipped bh3 can plan holds with three fingertip contacts and no force closure)."""
-    spec = load_experiment(spec_file(seeds=2, plan="library"))
+    """Issue 22: epsilon was -1.0 (the quality code's sentinel) where there is none (a bh3
+    hook holds the bar on two fingers' inner links, no force closure)."""
+    spec = load_experiment(spec_file(seeds=2, plan="library", objects=["handle_bar"],
+                                     grasp_types=["hook"]))
     run_experiment(spec, tmp_path / "r", quiet=True)
     rows = read_results(tmp_path / "r")
     open_grasps = rows[rows["force_closure"] == False]  # noqa: E712 - contacts, no closure
