@@ -49,6 +49,8 @@ M = Mutation
 TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
                "tests/sim/test_trial.py")
 IMPORT_INFERENCE = ("tests/handimport/test_import_inference.py",)
+DESIGN_TESTS = ("tests/design/test_study.py", "tests/design/test_build.py",
+                "tests/design/test_design_spec.py")
 REPORT_TESTS = ("tests/experiments/test_report.py",)
 STORE_TESTS = ("tests/experiments/test_row_units.py", "tests/experiments/test_store_integrity.py",
                "tests/experiments/test_run.py", "tests/experiments/test_resume_grow.py")
@@ -493,6 +495,24 @@ MUTATIONS += (
     M("stage1-closed-hand-in-table", "graspsim/sim/stage1.py",
       "            if table[j] < 0:\n", "            if table[j] < -1.0:\n",
       SEARCH_TESTS, "a hand that closes into the table is scored"),
+    # -- hand-design study (issue 26) --------------------------------------------------------
+    M("design-penalty-rewards", "graspsim/design/evaluate.py",
+      "    out.pruned = out.objects_run < len(spec.objects)\n    out.score = out.tally.rate - cost",
+      "    out.pruned = out.objects_run < len(spec.objects)\n    out.score = out.tally.rate + cost",
+      DESIGN_TESTS, "a design's size penalty adds to its score"),
+    M("design-self-collision-ignored", "graspsim/design/constraints.py",
+      "        if pairs:\n", "        if not pairs:\n",
+      DESIGN_TESTS, "a design whose fingers collide at the open pose is accepted"),
+    M("design-ranked-worst-first", "graspsim/design/run.py",
+      'return sorted(full, key=lambda r: -r["score"])',
+      'return sorted(full, key=lambda r: r["score"])',
+      DESIGN_TESTS, "the best designs are the worst ones"),
+    M("design-pareto-self-beaten", "graspsim/design/report.py",
+      "(s2 >= s and d2 <= d) and (s2 > s or d2 < d)", "(s2 >= s and d2 <= d)",
+      DESIGN_TESTS, "a design beats itself on the Pareto front (the front is empty)"),
+    M("design-sampler-seed-ignores-k", "graspsim/design/study.py",
+      "SeedSequence([seed, k])", "SeedSequence([seed, 0])",
+      DESIGN_TESTS, "every design of a study is proposed from the same sampler seed"),
 )
 
 
