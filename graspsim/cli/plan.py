@@ -32,10 +32,10 @@ def register(subparsers) -> None:
     p.add_argument("--top-k", type=positive_int, default=4, help="stage-2 candidates (default 4)")
     p.add_argument("--seeds", type=positive_int, default=4, help="stage-2 seeds each (default 4)")
     p.add_argument("--seed", type=nonnegative_int, default=0, help="search seed (default 0)")
-    p.add_argument("--tries", type=positive_int, default=1, metavar="N",
-                   help="plan again with the next search seeds (SEED+1, ...) while stage 2's "
-                        "verified success is below 1, up to N searches, and keep the plan "
-                        "that verified best (the first on a tie; default 1)")
+    p.add_argument("--tries", type=positive_int, default=3, metavar="N",
+                   help="search again with the next search seeds (SEED+1, ...) while stage 2 "
+                        "verifies the best below every seed, up to N searches, and keep the "
+                        "plan that verified best (the first on a tie; default 3)")
     p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
                    help="physics engine of stage 2 (default pybullet; mujoco needs the "
                         "graspsim[mujoco] extra)")
@@ -145,7 +145,7 @@ def _plan(args: argparse.Namespace) -> int:
 
     cases = _cases(args)
     cfg = SearchConfig(budget=args.budget, top_k=args.top_k, seeds=args.seeds,
-                       posture_space=args.posture_space)
+                       posture_space=args.posture_space, tries=args.tries)
     targets = []
     for h, o, g in cases:
         hand, obj = load_hand(h), load_object(o)
@@ -184,17 +184,9 @@ def _plan_one(args, cfg, bar: _Progress, hand, obj, g: str, target, n_cases: int
     from graspsim.sim.library import plan_case
     from graspsim.sim.plan_file import save_plan
 
-    record, stats, tried, total_s = None, None, 0, 0.0
-    for seed in range(args.seed, args.seed + args.tries):
-        tried += 1
-        got, got_stats = plan_case(hand, obj, g, cfg, seed=seed, space=space,
-                                   progress=bar.case(f"{hand.name}/{obj.name}/{g}"),
-                                   engine=args.engine)
-        total_s += got_stats["stage1_s"] + got_stats["stage2_s"]
-        if record is None or got.success > record.success:
-            record, stats = got, got_stats
-        if record.success >= 1.0:
-            break
+    record, stats = plan_case(hand, obj, g, cfg, seed=args.seed, space=space,
+                              progress=bar.case(f"{hand.name}/{obj.name}/{g}"),
+                              engine=args.engine)
     bar.finish_case()
     if target is not None:
         save_plan(record, target, force=args.force)
@@ -203,8 +195,7 @@ def _plan_one(args, cfg, bar: _Progress, hand, obj, g: str, target, n_cases: int
              "touching": list(record.touching),
              "candidates_per_s": round(stats["candidates_per_s"], 1),
              "seconds": round(stats["stage1_s"] + stats["stage2_s"], 2),
-             "search_seed": record.search.get("seed"), "searches": tried,
-             "searches_s": round(total_s, 2),
+             "search_seed": record.search.get("seed"), "searches": record.search["tries"],
              "posture_space": stats["posture_space"], "evaluations": stats["evaluations"],
              "wrote": str(target) if target else None}
     if not args.json:

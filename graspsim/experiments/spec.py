@@ -50,7 +50,7 @@ PLANS: tuple[str, ...] = ("rule", "library", "search", "library+search")
 #: The most seeds a spec may list (a count beyond it is a typo, not an experiment).
 MAX_SEEDS = 100_000
 #: SearchConfig fields a spec's ``search:`` may set (positive integers).
-SEARCH_FIELDS: tuple[str, ...] = ("budget", "population", "top_k", "seeds")
+SEARCH_FIELDS: tuple[str, ...] = ("budget", "population", "top_k", "seeds", "tries")
 
 
 @dataclass(frozen=True)
@@ -260,7 +260,7 @@ def _search(source: Path, value) -> dict[str, int]:
     if value is None:
         return {}
     if not isinstance(value, dict):
-        raise SpecError(source, "search", "expected a mapping (budget, population, top_k, seeds)")
+        raise SpecError(source, "search", "expected a mapping (" + ", ".join(SEARCH_FIELDS) + ")")
     out = {}
     for name, v in value.items():
         if name not in SEARCH_FIELDS:

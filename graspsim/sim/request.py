@@ -169,7 +169,8 @@ def glove_search(budget: int = 96):
     """The search of the ``glove`` source: small enough to keep up with a live session."""
     from graspsim.sim.search import SearchConfig
 
-    return SearchConfig(budget=budget, population=32, top_k=2, seeds=1, stage2_rounds=1)
+    return SearchConfig(budget=budget, population=32, top_k=2, seeds=1, stage2_rounds=1,
+                        tries=1)
 
 
 @dataclass(frozen=True)
@@ -274,11 +275,24 @@ def search_case(world, request: TrialRequest, config, seed: int,
         shipped = _library(hand, obj, request.grasp_type)
         if shipped is not None:  # a shipped plan of the case competes with the glove's
             extra = (("library", shipped.plan),)
-    best, top, stats = search_grasp(world, request.grasp_type, cfg, seed=seed, trial=trial,
-                                    space=space, prior=prior, extra=extra, progress=progress)
+    kept, stats, tries = None, None, 0
+    for attempt in range(max(1, cfg.tries)):  # SearchConfig.tries: next seeds while short
+        tries += 1
+        got = search_grasp(world, request.grasp_type, cfg, seed=seed + attempt, trial=trial,
+                           space=space, prior=prior, extra=extra, progress=progress)
+        if stats is None:
+            stats = dict(got[2])
+        else:
+            for k in ("evaluations", "stage1_s", "stage2_s"):
+                stats[k] += got[2][k]
+        if kept is None or got[0].success > kept[0].success:
+            kept = (got[0], got[1], seed + attempt)
+        if kept[0].success >= 1.0:
+            break
+    best, top, kept_seed = kept
     rule = [c for c in top if c.source == "rule"]
-    info = {"seed": seed, "budget": cfg.budget, "top_k": cfg.top_k,
-            "evaluations": stats["evaluations"],
+    info = {"seed": kept_seed, "budget": cfg.budget, "top_k": cfg.top_k,
+            "evaluations": stats["evaluations"], "tries": tries,
             "stage1_s": round(stats["stage1_s"], 3), "stage2_s": round(stats["stage2_s"], 3),
             "candidates": [round(c.success, 3) for c in top],
             "rule_success": round(rule[0].success, 3) if rule else None,

@@ -43,6 +43,10 @@ class SearchConfig:
     #: the search seed), their rankings interleaved: one search often settles on a region
     #: whose candidates all slip in physics (issue 21: a seed swung cases from 10/10 to 0/10)
     restarts: int = 3
+    #: whole searches of a case with the next search seeds (seed, seed + 1, ...) while stage 2
+    #: verifies the best below every seed; the best verified is kept (the first on a tie).
+    #: One search seed left the bh3 card pinch at 0/4 (0/10 held out), the next at 4/4 (8/10)
+    tries: int = 3
     #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
     posture_space: str = "rule"
     # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)

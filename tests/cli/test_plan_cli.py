@@ -6,7 +6,7 @@ from graspsim.cli import main
 from graspsim.hands import load_hand
 from graspsim.sim.plan_file import load_plan
 
-SMALL = ["--budget", "12", "--top-k", "1", "--seeds", "1"]
+SMALL = ["--budget", "12", "--top-k", "1", "--seeds", "1", "--tries", "1"]
 
 
 def test_plan_writes_a_file_and_refuses_to_overwrite(tmp_path, capsys):
@@ -62,7 +62,7 @@ def test_plan_tries_further_search_seeds_until_one_verifies_and_keeps_it(capsys)
     """bh3 key_plate pinch at a tiny budget: search seed 0 verifies 0/2, seed 1 verifies 2/2."""
     case = ["plan", "--hand", "bh3", "--object", "key_plate", "--grasp", "lateral_pinch",
             "--budget", "12", "--top-k", "1", "--seeds", "2", "--json", "--quiet"]
-    assert main(case) == 0
+    assert main([*case, "--tries", "1"]) == 0
     once = json.loads(capsys.readouterr().out)[0]
     assert once["success"] == 0.0 and once["searches"] == 1
     assert main([*case, "--tries", "3"]) == 0
