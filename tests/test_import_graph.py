@@ -126,8 +126,43 @@ def test_model_imports_nothing_above_it(package):
 
 def test_log_consumes_events_not_the_session():
     bad = {(m, d) for m, deps in GRAPH.items() if _inside(m, "graspsim.log")
-           for d in deps if _inside(d, "graspsim.pipeline") and d != "graspsim.pipeline.events"}
+           for d in deps if _inside(d, "graspsim.pipeline")}
     assert bad == set()
+
+
+def _package(module: str) -> str | None:
+    """graspsim.X of a module inside a subpackage (None for graspsim's own modules)."""
+    parts = module.split(".")
+    return ".".join(parts[:2]) if len(parts) > 2 or module in PACKAGES else None
+
+
+PACKAGES = {m for m in GRAPH if any(o.startswith(m + ".") for o in GRAPH)}
+
+
+def test_no_import_cycles_between_packages():
+    """Data flows one way between packages too (glove -> ... -> log): no package reaches
+    itself through another."""
+    edges: dict[str, set[str]] = {}
+    for m, deps in GRAPH.items():
+        a = _package(m)
+        for d in deps:
+            b = _package(d) if d in GRAPH else None
+            if a and b and a != b:
+                edges.setdefault(a, set()).add(b)
+
+    def reaches(start: str, goal: str) -> bool:
+        seen, todo = set(), [start]
+        while todo:
+            here = todo.pop()
+            for nxt in edges.get(here, ()):
+                if nxt == goal:
+                    return True
+                if nxt not in seen:
+                    seen.add(nxt)
+                    todo.append(nxt)
+        return False
+
+    assert sorted(p for p in edges if reaches(p, p)) == []
 
 
 def test_nothing_imports_the_cli_but_main():

@@ -1,4 +1,4 @@
-"""Logging: the rerun sink of pipeline events, the .rrd writer, and mp4 video."""
+"""Logging: the rerun sink of session events (log/events.py), the .rrd writer, and mp4 video."""
 
 from graspsim.log.rerun_sink import RerunSink
 from graspsim.log.rerun_writer import RerunWriter

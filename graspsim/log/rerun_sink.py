@@ -21,10 +21,7 @@ import numpy as np
 
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.hands.spec import HandSpec
-from graspsim.log.live import LiveTarget
-from graspsim.log.rerun_writer import RerunWriter, entity_part
-from graspsim.log.trial import log_trace
-from graspsim.pipeline.events import (
+from graspsim.log.events import (
     FrameProcessed,
     GraspRecognised,
     SessionEnded,
@@ -32,6 +29,9 @@ from graspsim.pipeline.events import (
     StreamStarted,
     TrialDone,
 )
+from graspsim.log.live import LiveTarget
+from graspsim.log.rerun_writer import RerunWriter, entity_part
+from graspsim.log.trial import log_trace
 
 #: Glove frames buffered before the following trajectory is sent.
 FLUSH_FRAMES = 2000

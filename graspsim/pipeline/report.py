@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
-from graspsim.pipeline.events import GraspEvent, GraspRecognised, HandOutcome, TrialDone
+from graspsim.log.events import GraspEvent, GraspRecognised, HandOutcome, TrialDone
 
 #: Columns of results.csv, one row per (grasp, hand).
 RESULT_COLUMNS = ("grasp", "source", "true_type", "recognised", "probability", "chosen",

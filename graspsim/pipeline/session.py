@@ -5,7 +5,7 @@ calibrated, completed to a 22-joint human posture, mapped onto each robot hand a
 joint targets to that hand's own PyBullet world, where the hand follows the glove. The
 online classifier watches the stream; at each hold key frame it names the grasp type, each
 robot hand takes the type's pre-shape and the physics trial runs on the session's object.
-What happens is told to sinks as events (graspsim.pipeline.events), never as internals.
+What happens is told to sinks as events (graspsim.log.events), never as internals.
 """
 
 from __future__ import annotations
@@ -22,9 +22,7 @@ from graspsim.errors import GraspSimError, UnknownNameError
 from graspsim.estimate import HumanPoseCompleter
 from graspsim.glove.angles import to_radians
 from graspsim.hands import HandSpec, load_hand
-from graspsim.mapping.joints import JointMapping
-from graspsim.model.transforms import transform
-from graspsim.pipeline.events import (
+from graspsim.log.events import (
     FrameProcessed,
     GraspEvent,
     GraspRecognised,
@@ -36,6 +34,8 @@ from graspsim.pipeline.events import (
     StreamStarted,
     TrialDone,
 )
+from graspsim.mapping.joints import JointMapping
+from graspsim.model.transforms import transform
 from graspsim.seeds import session_trial_seed
 from graspsim.types import GRASP_TYPES, UNKNOWN, GloveFrame, GraspPrediction, is_non_grasp
 

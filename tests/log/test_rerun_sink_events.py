@@ -7,7 +7,7 @@ from rerun.chunk import RrdReader
 
 from graspsim.hands import load_hand
 from graspsim.log import RerunSink
-from graspsim.pipeline.events import (
+from graspsim.log.events import (
     FrameProcessed,
     GraspRecognised,
     HandInfo,
