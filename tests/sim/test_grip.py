@@ -71,3 +71,42 @@ def test_grip_forces_stay_far_below_full_effort_on_a_light_pinch():
     assert np.all(grip.forces <= effort + 1e-12)
     assert np.all(grip.forces >= 0.05 * effort - 1e-12)
     assert grip.forces.sum() < 0.5 * effort.sum()
+
+
+def test_a_finger_touching_at_several_points_presses_with_its_force_once():
+    """The SAH's card pinch: a finger touching at k points shares its force F among them, so
+    each joint's torque limit is F times the *mean* moment arm of its finger's contacts (plus
+    the holding floor and 1.5 x the gravity torque), not F at every point (k times too hard)."""
+    from graspsim.sim import control
+    from graspsim.sim.grip import gravity_torques
+    from graspsim.sim.planner import plan_grasp
+
+    with World() as world:
+        world.add_hand(load_hand("sah"))
+        world.add_object(load_object("card"))
+        world.reset()
+        plan = plan_grasp(world, "lateral_pinch")
+        world.reset()
+        world.teleport_hand(plan.palm_position, plan.palm_orientation)
+        world.set_joint_positions(plan.preshape)
+        control.close_until_stall(world, plan.closed, max_steps=192)
+        grip = grip_forces(world, 9.81, safety=2.0)
+        hand = world.hand
+        links = hand.finger_chains()
+        contacts = [c for c in world.contacts() if c.link in links]
+        per_finger: dict[str, list] = {}
+        for c in contacts:
+            per_finger.setdefault(links[c.link][0], []).append(c)
+        effort = np.array([j.effort for j in hand.joints])
+        expected = effort * 0.05 + gravity_torques(world) * 1.5
+        axes, names = world.joint_axes(), world.joint_names
+        for finger, points in per_finger.items():
+            for c in points:
+                for j in links[c.link][1]:
+                    if j not in names:
+                        continue
+                    origin, axis = axes[j]
+                    arm = float(np.linalg.norm(np.cross(c.position - origin, axis)))
+                    expected[names.index(j)] += grip.finger_force / len(points) * arm
+    assert max(len(p) for p in per_finger.values()) >= 2, "a finger touches at 2+ points"
+    assert grip.forces == pytest.approx(np.minimum(expected, effort), rel=1e-9, abs=1e-12)
