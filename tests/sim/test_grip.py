@@ -100,7 +100,7 @@ def test_a_finger_touching_at_several_points_presses_with_its_force_once():
         effort = np.array([j.effort for j in hand.joints])
         expected = effort * 0.05 + gravity_torques(world) * 1.5
         axes, names = world.joint_axes(), world.joint_names
-        for finger, points in per_finger.items():
+        for points in per_finger.values():
             for c in points:
                 for j in links[c.link][1]:
                     if j not in names:
