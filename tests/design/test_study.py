@@ -91,16 +91,21 @@ def test_a_stopped_and_killed_study_resumes_with_the_same_history(tmp_path, fini
     assert not (out / ".lock").exists()
     kept = [r["design"] for r in _history(out)]
     proc = _start(spec, out)  # go on, then kill -9 once one more design is stored
+    second = proc.pid
     _wait_for_lines(proc, out / files.HISTORY, len(kept) + 1)
     proc.kill()
     proc.wait(timeout=60)
     assert (out / ".lock").exists()  # left by the killed writer, taken over below
     before = [r["design"] for r in _history(out)]
     assert main(["design", "run", str(spec), "-o", str(out), "--quiet"]) == 0
-    starts = [e["design"] for e in files.read_lines(out / files.EVENTS)
-              if e["event"] == "start"]
-    for name in before:  # a finished design is never evaluated again
-        assert starts.count(name) == 1, (name, starts)
+    started = [(e["pid"], e["design"]) for e in files.read_lines(out / files.EVENTS)
+               if e["event"] == "start"]
+    # a design finished before a run began is never evaluated again by it (one the SIGTERM
+    # or the kill cut short, started but not stored, is)
+    for name in kept:
+        assert (second, name) not in started, (name, started)
+    for name in before:
+        assert (os.getpid(), name) not in started, (name, started)
     mine = [(r["design"], r["values"], r["tally"]) for r in _history(out)]
     theirs = [(r["design"], r["values"], r["tally"]) for r in _history(reference)]
     assert mine == theirs
