@@ -29,6 +29,7 @@ from graspsim.design.study import (
     recover_stale,
 )
 from graspsim.errors import GraspSimError
+from graspsim.safety import interrupts_deferred
 
 
 @dataclass
@@ -96,14 +97,23 @@ def _one_design(spec: DesignSpec, study, root: Path, engine: Engine, quiet: bool
     _event(root, "start", name, values=values, trial=trial.number)
 
     def after(step: int, score: float) -> bool:
-        trial.report(score, step)
-        return not trial.should_prune()
+        # a stop signal waits for the study database's transaction, then stops the design
+        with interrupts_deferred() as late:
+            trial.report(score, step)
+            prune = trial.should_prune()
+        if late:
+            raise late[0]
+        return not prune
 
     try:
         out = evaluate_design(spec, values, name, root, engine, after)
     except KeyboardInterrupt:
-        study.tell(trial.number, state=optuna.trial.TrialState.FAIL)
-        study.enqueue_trial(values, user_attrs={"design": name})
+        with interrupts_deferred():
+            try:
+                study.tell(trial.number, state=optuna.trial.TrialState.FAIL)
+                study.enqueue_trial(values, user_attrs={"design": name})
+            except Exception:  # noqa: BLE001 - the stop goes on: the design stays running
+                pass  # in the study, and the next run queues it again as after kill -9
         _event(root, "interrupted", name)
         raise
     record = out.to_dict()

@@ -86,7 +86,7 @@ def test_a_stopped_and_killed_study_resumes_with_the_same_history(tmp_path, fini
     _wait_for_lines(proc, out / files.HISTORY, 1)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 128 + signal.SIGTERM
+    assert proc.returncode == 128 + signal.SIGTERM, err
     assert "interrupted (SIGTERM); kept" in err and "finished design(s)" in err
     assert not (out / ".lock").exists()
     kept = [r["design"] for r in _history(out)]
