@@ -1,5 +1,7 @@
 """Soft-finger and grip-force mechanics, measured on a two-pad pinch rig against the formulas."""
 
+import contextlib
+
 import numpy as np
 import pytest
 
@@ -48,9 +50,9 @@ def test_finger_force_formula():
     assert finger_force(0.02, 9.81, 0.0, 2, 2.0) == 0.0
 
 
-def test_grip_forces_stay_far_below_full_effort_on_a_light_pinch():
-    """SAH lateral pinch of the 60 g card: the squeeze torques follow F * arm, well below the
-    motor limits (the old squeeze drove them to the limit)."""
+@contextlib.contextmanager
+def _sah_closed_on_the_card():
+    """A world whose SAH has closed its rule lateral pinch on the card until the stall."""
     from graspsim.sim import control
     from graspsim.sim.planner import plan_grasp
 
@@ -63,6 +65,14 @@ def test_grip_forces_stay_far_below_full_effort_on_a_light_pinch():
         world.teleport_hand(plan.palm_position, plan.palm_orientation)
         world.set_joint_positions(plan.preshape)
         control.close_until_stall(world, plan.closed, max_steps=192)
+        yield world
+
+
+def test_grip_forces_stay_far_below_full_effort_on_a_light_pinch():
+    """SAH lateral pinch of the 60 g card: the squeeze torques follow F * arm, well below the
+    motor limits (the old squeeze drove them to the limit)."""
+
+    with _sah_closed_on_the_card() as world:
         grip = grip_forces(world, 9.81, safety=2.0)
         effort = np.array([j.effort for j in world.hand.joints])
     assert grip.touching, "the pinch touches the card"
@@ -77,19 +87,9 @@ def test_a_finger_touching_at_several_points_presses_with_its_force_once():
     """The SAH's card pinch: a finger touching at k points shares its force F among them, so
     each joint's torque limit is F times the *mean* moment arm of its finger's contacts (plus
     the holding floor and 1.5 x the gravity torque), not F at every point (k times too hard)."""
-    from graspsim.sim import control
     from graspsim.sim.grip import gravity_torques
-    from graspsim.sim.planner import plan_grasp
 
-    with World() as world:
-        world.add_hand(load_hand("sah"))
-        world.add_object(load_object("card"))
-        world.reset()
-        plan = plan_grasp(world, "lateral_pinch")
-        world.reset()
-        world.teleport_hand(plan.palm_position, plan.palm_orientation)
-        world.set_joint_positions(plan.preshape)
-        control.close_until_stall(world, plan.closed, max_steps=192)
+    with _sah_closed_on_the_card() as world:
         grip = grip_forces(world, 9.81, safety=2.0)
         hand = world.hand
         links = hand.finger_chains()
