@@ -36,6 +36,16 @@ def data_dir(kind: str) -> Path:
     return candidates[-1]
 
 
+def experiment_file(path: str | os.PathLike) -> Path:
+    """``path`` resolved, or the shipped ``experiments/NAME.yaml`` a bare name stands for."""
+    source = Path(path)
+    if not source.exists() and "/" not in str(path) and not source.suffix:
+        shipped = data_dir("experiments") / f"{path}.yaml"
+        if shipped.is_file():
+            source = shipped
+    return source.resolve()
+
+
 def search_path(kind: str) -> list[tuple[str, Path]]:
     """Where names of one kind are looked up, in order: (origin, folder) pairs.
 

@@ -384,12 +384,7 @@ def parse_design(data: dict, source: Path) -> DesignSpec:
 
 def load_design(path: str | os.PathLike) -> DesignSpec:
     """Read and validate a design YAML file (or a shipped one by name, e.g. ``design_bh3``)."""
-    source = Path(path)
-    if not source.exists() and "/" not in str(path) and not source.suffix:
-        from graspsim.assets import data_dir
+    from graspsim.assets import experiment_file
 
-        shipped = data_dir("experiments") / f"{path}.yaml"
-        if shipped.is_file():
-            source = shipped
-    source = source.resolve()
+    source = experiment_file(path)
     return parse_design(read_yaml_mapping(source, "design spec"), source)

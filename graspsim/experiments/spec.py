@@ -341,14 +341,9 @@ def parse_experiment(data: dict, source: Path) -> ExperimentSpec:
 
 def load_experiment(path: str | os.PathLike) -> ExperimentSpec:
     """Read and validate an experiment YAML file (or a shipped one by name, e.g. ``hands``)."""
-    source = Path(path)
-    if not source.exists() and "/" not in str(path) and not source.suffix:
-        from graspsim.assets import data_dir
+    from graspsim.assets import experiment_file
 
-        shipped = data_dir("experiments") / f"{path}.yaml"
-        if shipped.is_file():
-            source = shipped
-    source = source.resolve()
+    source = experiment_file(path)
     return parse_experiment(read_yaml_mapping(source, "experiment"), source)
 
 
