@@ -18,10 +18,12 @@ def _module_name(path: Path) -> str:
 MODULES = {_module_name(p): p for p in ROOT.rglob("*.py")}
 #: the physics engines' own packages: each is imported by one module of its engine only
 ENGINE_PACKAGES = ("pybullet", "pybullet_data", "mujoco")
-#: the PyBullet engine: its quiet import, the world, and the PyBullet-only tools (the tiny
-#: renderer, the URDF inspector, the friction rig), which take the module from it
-PYBULLET_ENGINE = {"graspsim.sim.bullet", "graspsim.sim.world", "graspsim.sim.render",
-                   "graspsim.sim.inspect", "graspsim.sim.pinch_rig"}
+#: the PyBullet engine: its door to pybullet (the only importer) and its World
+PYBULLET_ENGINE = {"graspsim.sim.bullet", "graspsim.sim.world"}
+#: the PyBullet-only tools (the tiny renderer, the URDF inspector, the friction rig, V-HACD):
+#: they call named operations of graspsim.sim.bullet, never the pybullet module itself
+PYBULLET_TOOLS = {"graspsim.sim.render", "graspsim.sim.inspect", "graspsim.sim.pinch_rig",
+                  "graspsim.sim.decompose"}
 
 
 def _imports(name: str, path: Path) -> set[str]:
@@ -96,12 +98,29 @@ def test_no_import_cycles():
     assert cycles == []
 
 
+def _pybullet_takers() -> set[str]:
+    """Modules that take the pybullet module object (or pybullet_data) out of
+    graspsim.sim.bullet, by ``from ... import pybullet`` or ``bullet.pybullet``."""
+    names = {"pybullet", "pybullet_data"}
+    out = set()
+    for name, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.ImportFrom) and (node.module or "").endswith("bullet")
+                    and any(a.name in names for a in node.names)):
+                out.add(name)
+            elif (isinstance(node, ast.Attribute) and node.attr in names
+                  and isinstance(node.value, ast.Name) and node.value.id == "bullet"):
+                out.add(name)
+    return out
+
+
 def test_only_the_pybullet_engine_imports_pybullet():
     importers = {m for m, deps in GRAPH.items() if any(d.startswith("pybullet") for d in deps)}
     assert importers == {"graspsim.sim.bullet"}
     takers = {m for m, deps in GRAPH.items() if "graspsim.sim.bullet" in deps}
-    # V-HACD is asked for by name: decompose takes a function, not the pybullet module
-    assert takers and takers - {"graspsim.sim.decompose"} <= PYBULLET_ENGINE
+    assert takers and takers <= PYBULLET_ENGINE | PYBULLET_TOOLS
+    # the tools ask the engine's door for named operations; only the World holds the module
+    assert _pybullet_takers() == {"graspsim.sim.world"}
 
 
 def test_only_the_mujoco_engine_imports_mujoco():
@@ -110,7 +129,7 @@ def test_only_the_mujoco_engine_imports_mujoco():
 
 
 def test_engine_neutral_sim_modules_import_no_engine():
-    engines = PYBULLET_ENGINE | {"graspsim.sim.mujoco_world"}
+    engines = PYBULLET_ENGINE | PYBULLET_TOOLS | {"graspsim.sim.mujoco_world"}
     neutral = ("graspsim.sim.trial", "graspsim.sim.control", "graspsim.sim.grip",
                "graspsim.sim.disturbance", "graspsim.sim.search", "graspsim.sim.engine")
     assert {(m, d) for m in neutral for d in GRAPH[m] if d in engines} == set()

@@ -7,7 +7,7 @@ import numpy as np
 
 from graspsim.errors import SimulationError
 from graspsim.hands.spec import HandSpec
-from graspsim.sim.bullet import connect_direct, load_urdf, pybullet
+from graspsim.sim import bullet
 
 #: Penetration (m) beyond which two non-adjacent links count as self-colliding.
 SELF_COLLISION_DEPTH = 1e-3
@@ -18,25 +18,22 @@ class LoadedHand:
 
     def __init__(self, hand: HandSpec, client: int | None = None):
         self.hand = hand
-        self.client = connect_direct() if client is None else client
+        self.client = bullet.connect_direct() if client is None else client
         self._own_client = client is None
-        flags = pybullet.URDF_USE_INERTIA_FROM_FILE
-        self.body = load_urdf(str(hand.urdf_path), [0, 0, 0], [0, 0, 0, 1],
-                                      useFixedBase=True, flags=flags, physicsClientId=self.client)
+        self.body = bullet.load_fixed_urdf(self.client, str(hand.urdf_path),
+                                           inertia_from_file=True)
         if self.body < 0:
             raise SimulationError(f"pybullet could not load {hand.urdf_path}")
-        n = pybullet.getNumJoints(self.body, physicsClientId=self.client)
-        self.joint_info = [pybullet.getJointInfo(self.body, i, physicsClientId=self.client)
-                           for i in range(n)]
-        self.link_index = {info[12].decode(): i for i, info in enumerate(self.joint_info)}
+        self.joint_info = bullet.joint_infos(self.client, self.body)
+        self.link_index = {info.child_link: i for i, info in enumerate(self.joint_info)}
         self.link_index[hand.palm_link] = -1
-        by_name = {info[1].decode(): i for i, info in enumerate(self.joint_info)}
+        by_name = {info.name: i for i, info in enumerate(self.joint_info)}
         self.joint_index = [by_name[n] for n in hand.joint_names]
 
     def close(self) -> None:
         """Disconnect the client if this object opened it."""
         if self._own_client:
-            pybullet.disconnect(self.client)
+            bullet.disconnect(self.client)
 
     def __enter__(self) -> LoadedHand:
         return self
@@ -46,44 +43,41 @@ class LoadedHand:
 
     def set_joints(self, q: np.ndarray) -> None:
         """Reset every movable joint (over hand.joint_names) to the given angles."""
-        for idx, value in zip(self.joint_index, np.asarray(q, dtype=float), strict=False):
-            pybullet.resetJointState(self.body, idx, float(value), physicsClientId=self.client)
+        bullet.reset_joints(self.client, self.body, dict(
+            zip(self.joint_index, np.asarray(q, dtype=float), strict=False)))
 
     def joint_state(self, name: str) -> float:
         """Current angle of a movable joint."""
         idx = self.joint_index[self.hand.joint_names.index(name)]
-        return float(pybullet.getJointState(self.body, idx, physicsClientId=self.client)[0])
+        return bullet.joint_angle(self.client, self.body, idx)
 
     def link_frames(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """URDF link frames (position, quaternion xyzw) of every link, palm included."""
         out = {self.hand.palm_link: (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))}
         idx = list(range(len(self.joint_info)))
-        states = pybullet.getLinkStates(self.body, idx, computeForwardKinematics=True,
-                                        physicsClientId=self.client)
+        frames = bullet.link_frames(self.client, self.body, idx)
         for name, i in self.link_index.items():
             if i >= 0:
-                out[name] = (np.array(states[i][4]), np.array(states[i][5]))
+                out[name] = frames[i]
         return out
 
     def masses(self) -> dict[str, float]:
         """Mass of each link as PyBullet sees it."""
-        return {name: pybullet.getDynamicsInfo(self.body, i, physicsClientId=self.client)[0]
+        return {name: bullet.link_mass(self.client, self.body, i)
                 for name, i in self.link_index.items()}
 
     def self_collisions(self, depth: float = SELF_COLLISION_DEPTH) -> list[tuple[str, str, float]]:
         """Pairs of links that are not parent/child and penetrate deeper than ``depth``."""
         names = {i: n for n, i in self.link_index.items()}
         parent = {self.link_index[j.child]: self.link_index[j.parent] for j in self.hand.all_joints}
-        pybullet.performCollisionDetection(physicsClientId=self.client)
+        bullet.detect_collisions(self.client)
         found = {}
         ids = sorted(names)
         for a_pos, a in enumerate(ids):
             for b in ids[a_pos + 1:]:
                 if parent.get(a) == b or parent.get(b) == a:
                     continue
-                pts = pybullet.getClosestPoints(self.body, self.body, 0.0, a, b,
-                                                physicsClientId=self.client)
-                worst = min((p[8] for p in pts), default=0.0)
+                worst = bullet.deepest_penetration(self.client, self.body, a, b)
                 if worst < -depth:
                     found[(names[a], names[b])] = float(worst)
         return [(a, b, d) for (a, b), d in sorted(found.items())]
@@ -95,7 +89,7 @@ def check_hand(hand: HandSpec) -> dict:
         limits = {}
         for name, idx in zip(hand.joint_names, loaded.joint_index, strict=False):
             info = loaded.joint_info[idx]
-            limits[name] = [float(info[8]), float(info[9])]
+            limits[name] = [info.lower, info.upper]
         masses = loaded.masses()
         if hand.links is not None:  # a fixed base reports mass 0 in PyBullet: use the spec's
             masses[hand.palm_link] = hand.links[hand.palm_link].mass

@@ -16,9 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from graspsim.sim.bullet import connect_direct, pybullet
+from graspsim.sim.bullet import pinch_slip_load
 
 
 def combined_lateral(mu_a: float, mu_b: float) -> float:
@@ -55,61 +53,9 @@ class PinchRig:
         """
         if load not in ("torque", "force"):
             raise ValueError(f"load must be 'torque' or 'force', got {load!r}")
-        cid = connect_direct()
-        try:
-            return self._run(cid, load, rate, max_time, slip_speed)
-        finally:
-            pybullet.disconnect(physicsClientId=cid)
-
-    def _run(self, cid: int, load: str, rate: float, max_time: float,
-             slip_speed: float | None) -> float:
-        p = pybullet
-        kw = {"physicsClientId": cid}
-        p.setPhysicsEngineParameter(fixedTimeStep=self.timestep,
-                                    numSolverIterations=self.solver_iterations, **kw)
-        p.setGravity(0, 0, 0, **kw)
-        half = self.plate_size[0] / 2.0
-        r = self.pad_radius
-        sphere = p.createCollisionShape(p.GEOM_SPHERE, radius=r, **kw)
-        pad_a = p.createMultiBody(0, sphere, basePosition=[-half - r, 0, 0], **kw)
-        box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in self.plate_size],
-                                     **kw)
-        plate = p.createMultiBody(self.plate_mass, box, basePosition=[0, 0, 0], **kw)
-        slider = p.createMultiBody(
-            0, -1, basePosition=[half + r + 0.01, 0, 0],
-            linkMasses=[0.05], linkCollisionShapeIndices=[sphere],
-            linkVisualShapeIndices=[-1], linkPositions=[[0, 0, 0]],
-            linkOrientations=[[0, 0, 0, 1]], linkInertialFramePositions=[[0, 0, 0]],
-            linkInertialFrameOrientations=[[0, 0, 0, 1]], linkParentIndices=[0],
-            linkJointTypes=[p.JOINT_PRISMATIC], linkJointAxis=[[-1, 0, 0]], **kw)
-        for body, link in ((pad_a, -1), (slider, 0)):
-            p.changeDynamics(body, link, lateralFriction=self.pad_friction,
-                             spinningFriction=self.pad_spinning, **kw)
-        p.changeDynamics(plate, -1, lateralFriction=self.plate_friction,
-                         spinningFriction=self.plate_spinning, linearDamping=0,
-                         angularDamping=0, **kw)
-        p.setJointMotorControl2(slider, 0, p.VELOCITY_CONTROL, targetVelocity=0.05,
-                                force=self.normal_force, **kw)
-        for _ in range(240):  # press and settle
-            p.stepSimulation(**kw)
-        p.resetBaseVelocity(plate, [0, 0, 0], [0, 0, 0], **kw)
         spin = 0.5 if slip_speed is None else slip_speed
         slide = 0.02 if slip_speed is None else slip_speed
-        steps = int(round(max_time / self.timestep))
-        for k in range(1, steps + 1):
-            value = rate * k * self.timestep
-            pos = p.getBasePositionAndOrientation(plate, **kw)[0]
-            if load == "torque":
-                p.applyExternalTorque(plate, -1, [value, 0, 0], p.WORLD_FRAME, **kw)
-            else:
-                p.applyExternalForce(plate, -1, [0, value, 0], pos, p.WORLD_FRAME, **kw)
-            p.stepSimulation(**kw)
-            lin, ang = p.getBaseVelocity(plate, **kw)
-            if load == "torque" and abs(ang[0]) > spin:
-                return value
-            if load == "force" and float(np.linalg.norm(lin)) > slide:
-                return value
-        return float("inf")
+        return pinch_slip_load(self, load, rate, max_time, spin, slide)
 
     def torsion_limit(self) -> float:
         """Soft-finger limit (N m): two contacts of combined torsional friction times N."""

@@ -15,22 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import SimulationError
-from graspsim.sim.bullet import connect_direct, load_urdf, pybullet, pybullet_data
+from graspsim.sim import bullet
 
 
 def camera_image(client: int, target, distance: float, yaw: float = 35.0, pitch: float = -30.0,
                  width: int = 640, height: int = 480) -> np.ndarray:
     """An RGB image (H, W, 3) uint8 of the client's scene, orbit camera around ``target``."""
-    view = pybullet.computeViewMatrixFromYawPitchRoll(
-        cameraTargetPosition=list(target), distance=distance, yaw=yaw, pitch=pitch, roll=0,
-        upAxisIndex=2)
-    near = max(0.005, distance / 50)
-    proj = pybullet.computeProjectionMatrixFOV(fov=45, aspect=width / height, nearVal=near,
-                                               farVal=distance * 10)
-    _, _, rgba, _, _ = pybullet.getCameraImage(
-        width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER,
-        lightDirection=[0.4, -0.6, 1.0], shadow=1, physicsClientId=client)
-    return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+    return bullet.camera_image(client, target, distance, yaw, pitch, width, height)
 
 
 def _urdf_with_absolute_meshes(urdf_path: str | Path, folder: Path) -> Path:
@@ -65,21 +56,19 @@ def object_picture(spec, size: int = 1024) -> Picture:
     import tempfile
 
     xyz, quat = spec.rest_pose
-    client = connect_direct()
+    client = bullet.connect_direct()
     try:
-        pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
-        load_urdf("plane.urdf", physicsClientId=client)
+        bullet.add_plane(client)
         with tempfile.TemporaryDirectory() as tmp:
-            body = load_urdf(str(_urdf_with_absolute_meshes(spec.urdf_path, Path(tmp))),
-                                     list(xyz), list(quat), useFixedBase=True,
-                                     physicsClientId=client)
+            body = bullet.load_fixed_urdf(
+                client, str(_urdf_with_absolute_meshes(spec.urdf_path, Path(tmp))), xyz, quat)
         extent = max(float(max(spec.size)), 0.01)
         centre = np.array([xyz[0], xyz[1], xyz[2] * 0.8])
         eye, up = _orbit_eye(centre, extent * 0.75, np.array([1.0, -0.8, 0.45]))
         picture = _look(client, eye, centre, up, size, (body,))
         seg_free = _look_mask_count(client, eye, centre, up, body)
     finally:
-        pybullet.disconnect(client)
+        bullet.disconnect(client)
     if seg_free == 0:
         raise SimulationError(f"{spec.name}: the object does not show in the render (its "
                               f"URDF {spec.urdf_path} draws nothing around the resting pose)")
@@ -88,13 +77,7 @@ def object_picture(spec, size: int = 1024) -> Picture:
 
 def _look_mask_count(client: int, eye, target, up, body: int, size: int = 96) -> int:
     """How many pixels of a small render show ``body``."""
-    view = pybullet.computeViewMatrix(list(eye), list(target), list(up), physicsClientId=client)
-    distance = float(np.linalg.norm(np.asarray(eye) - np.asarray(target)))
-    proj = pybullet.computeProjectionMatrixFOV(FOV_DEG, 1.0, max(0.002, distance / 50),
-                                               distance * 20, physicsClientId=client)
-    seg = np.asarray(pybullet.getCameraImage(size, size, view, proj,
-                                             renderer=pybullet.ER_TINY_RENDERER,
-                                             physicsClientId=client)[4]).reshape(-1)
+    seg = bullet.render_view(client, eye, target, up, size, FOV_DEG)[1].reshape(-1)
     return int(np.count_nonzero((seg >= 0) & ((seg & ((1 << 24) - 1)) == body)))
 
 
@@ -120,16 +103,8 @@ def _look(client: int, eye: np.ndarray, target: np.ndarray, up: np.ndarray, size
           keep_bodies: tuple[int, ...] | None = None) -> Picture:
     """Render ``size`` x ``size`` from ``eye``; crop on the pixels of ``keep_bodies``."""
     distance = float(np.linalg.norm(eye - target))
-    view = pybullet.computeViewMatrix(eye.tolist(), target.tolist(), up.tolist(),
-                                      physicsClientId=client)
-    proj = pybullet.computeProjectionMatrixFOV(FOV_DEG, 1.0, max(0.002, distance / 50),
-                                               distance * 20, physicsClientId=client)
-    _, _, rgba, _, seg = pybullet.getCameraImage(
-        size, size, view, proj, renderer=pybullet.ER_TINY_RENDERER,
-        lightDirection=(eye - target + np.array([0.0, 0.0, distance])).tolist(),
-        shadow=0, physicsClientId=client)
-    rgb = np.asarray(rgba, dtype=np.uint8).reshape(size, size, 4)[:, :, :3].copy()
-    seg = np.asarray(seg).reshape(size, size)
+    rgb, seg = bullet.render_view(client, eye, target, up, size, FOV_DEG,
+                                  light=eye - target + np.array([0.0, 0.0, distance]))
     body = np.where(seg >= 0, seg & ((1 << 24) - 1), -1)
     mask = body >= 0 if keep_bodies is None else np.isin(body, keep_bodies)
     rgb[seg < 0] = BACKGROUND
@@ -177,23 +152,17 @@ def grasp_picture(hand, q, base: np.ndarray, obj, object_pose: np.ndarray,
     """A hand (base link at ``base``, 4x4) holding ``obj`` (at ``object_pose``) on the table."""
     from graspsim.model.transforms import matrix_to_quat
 
-    client = connect_direct()
+    client = bullet.connect_direct()
     try:
-        plane = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client)
-        look = pybullet.createVisualShape(pybullet.GEOM_PLANE, rgbaColor=[0.82, 0.8, 0.76, 1],
-                                          physicsClientId=client)
-        pybullet.createMultiBody(0, plane, look, physicsClientId=client)
-        hand_id = load_urdf(str(hand.urdf_path), base[:3, 3].tolist(),
-                                    matrix_to_quat(base).tolist(), useFixedBase=True,
-                                    physicsClientId=client)
-        by_name = {pybullet.getJointInfo(hand_id, i, physicsClientId=client)[1].decode(): i
-                   for i in range(pybullet.getNumJoints(hand_id, physicsClientId=client))}
-        for name, value in zip(hand.joint_names, np.asarray(q, dtype=float), strict=False):
-            pybullet.resetJointState(hand_id, by_name[name], float(value),
-                                     physicsClientId=client)
-        obj_id = load_urdf(str(obj.urdf_path), object_pose[:3, 3].tolist(),
-                                   matrix_to_quat(object_pose).tolist(), useFixedBase=True,
-                                   physicsClientId=client)
+        bullet.add_plane(client, rgba=(0.82, 0.8, 0.76, 1))
+        hand_id = bullet.load_fixed_urdf(client, str(hand.urdf_path), base[:3, 3],
+                                         matrix_to_quat(base))
+        by_name = {info.name: i for i, info in enumerate(bullet.joint_infos(client, hand_id))}
+        bullet.reset_joints(client, hand_id, {
+            by_name[name]: value
+            for name, value in zip(hand.joint_names, np.asarray(q, dtype=float), strict=False)})
+        obj_id = bullet.load_fixed_urdf(client, str(obj.urdf_path), object_pose[:3, 3],
+                                        matrix_to_quat(object_pose))
         from graspsim.hands.kinematics import HandKinematics
         from graspsim.model.transforms import transform
 
@@ -213,7 +182,7 @@ def grasp_picture(hand, q, base: np.ndarray, obj, object_pose: np.ndarray,
         eye, up = _orbit_eye(centre, radius, across + np.array([0.0, 0.0, 0.5]))
         return _look(client, eye, centre, up, size, (hand_id, obj_id))
     finally:
-        pybullet.disconnect(client)
+        bullet.disconnect(client)
 
 
 def _nice_bar(px_per_m: float, width: int) -> float:

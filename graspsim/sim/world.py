@@ -16,7 +16,7 @@ import numpy as np
 
 from graspsim.errors import DivergenceError, SimulationError
 from graspsim.model.transforms import matrix_to_quat
-from graspsim.sim.bullet import connect_direct, load_urdf, pybullet
+from graspsim.sim.bullet import camera_image, connect_direct, load_urdf, pybullet
 from graspsim.sim.engine import Contact, PhysicsSettings, Pose, Snapshot
 
 __all__ = ["Contact", "PhysicsSettings", "Pose", "Snapshot", "World"]
@@ -439,6 +439,4 @@ class World:
     def camera_image(self, target, distance: float, width: int = 320,
                      height: int = 240) -> np.ndarray:
         """An RGB image (H, W, 3) uint8 of the scene from an orbit camera around ``target``."""
-        from graspsim.sim.render import camera_image
-
         return camera_image(self.client, target, distance, width=width, height=height)
