@@ -8,7 +8,7 @@
 # (pybullet's rule mu = mu_a * mu_b; MuJoCo pairs carry the product explicitly)
 table_friction: 0.5
 # pybullet's position motor aims at speed gain/dt * (target - q) with positionGain 0.1 at
-# 240 Hz, i.e. 24 /s, capped at the joint's velocity limit; the MuJoCo servo uses the same law
+# 240 Hz, i.e. 24 /s, capped at the joint's velocity limit; the MuJoCo drives use the same law
 motor_gain: 24.0
 
 pybullet:
@@ -28,52 +28,55 @@ mujoco:
   cone: elliptic
   impratio: 10.0
   ls_iterations: 10
-  # implicitfast: the servo's damping (velocity feedback) is integrated implicitly, so a stiff
-  # servo on gram-light phalanges stays stable at 240 Hz
+  # implicitfast: velocity-dependent forces integrated implicitly (the drives themselves are
+  # constraints, solved implicitly by any integrator)
   integrator: implicitfast
   # 0: noslip post-processing costs a second solve per step; measured not needed for holding
   noslip_iterations: 0
   # condim 4: sliding friction plus torsional (soft-finger) friction, no rolling; hand-object
   # and object-table contacts are explicit pairs carrying pybullet's friction combination
   condim: 4
-  # the joint servo follows pybullet's motor law: aim at speed motor_gain * error, at most the
-  # joint's velocity limit, with torque at most the cap in force. A position actuator
-  # (kp = motor_gain * damping, force clamped at the cap) on a joint with damping cap / vmax:
-  # saturated, it runs at vmax; stalled, it presses with the cap; near the target it moves at
-  # motor_gain * error. The damping is integrated implicitly (implicitfast), so gram-light
-  # phalanges stay stable. Tried first: a stiff velocity actuator (kv = 20 * effort) chattered
-  # at +-100 rad/s on the bh3 (clamped at its cap its damping is no longer implicit, and a
-  # 1 N m cap on a 1e-4 kg m^2 phalanx changes the speed by 40 rad/s per step); an explicit
-  # per-step torque from the mass-matrix diagonal oscillated between a finger's joints.
+  # The drives (finger joints and the palm's slides) are pybullet's motor as a constraint.
+  # pybullet's position motor and its fixed palm constraint are velocity constraints solved
+  # with the contacts: the joint is made to move at speed gain * error (capped at the velocity
+  # limit), with any torque up to the cap. Measured step responses (sah, gravity off): a joint
+  # covers 10 % of its error per step (0.1 / dt = 24 /s), the palm 20 % (0.2 / dt = 48 /s),
+  # both without overshoot. Such a drive holds its posture against any load below the cap (no
+  # static error): a stalled finger presses with the full cap, a force-limited grip at the
+  # stalled posture keeps pressing. In MuJoCo each driven joint is tied by a fixed tendon to a
+  # rotor joint whose speed is set every step to the pybullet law; the tendon's friction loss
+  # is the cap, so the joint follows the rotor's speed with any torque up to the cap, solved
+  # with the contacts (implicit: stable on gram-light phalanges).
+  # Replaced (measured, every suited case of sah, bh3, human, seeds 0-1): a capped position
+  # servo on a joint damped by cap / vmax, which has a static error of load / (24 cap / vmax):
+  # a force-limited grip at the stalled posture pressed 2-5 N where pybullet's pressed 18 N
+  # (sah card lateral pinch), and the palm, a critically damped PD servo (84 rad/s), rose
+  # 2-5 mm off its target when fingers met the table (pybullet's: 0.1 mm) and rang at its
+  # natural period in the lift; stiffening the PD palm (150-400 rad/s) lost more SAH lifts.
+  palm_rate: 48.0
+  # kg m^2 (kg for the palm's slides) of each rotor: a cap of 500 N changes a rotor's speed
+  # by at most 500 / 1e4 * dt = 0.2 mm/s in a step, so the rotor runs at the speed it is set to
+  drive_armature: 10000.0
+  # the drive's friction-loss constraint as stiff as MuJoCo allows (time constant 2 dt, the
+  # floor; impedance 0.99): pybullet's motor constraint is hard
+  drive_solref: [0.008334, 1.0]
+  drive_solimp: [0.99, 0.99, 0.001, 0.5, 2.0]
   # kg m^2 of rotor inertia per joint (0: the links' inertia, raised to min_link_inertia, as in
   # pybullet)
   armature: 0.0
-  # the palm: its link slides along its own axes, each slide a position servo capped at
-  # PhysicsSettings.palm_max_force and carrying the hand's weight; its orientation is held
-  # rigidly (the body's orientation in the model is the target's). pybullet caps each row of
-  # its fixed constraint at maxForce: measured, SAH plans that press the thumb into the table
-  # saturate the z row at 500 N and the palm rises 7 cm; with the palm uncapped (maxForce 1e5)
-  # pybullet itself lost 4 of its 11 held SAH library cases (bottle_60 and can_66, power and
-  # cylindrical), as did an uncapped MuJoCo weld to a mocap body (tried first).
-  # rad/s: the palm servo's natural frequency, critically damped, its gains scaled by the
-  # hand's mass (kp = m omega^2, kv = 2 m omega): 50 rad/s is about the stiffness of a MuJoCo
-  # weld with the default time constant (0.02 s). Measured on the SAH library cases (seed 0):
-  # kp 5e4 N/m (134 rad/s) slipped 11 of 12 in the lift, 2e4 (84 rad/s) agreed on 8 of 12.
-  palm_omega: 84.0
-  # equality: couplings as joint equality constraints (a coupled finger's linkage is rigid) and
-  # only the leaders have servos; motor: every joint has its own servo, followers aiming at
-  # ratio * leader target + offset, as in pybullet. A follower servo fighting a stiff equality
-  # oscillated at +-100 rad/s (bh3 on can_66), so the two are never combined.
-  couplings: equality
-  coupling_solref: [0.01, 1.0]
-  # a follower, with no servo of its own, gets the damping its servo would have (cap / vmax;
-  # pybullet's follower motors damp it): undamped, the equality-coupled distal joints of the
-  # SAH oscillated at 2-4 rad/s against the object in a chuck grip (0.3 N instead of 3 N)
-  follower_damping: true
-  # hand-object contact softness: MuJoCo's default solref (time constant s, damping ratio)
-  # and solimp (d0, dwidth, width m, midpoint, power). Measured (every suited case, 2 seeds):
-  # a 0.01 s time constant moved the agreement SAH 62 -> 67 %, BH3 83 -> 92 %, human
-  # 83 -> 71 %: no better overall, so the default stays.
-  contact_solref: [0.02, 1.0]
-  contact_solimp: [0.9, 0.95, 0.001, 0.5, 2.0]
+  # couplings: every joint has its own drive, a follower's target ratio * leader target +
+  # offset, as in pybullet (which ignores <mimic>); the URDF's mimic equalities are dropped.
+  # Measured in pybullet: a coupled distal joint is not held to its leader (sah can_66
+  # cylindrical: index outer 0.54 rad, distal 1.05 rad at the end of the squeeze).
+  # contact softness of every contact (hand-object, object-table, hand-table): solref (time
+  # constant s, damping ratio), solimp (d0, dwidth, width m, midpoint, power). MuJoCo's
+  # default (0.02 s, 0.9-0.95) let the SAH's fingers sink 4-8 mm into a can under the grip
+  # (measured: can_66 cylindrical, end of the squeeze) where pybullet's sink 0.0-1.4 mm: the
+  # fingertip capsules are 9 mm in radius, so the grasp's geometry changed. The time constant
+  # is MuJoCo's floor (2 dt): a steady penetration of (1 - d) / d * a0 * (2 dt)^2 ~ 1 mm for a
+  # phalanx pressing with tens of N. Measured against pybullet once the drives matched
+  # (sah, bh3, human, every suited case, seeds 0-2, 108 trials): impedance 0.95 agreed on
+  # 86 %, 0.99 on 84 % (0.2 mm: harder than pybullet's), 0.9-0.95 with 0.02 s on 84 %.
+  contact_solref: [0.008334, 1.0]
+  contact_solimp: [0.95, 0.95, 0.001, 0.5, 2.0]
   self_collision: off (hand geoms collide with the table only; hand-object contacts are pairs)

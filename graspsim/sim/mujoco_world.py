@@ -2,12 +2,13 @@
 graspsim/sim/engine.py built in code through ``MjSpec``.
 
 The hand is its own URDF (the same collision shapes and inertias PyBullet loads). Its palm
-link slides along its own axes, each slide a position servo capped at the palm force (as
-PyBullet caps each row of the fixed constraint that holds the palm), its orientation held
-rigidly. Every finger joint follows PyBullet's position-motor law: speed ``gain * error`` up to
-the joint's velocity limit, torque up to the cap in force (a capped position servo on a joint
-damped by cap / velocity limit). Couplings (``<mimic>`` and hand.yaml couplings) are joint
-equality constraints. The object is built from its spec: primitives natively, meshes as the
+link slides along its own axes, its orientation held rigidly. Every finger joint and palm
+slide has a drive that is PyBullet's motor as a constraint: a rotor joint whose speed is set
+every step to PyBullet's law (``gain * error``, at most the velocity limit), tied to the joint
+by a tendon whose friction loss is the torque cap (the palm's: the palm force, as PyBullet
+caps each row of the fixed constraint that holds the palm). A coupled follower has its own
+drive aiming at ``ratio * leader target + offset``, as in PyBullet (which ignores
+``<mimic>``). The object is built from its spec: primitives natively, meshes as the
 convex parts PyBullet collides with. Hand-object and object-table contacts are explicit pairs
 carrying PyBullet's friction combination (torsional friction on the pads,
 condim 4); every value and its reason stand in graspsim/sim/engine_protocol.yaml.
@@ -130,7 +131,6 @@ class MujocoWorld:
         self._gravity_on = bool(on)
         if self.model is not None:
             self.model.opt.gravity[:] = (0.0, 0.0, -self.settings.gravity if on else 0.0)
-            self._hold_weight()
 
     # ------------------------------------------------------------------ building
     def _build(self) -> None:
@@ -150,6 +150,7 @@ class MujocoWorld:
         table = spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_PLANE,
                                         size=(0, 0, 1), contype=_TABLE, conaffinity=_HAND)
         table.friction = (protocol()["table_friction"], 0.0, 0.0)
+        table.solref, table.solimp = tuple(cfg["contact_solref"]), tuple(cfg["contact_solimp"])
         if self.hand is not None:
             self._add_hand_parts(spec, cfg)
         if self.object is not None:
@@ -170,50 +171,42 @@ class MujocoWorld:
             raise SimulationError(f"{hand.urdf_path}: no palm link {hand.palm_link!r}")
         # the palm slides along its own x, y, z (the body's orientation is the target's,
         # set in the model: rigid, as pybullet's 500 N m cap on the constraint's angular
-        # rows is in practice); each slide a position servo capped at palm_max_force, as
+        # rows is in practice); each slide has a drive capped at palm_max_force, as
         # pybullet caps each row of its fixed constraint
-        omega = float(cfg["palm_omega"])  # gains per kg of hand, scaled in _index_model
-        kp, kv = omega * omega, 2.0 * omega
-        cap = self.settings.palm_max_force
         for name, axis in _PALM_SLIDES:
             palm.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
-            act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            act.gainprm[0] = kp
-            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
-            act.biasprm[:3] = (0.0, -kp, -kv)
-            act.forcelimited = True
-            act.forcerange = (-cap, cap)
-        for eq in list(spec.equalities):  # the URDF's <mimic> tags: rebuilt from the spec
+            self._add_drive(spec, cfg, name, mujoco.mjtJoint.mjJNT_SLIDE)
+        for eq in list(spec.equalities):  # the URDF's <mimic> tags: followers get drives
             if eq.type == mujoco.mjtEq.mjEQ_JOINT:
                 spec.delete(eq)
-        mode = cfg["couplings"]
-        for follower, c in hand.couplings.items():
-            if mode != "equality":
-                break
-            eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT,
-                                   objtype=mujoco.mjtObj.mjOBJ_JOINT, name1=follower,
-                                   name2=c.follows)
-            eq.data[:5] = (c.offset, c.ratio, 0.0, 0.0, 0.0)
-            eq.solref = tuple(cfg["coupling_solref"])
-        gain = float(protocol()["motor_gain"])
         for j in hand.joints:
-            if spec.joint(j.name) is None:
+            joint = spec.joint(j.name)
+            if joint is None:
                 raise SimulationError(f"{hand.urdf_path}: joint {j.name!r} not in the URDF")
-            spec.joint(j.name).armature = float(cfg["armature"])
-            if mode == "equality" and j.name in hand.couplings:
-                continue  # a follower moves with its leader through the equality
-            act = spec.add_actuator(name=j.name, target=j.name,
-                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE  # a position servo (gains set later)
-            act.forcelimited = True
-            act.forcerange = (-j.effort, j.effort)
-            act.ctrllimited = False
-        self._gain = gain
-        self._follower_damping = bool(cfg.get("follower_damping", False))
+            joint.armature = float(cfg["armature"])
+            self._add_drive(spec, cfg, j.name, joint.type)
+
+    @staticmethod
+    def _add_drive(spec, cfg, joint: str, kind) -> None:
+        """pybullet's motor as a constraint: a rotor joint whose speed the world sets every
+        step, tied to ``joint`` by a tendon whose friction loss (the torque cap) is the only
+        thing that can make the two turn at different speeds."""
+        rotor = spec.worldbody.add_body(name=f"drive__{joint}", gravcomp=1.0)
+        rotor.explicitinertial = True
+        rotor.mass, rotor.inertia = 1.0, (1.0, 1.0, 1.0)
+        rotor.add_joint(name=f"drive__{joint}", type=kind, axis=(0, 0, 1),
+                        armature=float(cfg["drive_armature"]))
+        tendon = spec.add_tendon(name=f"drive__{joint}")
+        tendon.wrap_joint(joint, 1.0)
+        tendon.wrap_joint(f"drive__{joint}", -1.0)
+        tendon.solref_friction = tuple(cfg["drive_solref"])
+        tendon.solimp_friction = tuple(cfg["drive_solimp"])
+
         for g in spec.geoms:
             if g.parent.name != "world":
                 g.contype, g.conaffinity = _HAND, _TABLE
                 g.condim = 3
+                g.solref, g.solimp = tuple(cfg["contact_solref"]), tuple(cfg["contact_solimp"])
 
     def _add_object_parts(self, spec, cfg) -> None:
         obj = self.object
@@ -250,8 +243,10 @@ class MujocoWorld:
         pads = {f.tip_link for f in self.hand.fingers} if self.hand is not None else set()
         hand_geoms = [g for g in spec.geoms if g.parent.name not in ("world", "object")]
         for k in range(len(obj.collision)):
-            spec.add_pair(name=f"table__object_{k}", geomname1="table",
-                          geomname2=f"object_{k}", condim=int(cfg["condim"]))
+            table = spec.add_pair(name=f"table__object_{k}", geomname1="table",
+                                  geomname2=f"object_{k}", condim=int(cfg["condim"]))
+            table.solref = tuple(cfg["contact_solref"])
+            table.solimp = tuple(cfg["contact_solimp"])
             for h, g in enumerate(hand_geoms):
                 if not g.name:
                     g.name = f"hand_geom_{h}"
@@ -279,17 +274,22 @@ class MujocoWorld:
             self._qadr = np.array([m.jnt_qposadr[j] for j in jids])
             self._dadr = np.array([m.jnt_dofadr[j] for j in jids])
             self._jids = np.array(jids)
-            acts = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
-                    for n in hand.joint_names]
-            self._driven = np.array([a >= 0 for a in acts])  # joints with their own servo
-            self._act = np.array([a for a in acts if a >= 0])
             first = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, _PALM_SLIDES[0][0])
             self._hand_q, self._hand_v = m.jnt_qposadr[first], m.jnt_dofadr[first]
-            self._palm_act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
-                                       for n, _ in _PALM_SLIDES])
-            self._hand_mass = float(sum(m.body_mass[i] for i in self._hand_bodies))
-            m.actuator_gainprm[self._palm_act, 0] *= self._hand_mass
-            m.actuator_biasprm[self._palm_act, 1:3] *= self._hand_mass
+            # the drives, palm slides first: the driven joints' and the rotors' addresses
+            driven = [n for n, _ in _PALM_SLIDES] + list(hand.joint_names)
+            jnt = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in driven]
+            rot = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"drive__{n}") for n in driven]
+            self._drive_q = np.array([m.jnt_qposadr[j] for j in jnt])
+            self._rotor_v = np.array([m.jnt_dofadr[j] for j in rot])
+            self._drive_tendon = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON,
+                                                             f"drive__{n}") for n in driven])
+            cfg = protocol()["mujoco"]
+            self._drive_gain = np.concatenate([np.full(3, float(cfg["palm_rate"])),
+                                               np.full(len(hand.joint_names),
+                                                       float(protocol()["motor_gain"]))])
+            self._drive_vmax = np.concatenate([np.full(3, np.inf), self._velocity])
+            self._drive_target = np.zeros(len(driven))
             self._link_id = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)
                              for n in hand.link_names}
             floor = self.settings.min_link_inertia
@@ -304,7 +304,7 @@ class MujocoWorld:
             self._obj_geoms = {i for i in range(m.ngeom) if m.geom_bodyid[i] == self.object_id}
 
     def add_hand(self, hand, palm_pose: Pose | None = None) -> int:
-        """Load a HandSpec held at its palm by a weld to a moved target; returns the body id."""
+        """Load a HandSpec held at its palm by drives toward a moved target; returns its body id."""
         if self.hand is not None:
             raise SimulationError("this world already holds a hand")
         self._invalidate()
@@ -409,7 +409,7 @@ class MujocoWorld:
         return mat.reshape(3, 3)
 
     def set_palm_target(self, xyz, quat, max_force: float | None = None) -> None:
-        """Move the target of the palm's capped slide servos (a new orientation turns the
+        """Move the target of the palm's capped slide drives (a new orientation turns the
         hand at once: the palm's orientation is held rigidly)."""
         self._palm_target = (np.asarray(xyz, float), np.asarray(quat, float))
         pos, q = self._link_pose(xyz, quat)
@@ -418,18 +418,9 @@ class MujocoWorld:
             now = self._palm_rotation() @ self.data.qpos[self._hand_q:self._hand_q + 3]
             m.body_quat[self.hand_id] = q  # the palm keeps its world position, turned
             self.data.qpos[self._hand_q:self._hand_q + 3] = self._palm_rotation().T @ now
-            self._hold_weight()
         cap = float(max_force or self.settings.palm_max_force)
-        m.actuator_forcerange[self._palm_act] = (-cap, cap)
-        self.data.ctrl[self._palm_act] = self._palm_rotation().T @ pos
-
-    def _hold_weight(self) -> None:
-        """The palm servos' constant force that carries the hand's weight (gravity on)."""
-        if self.hand is None:
-            return
-        g = self.settings.gravity if self._gravity_on else 0.0
-        up = self._palm_rotation().T @ np.array([0.0, 0.0, self._hand_mass * g])
-        self.model.actuator_biasprm[self._palm_act, 0] = up
+        m.tendon_frictionloss[self._drive_tendon[:3]] = cap
+        self._drive_target[:3] = self._palm_rotation().T @ pos
 
     def teleport_hand(self, xyz, quat) -> None:
         """Put the palm frame at a pose at once (and its target with it), at rest."""
@@ -438,7 +429,6 @@ class MujocoWorld:
         self.model.body_quat[self.hand_id] = q
         d.qpos[self._hand_q:self._hand_q + 3] = self._palm_rotation().T @ pos
         d.qvel[self._hand_v:self._hand_v + 3] = 0.0
-        self._hold_weight()
         self.set_palm_target(xyz, quat)
         mujoco.mj_forward(self.model, d)
 
@@ -465,26 +455,12 @@ class MujocoWorld:
         q = self.full_posture(posture)
         f = self._effort * effort_scale if forces is None else np.asarray(forces, float)
         self._joint_targets, self._joint_forces = q.copy(), f.copy()
-        m, driven = self.model, self._driven
-        caps = np.maximum(f[driven], 0.0)
-        # pybullet's motor law: speed gain * error, at most the velocity limit, torque at most
-        # the cap. Joint damping cap / vmax (integrated implicitly) makes a saturated motor run
-        # at vmax; the servo kp = gain * damping aims at gain * error below it.
-        damping = caps / np.maximum(self._velocity[driven], 1e-6)
-        m.dof_damping[self._dadr[driven]] = damping
-        if self._follower_damping:  # a follower (its coupling an equality) is damped alike
-            free = ~driven
-            m.dof_damping[self._dadr[free]] = (np.maximum(f[free], 0.0)
-                                              / np.maximum(self._velocity[free], 1e-6))
-        kp = self._gain * damping
-        m.actuator_gainprm[self._act, 0] = kp
-        m.actuator_biasprm[self._act, 1] = -kp
-        m.actuator_forcerange[self._act] = np.stack([-caps, caps], axis=1)
-        self.data.ctrl[self._act] = q[driven]
+        self.model.tendon_frictionloss[self._drive_tendon[3:]] = np.maximum(f, 0.0)
+        self._drive_target[3:] = q
 
     @property
     def palm_target(self) -> Pose:
-        """The palm-frame pose the weld pulls toward."""
+        """The palm-frame pose the palm's drives pull toward."""
         return self._palm_target[0].copy(), self._palm_target[1].copy()
 
     @property
@@ -503,7 +479,12 @@ class MujocoWorld:
         m, d = self.model, self.data
         if self.object_id is not None:
             d.xfrc_applied[self.object_id, :3] = 0.0 if object_force is None else object_force
-        mujoco.mj_step(m, d, nstep=n)
+        for _ in range(n):
+            # pybullet's motor law, every step: speed gain * error, at most the velocity limit
+            error = self._drive_target - d.qpos[self._drive_q]
+            d.qvel[self._rotor_v] = np.clip(self._drive_gain * error, -self._drive_vmax,
+                                            self._drive_vmax)
+            mujoco.mj_step(m, d)
         if self.object_id is not None:
             d.xfrc_applied[self.object_id, :3] = 0.0
         mujoco.mj_kinematics(m, d)

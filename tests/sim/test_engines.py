@@ -95,6 +95,61 @@ def test_mujoco_joints_close_at_their_velocity_limit(worlds):
     assert np.max(speed[leaders] / limits[leaders]) > 0.9  # saturated motors run at the limit
 
 
+def _step_response(w, move) -> np.ndarray:
+    """Per-step progress (fraction of a small target step covered) of the palm or a joint."""
+    w.reset()
+    w.set_gravity(False)
+    w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
+    middle = (w.hand.lower + w.hand.upper) / 2.0
+    w.set_joint_positions(middle)
+    w.set_joint_targets(middle)
+    w.step(4)
+    k = w.joint_names.index("index.inner")
+    start = w.palm_pose()[0][2] if move == "palm" else w.joint_array()[k]
+    size = 0.01 if move == "palm" else 0.02
+    if move == "palm":
+        xyz, quat = w.palm_target
+        w.set_palm_target(xyz + np.array([0.0, 0.0, size]), quat)
+    else:
+        targets = w.joint_targets
+        targets[k] += size
+        w.set_joint_targets(targets)
+    out = []
+    for _ in range(8):
+        w.step(1)
+        now = w.palm_pose()[0][2] if move == "palm" else w.joint_array()[k]
+        out.append((now - start) / size)
+    w.set_gravity(True)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("move, per_step", [("palm", 0.2), ("joint", 0.1)])
+def test_drives_follow_pybullets_motor_law_in_both_engines(worlds, move, per_step):
+    """A small target step: the palm covers 20 % of what is left each step, a joint 10 %
+    (pybullet's velocity-level motor and constraint), in both engines alike."""
+    responses = {e: _step_response(w, move) for e, w in worlds.items()}
+    law = 1.0 - (1.0 - per_step) ** np.arange(1, 9)
+    for engine, r in responses.items():
+        np.testing.assert_allclose(r, law, atol=0.02, err_msg=engine)
+    np.testing.assert_allclose(responses["mujoco"], responses["pybullet"], atol=0.01)
+
+
+def test_mujoco_palm_holds_its_target_under_load_up_to_its_cap(worlds):
+    """The palm's drive has no static error below its cap (the hand's weight is carried
+    without sag) and gives way above it."""
+    w = worlds["mujoco"]
+    w.reset()
+    w.place_object((np.array([0.5, 0.5, 0.06]), np.array([0.0, 0.0, 0.0, 1.0])))
+    xyz, quat = np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0])
+    w.teleport_hand(xyz, quat)
+    w.step(120)
+    assert abs(w.palm_pose()[0][2] - 0.5) < 1e-4
+    weight = sum(w.link_masses(list(w.hand.link_names))) * w.settings.gravity
+    w.set_palm_target(xyz, quat, max_force=0.5 * weight)
+    w.step(60)
+    assert w.palm_pose()[0][2] < 0.5 - 0.01  # a cap below the weight cannot hold the hand
+
+
 def test_mujoco_save_restore_returns_to_the_same_state(worlds):
     w = worlds["mujoco"]
     w.reset()
