@@ -134,6 +134,26 @@ def test_drives_follow_pybullets_motor_law_in_both_engines(worlds, move, per_ste
     np.testing.assert_allclose(responses["mujoco"], responses["pybullet"], atol=0.01)
 
 
+def test_a_joint_capped_far_below_its_effort_barely_moves_in_both_engines(worlds):
+    """The torque cap in force (not the spec's effort) bounds what a drive can do."""
+    for engine, w in worlds.items():
+        free = _step_response(w, "joint")[-1]
+        w.reset()
+        w.set_gravity(False)
+        middle = (w.hand.lower + w.hand.upper) / 2.0
+        w.set_joint_positions(middle)
+        w.set_joint_targets(middle)
+        w.step(4)
+        k = w.joint_names.index("index.inner")
+        start, targets = w.joint_array()[k], w.joint_targets
+        targets[k] += 0.02
+        w.set_joint_targets(targets, forces=np.full(len(targets), 1e-5))
+        w.step(8)
+        moved = (w.joint_array()[k] - start) / 0.02
+        w.set_gravity(True)
+        assert free > 0.5 and abs(moved) < 0.1 * free, (engine, free, moved)
+
+
 def test_mujoco_palm_holds_its_target_under_load_up_to_its_cap(worlds):
     """The palm's drive has no static error below its cap (the hand's weight is carried
     without sag) and gives way above it."""
@@ -189,6 +209,19 @@ def test_mujoco_contact_normals_point_into_the_object():
         for c in contacts:
             assert np.dot(c.normal, centre - c.position) > 0, c.link
             assert np.linalg.norm(c.normal) == pytest.approx(1.0)
+
+
+def test_mujoco_fingers_sink_no_deeper_than_a_millimetre_or_two_into_a_held_object():
+    """Contacts as hard as pybullet's: MuJoCo's default softness let the SAH's fingertips
+    (9 mm capsules) sink 4-8 mm into a gripped can, pybullet's 0-1.4 mm."""
+    with TrialRunner() as runner:
+        request = _request("sah", "box_70", "power")
+        runner.run(request)
+        world = runner.world(request)
+        d = world.data
+        depths = [-d.contact[i].dist for i, _, _ in world._hand_object()]
+        # pybullet's palm sinks 2-3 mm into the box under the grip, its fingertips 0-1 mm
+        assert depths and max(depths) < 0.003 and float(np.median(depths)) < 0.0015, depths
 
 
 def test_a_plan_that_misses_the_object_is_refused_in_both():
