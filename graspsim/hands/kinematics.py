@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from graspsim.hands.spec import HandSpec
-from graspsim.model.transforms import axis_angle_matrices, transform
+from graspsim.model.transforms import transform
 
 
 class HandKinematics:
@@ -22,25 +22,63 @@ class HandKinematics:
             self._steps.append((j.child, j.parent, transform(j.origin_xyz, j.origin_rpy), axis,
                                 q_index))
         self._tips = [(f.tip_link, np.array([*f.tip_point, 1.0])) for f in hand.fingers]
+        self._levels = self._by_depth(hand, index)
 
-    def link_poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
-        """World-from-link transforms (…, 4, 4) for q of shape (J,) or (N, J) over joint_names."""
+    def _by_depth(self, hand: HandSpec, index: dict[str, int]) -> list[tuple]:
+        """The joints grouped by the depth of their child link, so that one batched product
+        per depth (not per joint) composes the chain: (children, parents, origin rotations,
+        origin translations, q columns (the zero column J for a fixed joint), K, K @ K)."""
+        link = {n: i for i, n in enumerate(self.link_names)}
+        depth = {hand.palm_link: 0}
+        groups: dict[int, list] = {}
+        for j in hand.all_joints:
+            depth[j.child] = depth[j.parent] + 1
+            groups.setdefault(depth[j.child], []).append(j)
+        n_q = len(hand.joint_names)
+        levels = []
+        for d in sorted(groups):
+            joints = groups[d]
+            origins = np.array([transform(j.origin_xyz, j.origin_rpy) for j in joints])
+            ks = np.array([_cross_matrix(j.axis) for j in joints])
+            levels.append((np.array([link[j.child] for j in joints]),
+                           np.array([link[j.parent] for j in joints]),
+                           origins[:, :3, :3], origins[:, :3, 3],
+                           np.array([index[j.name] if j.type != "fixed" else n_q
+                                     for j in joints]), ks, ks @ ks))
+        return levels
+
+    def link_frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotations (..., L, 3, 3) and origins (..., L, 3) of every link (``link_names``
+        order) in the palm-link frame, for q of shape (..., J) over joint_names."""
         q = np.asarray(q, dtype=float)
         n = len(self.hand.joint_names)
         if q.shape[-1:] != (n,):
             raise ValueError(f"expected q of shape (..., {n}), got {q.shape}")
         batch = q.shape[:-1]
-        eye = np.broadcast_to(np.eye(4), (*batch, 4, 4))
-        poses = {self.hand.palm_link: eye}
-        for child, parent, origin, axis, qi in self._steps:
-            base = poses[parent] @ origin
-            if qi < 0:
-                poses[child] = base
-                continue
-            rot = np.broadcast_to(np.eye(4), (*batch, 4, 4)).copy()
-            rot[..., :3, :3] = axis_angle_matrices(axis, q[..., qi])
-            poses[child] = base @ rot
-        return poses
+        flat = np.concatenate([q.reshape(-1, n), np.zeros((int(np.prod(batch, dtype=int)), 1))],
+                              axis=1)  # the last column: a fixed joint's angle, 0
+        rot = np.empty((len(flat), len(self.link_names), 3, 3))
+        pos = np.empty((len(flat), len(self.link_names), 3))
+        palm = self.link_names.index(self.hand.palm_link)
+        rot[:, palm] = np.eye(3)
+        pos[:, palm] = 0.0
+        for children, parents, o_rot, o_pos, cols, k, kk in self._levels:
+            angles = flat[:, cols][..., None, None]  # Rodrigues, as axis_angle_matrices
+            joint = np.eye(3) + np.sin(angles) * k + (1.0 - np.cos(angles)) * kk
+            r_parent = rot[:, parents]
+            pos[:, children] = pos[:, parents] + np.einsum("nkij,kj->nki", r_parent, o_pos)
+            rot[:, children] = (r_parent @ o_rot) @ joint
+        return (rot.reshape(*batch, len(self.link_names), 3, 3),
+                pos.reshape(*batch, len(self.link_names), 3))
+
+    def link_poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """World-from-link transforms (…, 4, 4) for q of shape (J,) or (N, J) over joint_names."""
+        rot, pos = self.link_frames(q)
+        m = np.zeros((*pos.shape[:-1], 4, 4))
+        m[..., :3, :3] = rot
+        m[..., :3, 3] = pos
+        m[..., 3, 3] = 1.0
+        return {name: m[..., i, :, :] for i, name in enumerate(self.link_names)}
 
     def fingertip_positions(self, q: np.ndarray) -> np.ndarray:
         """Fingertip points (…, n_fingers, 3) in the palm-link frame."""
@@ -52,3 +90,9 @@ class HandKinematics:
         """The declared palm frame (4x4) in the palm-link frame."""
         xyz, rpy = self.hand.palm_frame
         return transform(xyz, rpy)
+
+
+def _cross_matrix(axis) -> np.ndarray:
+    """The cross-product matrix K of an axis (K @ v = axis x v)."""
+    x, y, z = (float(a) for a in axis)
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])

@@ -140,12 +140,34 @@ def principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if off <= 1e-9 * scale:
         return np.diag(inertia).copy(), np.eye(3)
     moments, axes = np.linalg.eigh(inertia)
+    axes = _canonical_degenerate_axes(moments, axes, scale)
     for k in range(3):  # deterministic signs: largest component of each axis positive
         if axes[np.argmax(np.abs(axes[:, k])), k] < 0:
             axes[:, k] = -axes[:, k]
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
     return moments, axes
+
+
+def _canonical_degenerate_axes(moments: np.ndarray, axes: np.ndarray, scale: float) -> np.ndarray:
+    """Principal axes with a fixed basis inside a plane of equal moments (a cylinder's):
+    there LAPACK may return any two orthogonal axes, and which it returns changes with the
+    BLAS build and thread count, so the written URDF would too. The first axis of the plane
+    is the projection of the world axis it keeps most of, the second completes the frame."""
+    for k in range(2):
+        if abs(moments[k + 1] - moments[k]) > 1e-9 * scale:
+            continue
+        if k == 0 and abs(moments[2] - moments[1]) <= 1e-9 * scale:
+            return np.eye(3)  # all moments equal: any frame, the identity
+        plane = axes[:, [k, k + 1]]
+        other = axes[:, 2 if k == 0 else 0]
+        projections = plane @ plane.T  # the projector onto the plane, applied to e_x, e_y, e_z
+        i = int(np.argmax(np.linalg.norm(projections, axis=0) - 1e-9 * np.arange(3)))
+        u = projections[:, i] / np.linalg.norm(projections[:, i])
+        out = axes.copy()
+        out[:, k], out[:, k + 1] = u, np.cross(other, u)
+        return out
+    return axes
 
 
 def primitive_mesh(kind: str, params: dict) -> trimesh.Trimesh:

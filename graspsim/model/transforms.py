@@ -30,7 +30,13 @@ def matrix_to_rpy(rot: np.ndarray) -> tuple[float, float, float]:
     else:
         roll = float(np.arctan2(rot[2, 1], rot[2, 2]))
         yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
-    return roll, pitch, yaw
+    return _half_open(roll), pitch, _half_open(yaw)
+
+
+def _half_open(angle: float) -> float:
+    """The angle in (-pi, pi]: a half turn reads +pi whatever the sign of a zero or a rounding
+    error (arctan2 gives -pi for -0.0), so the same rotation writes the same URDF text."""
+    return float(np.pi) if angle <= -np.pi + 1e-9 else angle
 
 
 def rpy_to_quat(rpy: Sequence[float]) -> tuple[float, float, float, float]:

@@ -61,6 +61,37 @@ def refined_upper_bound(wrenches: np.ndarray, levels: int = 6) -> float:
     return best
 
 
+def refined_upper_bounds(sets: list[np.ndarray], levels: int = 6) -> np.ndarray:
+    """``refined_upper_bound`` of several wrench sets at once, step for step the same search
+    (a set that stopped improving at a level waits while the others go on)."""
+    if not sets:
+        return np.zeros(0)
+    rows = max(len(w) for w in sets)
+    # pad each set with copies of its last row: the max over rows does not change
+    w = np.stack([np.vstack([s, np.repeat(s[-1:], rows - len(s), axis=0)])
+                  for s in (np.asarray(x, dtype=float).reshape(-1, 6) for x in sets)])
+    support = (w @ _U.T).max(axis=1)  # (C, directions)
+    k = np.argmin(support, axis=1)
+    u, best = _U[k], support[np.arange(len(sets)), k]
+    steps = np.vstack([np.eye(6), -np.eye(6)])
+    step = 0.3
+    for _ in range(levels):
+        active = np.ones(len(sets), dtype=bool)
+        while active.any():
+            idx = np.nonzero(active)[0]
+            probes = u[idx, None, :] + step * steps  # (A, 12, 6)
+            probes /= np.linalg.norm(probes, axis=2, keepdims=True)
+            h = (w[idx] @ probes.transpose(0, 2, 1)).max(axis=1)  # (A, 12)
+            j = np.argmin(h, axis=1)
+            hj = h[np.arange(len(idx)), j]
+            better = hj < best[idx] - 1e-12
+            won = idx[better]
+            u[won], best[won] = probes[better, j[better]], hj[better]
+            active[idx[~better]] = False
+        step *= 0.5
+    return best
+
+
 def exact_epsilon(wrenches: np.ndarray) -> float:
     """Epsilon of the wrench hull (as ``sim/quality.hull_epsilon``; -1 without closure).
 

@@ -51,7 +51,8 @@ from graspsim.sim.stage1 import (
 )
 
 __all__ = ["POSE_DIMS", "PRECISION", "SCORE_TERMS", "BatchScorer", "Candidate", "SearchConfig",
-           "cross_entropy", "posture_basis", "search_grasp", "stage1_scorer", "verify"]
+           "cross_entropies", "cross_entropy", "posture_basis", "search_grasp", "stage1_scorer",
+           "verify"]
 
 #: prior standard deviation of the pose part of x (rad, rad, rad, m, m, m)
 POSE_SIGMA = np.array([0.25, 0.25, 0.5, 0.012, 0.012, 0.006])
@@ -82,36 +83,74 @@ def cross_entropy(scorer: BatchScorer, rng: np.random.Generator,
     """Cross-entropy search over x; returns every evaluated candidate, best first.
 
     Each population is scored as one batch; ``progress(done, budget)`` after each batch.
-    BLAS runs on one thread meanwhile: stage 1's matrices are small, and threads only cost
-    (measured: 1.3-2x slower with two threads on a shared two-core machine), and one thread
-    sums in the same order everywhere.
+    """
+    return cross_entropies(scorer, [rng], progress)[0]
+
+
+def cross_entropies(scorer: BatchScorer, rngs: list[np.random.Generator],
+                    progress: Callable[[int, int], None] | None = None,
+                    ) -> list[list[Candidate]]:
+    """Independent cross-entropy searches, one per Generator, run side by side: every
+    search's population of a generation is scored in one batch (a candidate's score does not
+    depend on its batch), so each returns what it would alone, in a fraction of the time.
+
+    ``progress(done, total)`` after each generation, over all searches. BLAS runs on one
+    thread meanwhile: stage 1's matrices are small, and threads only cost (measured: 1.3-2x
+    slower with two threads on a shared two-core machine), and one thread sums in the same
+    order everywhere.
     """
     with threadpool_limits(limits=1, user_api="blas"):
-        return _cross_entropy(scorer, rng, progress)
+        return _cross_entropies(scorer, rngs, progress)
 
 
-def _cross_entropy(scorer: BatchScorer, rng: np.random.Generator, progress) -> list[Candidate]:
-    cfg = scorer.cfg
-    m = scorer.dims - POSE_DIMS
-    mean = np.zeros(scorer.dims)
-    sigma = np.concatenate([POSE_SIGMA, np.full(m, 0.8)])
-    low = np.concatenate([POSE_LOW, np.full(m, -2.5)])
-    high = np.concatenate([POSE_HIGH, np.full(m, 2.5)])
-    everything: list[Candidate] = scorer.evaluate(np.clip(mean, low, high)[None])  # the prior
-    n_elite = max(2, int(round(cfg.elite_fraction * cfg.population)))
-    if progress is not None:
-        progress(len(everything), cfg.budget)
-    while len(everything) < cfg.budget:
-        n = min(cfg.population, cfg.budget - len(everything))
-        xs = np.clip(mean + sigma * rng.standard_normal((n, scorer.dims)), low, high)
-        everything.extend(scorer.evaluate(xs))
-        elite = scorer.settle_top(everything, n_elite)[:n_elite]
+class _Search:
+    """The state of one cross-entropy search: its Generator, distribution and candidates."""
+
+    def __init__(self, scorer: BatchScorer, rng: np.random.Generator):
+        m = scorer.dims - POSE_DIMS
+        self.rng = rng
+        self.mean = np.zeros(scorer.dims)
+        self.sigma = np.concatenate([POSE_SIGMA, np.full(m, 0.8)])
+        self.low = np.concatenate([POSE_LOW, np.full(m, -2.5)])
+        self.high = np.concatenate([POSE_HIGH, np.full(m, 2.5)])
+        self.everything: list[Candidate] = []
+
+    def population(self, n: int) -> np.ndarray:
+        """The next n candidates drawn from the search's distribution."""
+        return np.clip(self.mean + self.sigma * self.rng.standard_normal((n, len(self.mean))),
+                       self.low, self.high)
+
+    def update(self, elite: list[Candidate]) -> None:
+        """Move the distribution towards the elite (smoothed)."""
         ex = np.array([c.x for c in elite])
-        mean = 0.7 * ex.mean(axis=0) + 0.3 * mean
-        sigma = np.maximum(0.7 * ex.std(axis=0) + 0.3 * sigma, 0.05 * sigma + 1e-4)
+        self.mean = 0.7 * ex.mean(axis=0) + 0.3 * self.mean
+        self.sigma = np.maximum(0.7 * ex.std(axis=0) + 0.3 * self.sigma,
+                                0.05 * self.sigma + 1e-4)
+
+
+def _cross_entropies(scorer: BatchScorer, rngs, progress) -> list[list[Candidate]]:
+    cfg = scorer.cfg
+    searches = [_Search(scorer, rng) for rng in rngs]
+    n_elite = max(2, int(round(cfg.elite_fraction * cfg.population)))
+    total = cfg.budget * len(searches)
+
+    def scored(batches: list[np.ndarray]) -> None:
+        out = scorer.evaluate(np.concatenate(batches))
+        at = 0
+        for search, xs in zip(searches, batches, strict=True):
+            search.everything.extend(out[at:at + len(xs)])
+            at += len(xs)
         if progress is not None:
-            progress(len(everything), cfg.budget)
-    return scorer.settle_top(everything, max(n_elite, cfg.top_k * SETTLE_FACTOR))
+            progress(sum(len(s.everything) for s in searches), total)
+
+    scored([np.clip(s.mean, s.low, s.high)[None] for s in searches])  # the prior
+    while len(searches[0].everything) < cfg.budget:
+        n = min(cfg.population, cfg.budget - len(searches[0].everything))
+        scored([s.population(n) for s in searches])
+        for s in searches:
+            s.update(scorer.settle_top(s.everything, n_elite)[:n_elite])
+    k = max(n_elite, cfg.top_k * SETTLE_FACTOR)
+    return [scorer.settle_top(s.everything, k) for s in searches]
 
 
 def verify(candidates: list[Candidate], seeds: int, seed: int,
@@ -149,11 +188,9 @@ def search_grasp(world: World, grasp_type: str, config: SearchConfig | None = No
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
     scorer = stage1_scorer(world, grasp_type, cfg, space, prior)
-    runs = []
-    for k, stream in enumerate(rng.spawn(cfg.restarts)):  # independent, seeded searches
-        runs.append(cross_entropy(scorer, stream, None if progress is None else (
-            lambda done, total, k=k: progress("stage1", k * total + done,
-                                              cfg.restarts * total))))
+    # independent, seeded searches, side by side
+    runs = cross_entropies(scorer, rng.spawn(cfg.restarts), None if progress is None else (
+        lambda done, total: progress("stage1", done, total)))
     ranked = _interleave(runs)
     t1 = time.perf_counter()
     distinct = _distinct(ranked, scorer)

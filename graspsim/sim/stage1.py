@@ -30,7 +30,7 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.pmd.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bound
+from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bounds
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches
 from graspsim.sim.search_config import SearchConfig
@@ -176,6 +176,8 @@ class BatchScorer:
         xyz, quat = object_pose if object_pose is not None else obj.rest_pose
         self.com = Rotation.from_quat(quat).apply(np.asarray(obj.com)) + np.asarray(xyz)
         self._palm_from_link = np.linalg.inv(self.kin.palm_frame())
+        self._model_links = np.array([self.kin.link_names.index(n)
+                                      for n in self.model.link_names], dtype=int)
         moving = moving_fingers(hand, pre, closed)
         self.fingers = [hand.fingers[k] for k in moving]
         links_of = finger_links(hand)
@@ -229,14 +231,13 @@ class BatchScorer:
     # ---------------------------------------------------------------- geometry queries
     def link_frames(self, rot, pos, q) -> tuple[np.ndarray, np.ndarray]:
         """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
-        poses = self.kin.link_poses(q)
-        stack = np.stack([poses[n] for n in self.model.link_names], axis=1)  # palm link frame
-        world = np.zeros((len(pos), 1, 4, 4))
-        world[:, 0, :3, :3] = rot
-        world[:, 0, :3, 3] = pos
-        world[:, 0, 3, 3] = 1.0
-        stack = (world @ self._palm_from_link) @ stack  # world from link
-        return stack[..., :3, :3], stack[..., :3, 3]
+        r_link, t_link = self.kin.link_frames(q)  # in the palm link's frame
+        r_link, t_link = r_link[:, self._model_links], t_link[:, self._model_links]
+        inv = self._palm_from_link
+        r_world = rot @ inv[:3, :3]  # world from the palm link
+        t_world = pos + rot @ inv[:3, 3]
+        return (r_world[:, None] @ r_link,
+                np.einsum("nij,nlj->nli", r_world, t_link) + t_world[:, None, :])
 
     def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """Object distance of sphere centres: exact while the sphere is within the contact
@@ -582,17 +583,19 @@ class BatchScorer:
         c.score = self._score(c.terms)
         c.bounded = False
 
-    def tighten(self, c: Candidate) -> None:
-        """Lower a bounded candidate's epsilon bound (and score) by a local search."""
-        bound = refined_upper_bound(c.wrenches)
-        if bound <= 1e-9:  # certainly no force closure
-            c.wrenches = None
-            bound, c.bounded = -1.0, False
-        c.epsilon = float(bound)
-        c.terms["epsilon"] = max(bound, 0.0)
-        c.terms["force_closure"] = 1.0 if bound > 0 else 0.0
-        c.score = self._score(c.terms)
-        c.tightened = True
+    def tighten(self, candidates: list[Candidate]) -> None:
+        """Lower bounded candidates' epsilon bounds (and scores) by a local search (batched)."""
+        for c, bound in zip(candidates, refined_upper_bounds([c.wrenches for c in candidates]),
+                            strict=True):
+            bound = float(bound)
+            if bound <= 1e-9:  # certainly no force closure
+                c.wrenches = None
+                bound, c.bounded = -1.0, False
+            c.epsilon = bound
+            c.terms["epsilon"] = max(bound, 0.0)
+            c.terms["force_closure"] = 1.0 if bound > 0 else 0.0
+            c.score = self._score(c.terms)
+            c.tightened = True
 
     def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
         """Sort best first, settling bounded candidates until the first k are exact (a
@@ -605,5 +608,6 @@ class BatchScorer:
             for c in loose:
                 if c.tightened:
                     self.settle(c)
-                else:
-                    self.tighten(c)
+            fresh = [c for c in loose if not c.tightened]
+            if fresh:
+                self.tighten(fresh)

@@ -19,7 +19,7 @@
   </link>
   <link name="thumb_palm">
     <inertial>
-      <origin xyz="0 0.035 -0.0635" rpy="-2.425806387 0.6773864387 1.570796327"/>
+      <origin xyz="0 0.035 -0.0635" rpy="3.141592654 0.6773864387 1.570796327"/>
       <mass value="0.35"/>
       <inertia ixx="3.265196373e-05" ixy="0" ixz="0" iyy="0.0001961661962" iyz="0" izz="0.0001961661962"/>
     </inertial>
