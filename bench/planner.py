@@ -204,47 +204,59 @@ CASE_CASES = (("sah", "pen_cap", "chuck"), ("sah", "can_66", "cylindrical"),
 
 
 def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
-    """Stage-1 candidates/s (the default budget, best of ``repeats``) and, in the same world,
-    the wall time of one physics trial (the rule's plan, mean of 5 seeds): their product is
+    """Stage-1 candidates/s as ``search_grasp`` runs it (its restarts side by side, the
+    default budget each, best of ``repeats``; wall and CPU time) and, in the same world, the
+    wall time of one physics trial of the plan stage 2 would verify first (the best stage-1
+    candidate's, mean of 5 seeds; the rule's plan as well, for comparison): their product is
     the number of candidates stage 1 scores in the time of one trial."""
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.request import trial_in
-    from graspsim.sim.search import SearchConfig, cross_entropy, stage1_scorer
+    from graspsim.sim.search import SearchConfig, cross_entropies, stage1_scorer
     from graspsim.sim.world import World
 
-    rates, ratios, per_hand = {}, {}, defaultdict(list)
-    print(f"\n{'case':34} {'cand/s':>8} {'trial s':>8} {'cand/trial':>10}")
+    rates, cpu_rates, ratios, rule_ratios, per_hand = {}, {}, {}, {}, defaultdict(list)
+    print(f"\n{'case':34} {'cand/s':>8} {'cpu':>8} {'trial s':>8} {'cand/trial':>10} "
+          f"{'(rule plan)':>11}")
     for h, o, g in SPEED_CASES:
         with World() as world:
             world.add_hand(load_hand(h))
             world.add_object(load_object(o))
-            best_rate = 0.0
+            best_rate = best_cpu = 0.0
+            cfg = (SearchConfig() if friction_edges is None
+                   else SearchConfig(friction_edges=friction_edges))
             for _ in range(repeats):
-                cfg = (SearchConfig() if friction_edges is None
-                       else SearchConfig(friction_edges=friction_edges))
                 scorer = stage1_scorer(world, g, cfg)
-                t0 = time.perf_counter()
-                cross_entropy(scorer, np.random.default_rng(0))
+                t0, c0 = time.perf_counter(), time.process_time()
+                runs = cross_entropies(scorer, np.random.default_rng(0).spawn(cfg.restarts))
                 best_rate = max(best_rate, scorer.evaluations / (time.perf_counter() - t0))
-            t0 = time.perf_counter()
-            for seed in range(5):
-                trial_in(world, g, scorer.prior, seed=seed)
-            trial_s = (time.perf_counter() - t0) / 5
+                best_cpu = max(best_cpu, scorer.evaluations / (time.process_time() - c0))
+            plan = next(c.plan for c in runs[0] if c.plan is not None)
+            trial_s = {}
+            for label, p in (("searched", plan), ("rule", scorer.prior)):
+                t0 = time.perf_counter()
+                for seed in range(5):
+                    trial_in(world, g, p, seed=seed)
+                trial_s[label] = (time.perf_counter() - t0) / 5
         key = f"{h}/{o}/{g}"
-        rates[key], ratios[key] = round(best_rate, 1), round(best_rate * trial_s, 1)
+        rates[key], cpu_rates[key] = round(best_rate, 1), round(best_cpu, 1)
+        ratios[key] = round(best_rate * trial_s["searched"], 1)
+        rule_ratios[key] = round(best_rate * trial_s["rule"], 1)
         per_hand[h].append(best_rate)
-        print(f"{key:34} {best_rate:8.1f} {trial_s:8.3f} {best_rate * trial_s:10.1f}",
-              flush=True)
+        print(f"{key:34} {best_rate:8.1f} {best_cpu:8.1f} {trial_s['searched']:8.3f} "
+              f"{ratios[key]:10.1f} {rule_ratios[key]:11.1f}", flush=True)
     figures["stage1_candidates_per_s"] = rates
+    figures["stage1_candidates_per_cpu_s"] = cpu_rates
     figures["stage1_candidates_per_trial"] = ratios
+    figures["stage1_candidates_per_rule_trial"] = rule_ratios
     figures["stage1_candidates_per_s_median"] = {
         h: round(float(np.median(v)), 1) for h, v in per_hand.items()}
     ratio = float(np.median(list(ratios.values())))
     figures["candidates_in_the_time_of_one_physics_trial"] = round(ratio, 1)
     print("median stage-1 candidates/s per hand: " + ", ".join(
         f"{h} {np.median(v):.0f}" for h, v in per_hand.items()))
-    print(f"candidates in the time of one physics trial: {ratio:.0f} (median over cases)")
+    print(f"candidates in the time of one physics trial: {ratio:.0f} (median over cases; "
+          f"{np.median(list(rule_ratios.values())):.0f} in the time of the rule plan's trial)")
 
 
 def part_cases(figures):

@@ -86,3 +86,21 @@ def test_the_joggled_hull_gives_the_plain_hulls_epsilon():
         plain = plain if plain > 1e-9 else -1.0
         assert abs(exact_epsilon(w) - plain) < 1e-9
         assert exact_epsilon(w) == exact_epsilon(w.copy())
+
+
+def test_the_batched_refinement_gives_each_sets_own_refined_bound():
+    from graspsim.sim.closure import refined_upper_bound, refined_upper_bounds
+
+    rng = np.random.default_rng(11)
+    sets = []
+    for _ in range(25):
+        k = int(rng.integers(2, 7))  # sets of different sizes in one batch (padded)
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.5, size=k)
+        z = rng.uniform(-0.04, 0.04, size=k)
+        points = np.stack([0.03 * np.cos(theta), 0.03 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        sets.append(contact_wrenches(points, normals, np.zeros(3), 0.06, 0.8, 4, 0.0034))
+    batched = refined_upper_bounds(sets)
+    alone = np.array([refined_upper_bound(w) for w in sets])
+    np.testing.assert_allclose(batched, alone, rtol=0, atol=1e-12)
+    assert len(set(np.round(alone, 9))) > 20  # the sets differ: the test compares something

@@ -311,3 +311,18 @@ def test_the_cross_entropy_steps_find_more_grasps_than_sampling_the_same_budget(
         stepped, sampled = found
         assert len(stepped) > 1.5 * len(sampled), (seed, len(stepped), len(sampled))
         assert max(stepped) >= max(sampled) - 0.01, seed
+
+
+def test_searches_side_by_side_return_what_each_returns_alone(sah_pen):
+    from graspsim.sim.search import cross_entropies
+
+    streams = np.random.default_rng(7).spawn(3)
+    together = cross_entropies(stage1_scorer(sah_pen, "chuck", SMALL), streams)
+    alone = [cross_entropy(stage1_scorer(sah_pen, "chuck", SMALL), s)
+             for s in np.random.default_rng(7).spawn(3)]
+    assert len(together) == 3
+    for a, b in zip(together, alone, strict=True):
+        assert [c.score for c in a] == [c.score for c in b]
+        assert np.array_equal(np.array([c.x for c in a]), np.array([c.x for c in b]))
+    assert together[0][0].score != together[1][0].score or not np.array_equal(
+        together[0][0].x, together[1][0].x)
