@@ -353,23 +353,29 @@ class BatchScorer:
         n = len(xs)
         out: list[Candidate] = []
         ok_index = np.cumsum(ok) - 1
+        rows = np.array([i for i in range(n) if reasons[i] is None], dtype=int)
         final_q = {}
-        for i in range(n):
-            if reasons[i] is not None:
-                continue
-            k = ok_index[i]
-            q = q_pre[i].copy()
+        if len(rows):
+            qf = q_pre[rows].copy()
+            k_rows = ok_index[rows]
+            a, b = q_pre[rows], q_closed[rows]
             for f, ids in enumerate(self._finger_joints):
-                q[ids] = q_pre[i, ids] + s_end[k, f] * (q_closed[i, ids] - q_pre[i, ids])
-            final_q[i] = q
-        if final_q:
-            rows = np.array(sorted(final_q))
-            qf = np.stack([final_q[i] for i in rows])
+                qf[:, ids] += s_end[k_rows, f, None] * (b[:, ids] - a[:, ids])
+            final_q = dict(zip(rows.tolist(), qf, strict=True))
             ff = self.link_frames(rot[rows], palm[rows], qf)
             table = self.table_clearance(ff)
             contact_c, contact_s = self._contacts(ff)
             bounds, wrench_sets = self._wrench_sets(contact_c, contact_s)
             quats = Rotation.from_matrix(rot).as_quat()
+            # the geometric terms of every placed candidate at once
+            within = contact_c < self.cfg.contact_distance
+            margin = np.minimum(qf - self.hand.lower, self.hand.upper - qf).min(axis=1)
+            depth = np.where(within, -contact_c, -np.inf).max(axis=1)
+            batch_terms = {
+                "gap": np.where(touched[k_rows], 0.0, gaps[k_rows]).sum(axis=1),
+                "penetration": np.where(within.any(axis=1), np.maximum(depth, 0.0), 0.0),
+                "joint_limit": (margin < self.cfg.limit_margin).astype(float),
+            }
         for i in range(n):
             if reasons[i] is not None:
                 out.append(self._rejected(xs[i], reasons[i], ()))
@@ -382,9 +388,10 @@ class BatchScorer:
                 c.palm = (palm[i].copy(), quats[i].copy())
                 out.append(c)
                 continue
-            out.append(self._scored(xs[i], names, gaps[k], touched[k], s_end[k], contact_c[j],
-                                    bounds[j], wrench_sets[j], final_q[i], q_pre[i],
-                                    q_closed[i], quats[i], palm[i], d[i]))
+            terms = {t: float(v[j]) for t, v in batch_terms.items()}
+            out.append(self._scored(xs[i], names, terms, touched[k], s_end[k], bounds[j],
+                                    wrench_sets[j], final_q[i], q_pre[i], q_closed[i],
+                                    quats[i], palm[i], d[i]))
         return out
 
     def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
@@ -533,19 +540,17 @@ class BatchScorer:
                 sets[owner] = flat[start * width:(start + count) * width]
         return bounds, sets
 
-    def _scored(self, x, touching, gaps, touched, s_end, clear, bound, wrenches, q_final,
-                q_pre, q_closed, quat, palm, d) -> Candidate:
+    def _scored(self, x, touching, geometric: dict[str, float], touched, s_end, bound,
+                wrenches, q_final, q_pre, q_closed, quat, palm, d) -> Candidate:
         cfg, hand = self.cfg, self.hand
-        within = clear < cfg.contact_distance
         epsilon = float(bound) if wrenches is not None else -1.0
-        margin = float(np.minimum(q_final - hand.lower, hand.upper - q_final).min())
         terms = {
             "epsilon": max(epsilon, 0.0),
             "force_closure": 1.0 if epsilon > 0 else 0.0,
             "contacts": float(len(touching)),
-            "gap": float(np.sum(gaps[~touched])),
-            "penetration": float(max(0.0, -clear[within].min())) if within.any() else 0.0,
-            "joint_limit": float(margin < cfg.limit_margin),
+            "gap": geometric["gap"],
+            "penetration": geometric["penetration"],
+            "joint_limit": geometric["joint_limit"],
             "back_off": float(max(x[5], 0.0)),
         }
         score = self._score(terms)
