@@ -30,7 +30,7 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.pmd.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bound
+from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bounds
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches
 from graspsim.sim.search_config import SearchConfig
@@ -176,6 +176,8 @@ class BatchScorer:
         xyz, quat = object_pose if object_pose is not None else obj.rest_pose
         self.com = Rotation.from_quat(quat).apply(np.asarray(obj.com)) + np.asarray(xyz)
         self._palm_from_link = np.linalg.inv(self.kin.palm_frame())
+        self._model_links = np.array([self.kin.link_names.index(n)
+                                      for n in self.model.link_names], dtype=int)
         moving = moving_fingers(hand, pre, closed)
         self.fingers = [hand.fingers[k] for k in moving]
         links_of = finger_links(hand)
@@ -229,14 +231,13 @@ class BatchScorer:
     # ---------------------------------------------------------------- geometry queries
     def link_frames(self, rot, pos, q) -> tuple[np.ndarray, np.ndarray]:
         """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
-        poses = self.kin.link_poses(q)
-        stack = np.stack([poses[n] for n in self.model.link_names], axis=1)  # palm link frame
-        world = np.zeros((len(pos), 1, 4, 4))
-        world[:, 0, :3, :3] = rot
-        world[:, 0, :3, 3] = pos
-        world[:, 0, 3, 3] = 1.0
-        stack = (world @ self._palm_from_link) @ stack  # world from link
-        return stack[..., :3, :3], stack[..., :3, 3]
+        r_link, t_link = self.kin.link_frames(q)  # in the palm link's frame
+        r_link, t_link = r_link[:, self._model_links], t_link[:, self._model_links]
+        inv = self._palm_from_link
+        r_world = rot @ inv[:3, :3]  # world from the palm link
+        t_world = pos + rot @ inv[:3, 3]
+        return (r_world[:, None] @ r_link,
+                np.einsum("nij,nlj->nli", r_world, t_link) + t_world[:, None, :])
 
     def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """Object distance of sphere centres: exact while the sphere is within the contact
@@ -352,23 +353,29 @@ class BatchScorer:
         n = len(xs)
         out: list[Candidate] = []
         ok_index = np.cumsum(ok) - 1
+        rows = np.array([i for i in range(n) if reasons[i] is None], dtype=int)
         final_q = {}
-        for i in range(n):
-            if reasons[i] is not None:
-                continue
-            k = ok_index[i]
-            q = q_pre[i].copy()
+        if len(rows):
+            qf = q_pre[rows].copy()
+            k_rows = ok_index[rows]
+            a, b = q_pre[rows], q_closed[rows]
             for f, ids in enumerate(self._finger_joints):
-                q[ids] = q_pre[i, ids] + s_end[k, f] * (q_closed[i, ids] - q_pre[i, ids])
-            final_q[i] = q
-        if final_q:
-            rows = np.array(sorted(final_q))
-            qf = np.stack([final_q[i] for i in rows])
+                qf[:, ids] += s_end[k_rows, f, None] * (b[:, ids] - a[:, ids])
+            final_q = dict(zip(rows.tolist(), qf, strict=True))
             ff = self.link_frames(rot[rows], palm[rows], qf)
             table = self.table_clearance(ff)
             contact_c, contact_s = self._contacts(ff)
             bounds, wrench_sets = self._wrench_sets(contact_c, contact_s)
             quats = Rotation.from_matrix(rot).as_quat()
+            # the geometric terms of every placed candidate at once
+            within = contact_c < self.cfg.contact_distance
+            margin = np.minimum(qf - self.hand.lower, self.hand.upper - qf).min(axis=1)
+            depth = np.where(within, -contact_c, -np.inf).max(axis=1)
+            batch_terms = {
+                "gap": np.where(touched[k_rows], 0.0, gaps[k_rows]).sum(axis=1),
+                "penetration": np.where(within.any(axis=1), np.maximum(depth, 0.0), 0.0),
+                "joint_limit": (margin < self.cfg.limit_margin).astype(float),
+            }
         for i in range(n):
             if reasons[i] is not None:
                 out.append(self._rejected(xs[i], reasons[i], ()))
@@ -381,9 +388,10 @@ class BatchScorer:
                 c.palm = (palm[i].copy(), quats[i].copy())
                 out.append(c)
                 continue
-            out.append(self._scored(xs[i], names, gaps[k], touched[k], s_end[k], contact_c[j],
-                                    bounds[j], wrench_sets[j], final_q[i], q_pre[i],
-                                    q_closed[i], quats[i], palm[i], d[i]))
+            terms = {t: float(v[j]) for t, v in batch_terms.items()}
+            out.append(self._scored(xs[i], names, terms, touched[k], s_end[k], bounds[j],
+                                    wrench_sets[j], final_q[i], q_pre[i], q_closed[i],
+                                    quats[i], palm[i], d[i]))
         return out
 
     def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
@@ -532,19 +540,17 @@ class BatchScorer:
                 sets[owner] = flat[start * width:(start + count) * width]
         return bounds, sets
 
-    def _scored(self, x, touching, gaps, touched, s_end, clear, bound, wrenches, q_final,
-                q_pre, q_closed, quat, palm, d) -> Candidate:
+    def _scored(self, x, touching, geometric: dict[str, float], touched, s_end, bound,
+                wrenches, q_final, q_pre, q_closed, quat, palm, d) -> Candidate:
         cfg, hand = self.cfg, self.hand
-        within = clear < cfg.contact_distance
         epsilon = float(bound) if wrenches is not None else -1.0
-        margin = float(np.minimum(q_final - hand.lower, hand.upper - q_final).min())
         terms = {
             "epsilon": max(epsilon, 0.0),
             "force_closure": 1.0 if epsilon > 0 else 0.0,
             "contacts": float(len(touching)),
-            "gap": float(np.sum(gaps[~touched])),
-            "penetration": float(max(0.0, -clear[within].min())) if within.any() else 0.0,
-            "joint_limit": float(margin < cfg.limit_margin),
+            "gap": geometric["gap"],
+            "penetration": geometric["penetration"],
+            "joint_limit": geometric["joint_limit"],
             "back_off": float(max(x[5], 0.0)),
         }
         score = self._score(terms)
@@ -582,17 +588,19 @@ class BatchScorer:
         c.score = self._score(c.terms)
         c.bounded = False
 
-    def tighten(self, c: Candidate) -> None:
-        """Lower a bounded candidate's epsilon bound (and score) by a local search."""
-        bound = refined_upper_bound(c.wrenches)
-        if bound <= 1e-9:  # certainly no force closure
-            c.wrenches = None
-            bound, c.bounded = -1.0, False
-        c.epsilon = float(bound)
-        c.terms["epsilon"] = max(bound, 0.0)
-        c.terms["force_closure"] = 1.0 if bound > 0 else 0.0
-        c.score = self._score(c.terms)
-        c.tightened = True
+    def tighten(self, candidates: list[Candidate]) -> None:
+        """Lower bounded candidates' epsilon bounds (and scores) by a local search (batched)."""
+        for c, bound in zip(candidates, refined_upper_bounds([c.wrenches for c in candidates]),
+                            strict=True):
+            bound = float(bound)
+            if bound <= 1e-9:  # certainly no force closure
+                c.wrenches = None
+                bound, c.bounded = -1.0, False
+            c.epsilon = bound
+            c.terms["epsilon"] = max(bound, 0.0)
+            c.terms["force_closure"] = 1.0 if bound > 0 else 0.0
+            c.score = self._score(c.terms)
+            c.tightened = True
 
     def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
         """Sort best first, settling bounded candidates until the first k are exact (a
@@ -605,5 +613,6 @@ class BatchScorer:
             for c in loose:
                 if c.tightened:
                     self.settle(c)
-                else:
-                    self.tighten(c)
+            fresh = [c for c in loose if not c.tightened]
+            if fresh:
+                self.tighten(fresh)
