@@ -1,13 +1,22 @@
-"""Third-party-style glove sets through the public CLI: 5-fold accuracy of GMM and MLP.
+"""Third-party-style glove sets with real-data effects: 5-fold accuracy and an effect ablation.
 
 For each seed, :func:`graspsim.glove.thirdparty.write_thirdparty_set` writes a set the way
 another lab ships one (folder per class incl. a still-hand ``rest`` class, 23 sensors 0-1000
-at 100 Hz, ``", "`` separators, files that start mid-grasp or end early). Then
-``graspsim classify eval --protocol kfold --folds 5 --on-unsegmented steady`` runs with only
-the set's column map and feature spec, for the GMM and the MLP; a nearest-class-mean
-baseline is scored on the same features and folds. Prints a table and a final JSON line.
+at 100 Hz, ``", "`` separators, files that start mid-grasp or end early) shaped like the
+real set kept from the team (by default one subject, 28 files per class, 168 files, recorded
+in 3 sessions) with every real-data effect on (sensor noise, drift, cross-talk, slow grasps,
+partial holds, session variation). Then the one documented command
 
-    .venv/bin/python bench/thirdparty.py [--seeds 0 1 2] [--subjects 6] [--per-class 10]
+    graspsim classify eval --model-type gmm|mlp --protocol kfold --folds 5 \\
+        --data DATA --column-map columns.yaml --features features.json
+
+runs with only the set's column map and feature spec (``segmentation: peak``, hold minus
+rest), for the GMM and the MLP; the former absolute spec (``--on-unsegmented steady``) and a
+nearest-class-mean baseline are scored for comparison. ``--ablation`` also switches each
+effect off in turn (and all of them) and scores both specs in-process on the same folds:
+which effect moves accuracy, and by how much. Prints tables and a final JSON line.
+
+    .venv/bin/python bench/thirdparty.py [--seeds 100 101 102] [--ablation]
 """
 
 from __future__ import annotations
@@ -29,57 +38,118 @@ from graspsim.classify.dataset import load_dataset  # noqa: E402
 from graspsim.classify.evaluate import evaluate, nearest_class_mean, splits_for  # noqa: E402
 from graspsim.classify.features import FeatureSpec  # noqa: E402
 from graspsim.cli import main  # noqa: E402
-from graspsim.glove.thirdparty import write_thirdparty_set  # noqa: E402
+from graspsim.glove.thirdparty import (  # noqa: E402
+    EFFECT_NAMES,
+    Effects,
+    absolute_feature_spec,
+    write_thirdparty_set,
+)
 
 
-def cli_accuracy(model_type: str, tp, seed: int) -> tuple[float, dict]:
+def cli_accuracy(model_type: str, tp, seed: int, features: Path,
+                 extra: tuple[str, ...] = ()) -> tuple[float, dict]:
     """5-fold accuracy of ``classify eval`` (JSON output) and its segmentation counts."""
     out = io.StringIO()
-    with contextlib.redirect_stdout(out):
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
         rc = main(["classify", "eval", "--model-type", model_type, "--protocol", "kfold",
                    "--folds", "5", "--seed", str(seed), "--data", str(tp.root), "--column-map",
-                   str(tp.column_map), "--features", str(tp.feature_spec),
-                   "--on-unsegmented", "steady", "--json"])
+                   str(tp.column_map), "--features", str(features), *extra, "--json"])
     if rc != 0:
         raise SystemExit(f"classify eval exited {rc}")
     res = json.loads(out.getvalue())
     return res["accuracy"], res["segmentation"]["counts"]
 
 
-def baseline_accuracy(tp, seed: int) -> float:
-    """Nearest class mean on the same features and the same 5 folds as the CLI."""
-    spec = FeatureSpec.from_dict(json.loads(Path(tp.feature_spec).read_text()))
-    data = load_dataset([tp.root], spec, column_map=tp.column_map, on_unsegmented="steady")
+def scored(tp, spec: dict, seed: int, on_unsegmented: str = "error",
+           models: tuple[str, ...] = ("gmm", "mlp")) -> dict:
+    """GMM, MLP and nearest-mean 5-fold accuracy in-process (the CLI's models and folds)."""
+    from graspsim.cli.classify import make_estimator
+
+    data = load_dataset([tp.root], FeatureSpec.from_dict(spec), column_map=tp.column_map,
+                        on_unsegmented=on_unsegmented)
     splits = splits_for("kfold", data.y, data.groups, np.random.default_rng(seed), folds=5)
-    return evaluate(lambda i: nearest_class_mean(seed + i), data.X, data.y, splits).accuracy
+    out = {}
+    for name in models:
+        out[name] = evaluate(lambda i, n=name: make_estimator(n, seed + i), data.X, data.y,
+                             splits).accuracy
+    out["nearest_mean"] = evaluate(lambda i: nearest_class_mean(seed + i), data.X, data.y,
+                                   splits).accuracy
+    return out
+
+
+def write_set(tmp: str, seed: int, args, effects: Effects):
+    return write_thirdparty_set(tmp, np.random.default_rng(seed), args.subjects, args.per_class,
+                                effects=effects, sessions=args.sessions)
+
+
+def headline(args) -> list[dict]:
+    rows = []
+    for seed in args.seeds:
+        with tempfile.TemporaryDirectory() as tmp:
+            tp = write_set(tmp, seed, args, Effects())
+            old_spec = Path(tmp) / "absolute.json"
+            old_spec.write_text(json.dumps(absolute_feature_spec()))
+            gmm, counts = cli_accuracy("gmm", tp, seed, tp.feature_spec)
+            mlp, _ = cli_accuracy("mlp", tp, seed, tp.feature_spec)
+            old_gmm, _ = cli_accuracy("gmm", tp, seed, old_spec, ("--on-unsegmented", "steady"))
+            old_mlp, _ = cli_accuracy("mlp", tp, seed, old_spec, ("--on-unsegmented", "steady"))
+            kinds = {k: sum(v == k for v in tp.kinds.values())
+                     for k in ("full", "mid_grasp", "truncated", "still")}
+        rows.append({"seed": seed, "files": len(tp.kinds), "kinds": kinds,
+                     "segmentation": counts, "gmm": gmm, "mlp": mlp,
+                     "absolute_gmm": old_gmm, "absolute_mlp": old_mlp})
+        print(f"seed {seed}: {len(tp.kinds)} files {kinds}  peak spec: GMM {100 * gmm:.1f} %  "
+              f"MLP {100 * mlp:.1f} %   absolute spec: GMM {100 * old_gmm:.1f} %  "
+              f"MLP {100 * old_mlp:.1f} %", flush=True)
+    return rows
+
+
+def ablation(args) -> list[dict]:
+    configs = [("all effects", Effects()), *((f"without {n}", Effects().without(n))
+                                             for n in EFFECT_NAMES), ("no effect", Effects.off())]
+    rows = []
+    for seed in args.seeds:
+        for name, fx in configs:
+            with tempfile.TemporaryDirectory() as tmp:
+                tp = write_set(tmp, seed, args, fx)
+                new = scored(tp, json.loads(tp.feature_spec.read_text()), seed,
+                             models=tuple(args.models))
+                old = scored(tp, absolute_feature_spec(), seed, "steady", tuple(args.models))
+            rows.append({"seed": seed, "config": name, "peak": new, "absolute": old})
+            cells = " | ".join(f"{spec}: " + "  ".join(
+                f"{k} {100 * v:5.1f}" for k, v in res.items())
+                for spec, res in (("peak", new), ("absolute", old)))
+            print(f"seed {seed} {name:18s} {cells}", flush=True)
+    return rows
 
 
 def main_bench(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    ap.add_argument("--subjects", type=int, default=6)
-    ap.add_argument("--per-class", type=int, default=10)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[100, 101, 102])
+    ap.add_argument("--subjects", type=int, default=1)
+    ap.add_argument("--per-class", type=int, default=28)
+    ap.add_argument("--sessions", type=int, default=3)
+    ap.add_argument("--ablation", action="store_true",
+                    help="switch each effect off in turn (in-process, same folds)")
+    ap.add_argument("--no-headline", action="store_true", help="skip the CLI runs")
+    ap.add_argument("--models", nargs="+", choices=("gmm", "mlp"), default=["gmm", "mlp"],
+                    help="ablation: classifiers to score (nearest mean always)")
     args = ap.parse_args(argv)
-    rows = []
-    for seed in args.seeds:
-        with tempfile.TemporaryDirectory() as tmp:
-            tp = write_thirdparty_set(tmp, np.random.default_rng(seed), args.subjects,
-                                      args.per_class)
-            n_files = len(tp.kinds)
-            unseg = sum(k in ("still", "mid_grasp") for k in tp.kinds.values())
-            gmm, counts = cli_accuracy("gmm", tp, seed)
-            mlp, _ = cli_accuracy("mlp", tp, seed)
-            base = baseline_accuracy(tp, seed)
-        rows.append({"seed": seed, "files": n_files, "still_or_mid_grasp": unseg,
-                     "segmentation": counts, "gmm": gmm, "mlp": mlp, "nearest_mean": base})
-        print(f"seed {seed}: {n_files} files ({unseg} still or mid-grasp; {counts})  "
-              f"GMM {100 * gmm:.1f} %  MLP {100 * mlp:.1f} %  nearest mean {100 * base:.1f} %",
-              flush=True)
-    worst = {k: min(r[k] for r in rows) for k in ("gmm", "mlp", "nearest_mean")}
-    print(f"worst over seeds: GMM {100 * worst['gmm']:.1f} %  MLP {100 * worst['mlp']:.1f} %  "
-          f"nearest mean {100 * worst['nearest_mean']:.1f} %  (goal: GMM and MLP >= 95 %)")
-    print(json.dumps({"bench": "thirdparty", "rows": rows, "worst": worst}))
-    return 0 if min(worst["gmm"], worst["mlp"]) >= 0.95 else 1
+    out: dict = {"bench": "thirdparty", "subjects": args.subjects, "per_class": args.per_class,
+                 "sessions": args.sessions}
+    ok = True
+    if not args.no_headline:
+        rows = headline(args)
+        worst = {k: min(r[k] for r in rows) for k in ("gmm", "mlp", "absolute_gmm",
+                                                       "absolute_mlp")}
+        print(f"worst over seeds: peak spec GMM {100 * worst['gmm']:.1f} %  MLP "
+              f"{100 * worst['mlp']:.1f} %  (goal: GMM and MLP >= 95 %)")
+        out.update(rows=rows, worst=worst)
+        ok = min(worst["gmm"], worst["mlp"]) >= 0.95
+    if args.ablation:
+        out["ablation"] = ablation(args)
+    print(json.dumps(out))
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

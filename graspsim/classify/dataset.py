@@ -23,7 +23,10 @@ from graspsim.classify.features import (
     recording_angles,
 )
 from graspsim.classify.segmentation import (
+    end_windows,
     find_segments,
+    peak_segment,
+    rest_posture,
     segment_by_phases,
     steady_segment,
     whole_segment,
@@ -159,10 +162,13 @@ def one_grasp_segment(rec: Recording, values: np.ndarray, units: str, spec: Feat
 
 
 def segment_one(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpec,
-                on_unsegmented: str = "error", typical_peak: float | None = None):
+                on_unsegmented: str = "error", typical_peak: float | None = None,
+                subject_rest: np.ndarray | None = None):
     """(segment or None, action, detail) for a one-grasp recording under a policy.
 
-    ``spec.segmentation`` picks the mode (phases, velocity, auto, steady, whole). When the
+    ``spec.segmentation`` picks the mode (phases, velocity, auto, steady, whole, peak; peak
+    uses ``subject_rest``, else the spec's stored ``rest_posture``, when the file has no
+    rest of its own). When the
     velocity segmenter finds no rest -> motion -> hold, ``on_unsegmented`` decides: ``error``
     raises, ``skip`` returns ``(None, "skipped", why)``, ``steady`` falls back to the steadiest
     window. ``typical_peak`` (raw values without thresholds) is the set's typical excursion,
@@ -179,6 +185,13 @@ def segment_one(rec: Recording, values: np.ndarray, units: str, spec: FeatureSpe
         return seg, "steady", _steady_detail(rec, seg)
     if spec.segmentation == "whole":
         return whole_segment(values), "whole", f"{len(values)} frames"
+    if spec.segmentation == "peak":
+        ref = subject_rest if subject_rest is not None else spec.rest_posture
+        seg = peak_segment(values, rate, spec, ref)
+        own = "the subject's rest" if seg.rest_posture is not None else "its own rest"
+        t = np.asarray(rec.times)
+        return seg, "peak", (f"hold {float(t[seg.hold_start]):.2f}-{float(t[seg.key]):.2f} s "
+                             f"from {own}")
     use_phases = spec.segmentation == "phases" or (
         spec.segmentation == "auto" and rec.phases is not None and "hold" in rec.phases
     )
@@ -281,13 +294,20 @@ def load_dataset(
         if peak > 0:
             spec = replace(spec, quiet_speed=spec.quiet_speed or peak,
                            min_displacement=spec.min_displacement or 0.3 * peak)
+    subjects = [_subject(rec, f, from_folder) for f, rec, _v, _u, _l, from_folder in loaded]
+    rests: dict[str, np.ndarray] = {}
+    if spec.segmentation == "peak":
+        # each subject's rest posture, found from the starts and ends of all their files (no
+        # labels used); the set's overall rest is kept in the spec for single-file predict
+        ends = [end_windows(v, sample_rate(r), spec) for _f, r, v, *_ in loaded]
+        for subj in sorted(set(subjects)):
+            rests[subj] = rest_posture(np.concatenate(
+                [e for e, g in zip(ends, subjects, strict=True) if g == subj]))
+        spec = replace(spec, rest_posture=tuple(rest_posture(np.concatenate(ends))))
     X, y, groups, sources, hashes, notes = [], [], [], [], {}, []
-    for f, rec, values, units, label, from_folder in loaded:
-        subject = rec.meta.get("subject")
-        if subject is None:
-            folder = f.parent.parent if from_folder else f.parent
-            subject = folder.name
-        seg, action, detail = segment_one(rec, values, units, spec, on_unsegmented)
+    for (f, rec, values, units, label, _ff), subject in zip(loaded, subjects, strict=True):
+        seg, action, detail = segment_one(rec, values, units, spec, on_unsegmented,
+                                          subject_rest=rests.get(subject))
         notes.append(SegmentNote(str(f), action, detail))
         if seg is None:
             continue
@@ -303,6 +323,15 @@ def load_dataset(
         np.array(X), np.array(y), np.array(groups), tuple(sources), hashes,
         units_seen.pop(), spec, tuple(notes),
     )
+
+
+def _subject(rec: Recording, f: Path, from_folder: bool) -> str:
+    """The subject of a file: ``meta["subject"]``, else the folder above its label folder."""
+    subject = rec.meta.get("subject")
+    if subject is None:
+        folder = f.parent.parent if from_folder else f.parent
+        subject = folder.name
+    return str(subject)
 
 
 def segmentation_counts(notes) -> dict[str, int]:

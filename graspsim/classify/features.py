@@ -18,7 +18,7 @@ from graspsim.types import FINGER15_CHANNELS, Recording
 
 REDUCTIONS = ("keyframe", "window_mean")
 REFERENCES = ("rest", "absolute")
-SEGMENTATIONS = ("auto", "phases", "velocity", "steady", "whole")
+SEGMENTATIONS = ("auto", "phases", "velocity", "steady", "whole", "peak")
 
 
 @dataclass(frozen=True)
@@ -33,8 +33,9 @@ class FeatureSpec:
     window_s: float = 0.2  # window length of "window_mean"
     rest_s: float = 0.5  # length of rest averaged into the reference posture
     # "phases" column, joint "velocity", "auto" (phases if present, else velocity), "steady"
-    # (the steadiest steady_s window of the file: still or already-closed files) or "whole"
-    # (every frame of the file is the hold)
+    # (the steadiest steady_s window of the file: still or already-closed files), "whole"
+    # (every frame of the file is the hold) or "peak" (any one-grasp file: the steadiest
+    # window near the peak displacement; rest from the file, else the subject's rest)
     segmentation: str = "auto"
     smooth_s: float = 0.1  # velocity segmentation: moving-average length
     lag_s: float = 0.2  # velocity segmentation: speed = displacement over this lag
@@ -42,6 +43,9 @@ class FeatureSpec:
     quiet_speed: float | None = None  # RMS speed (units/s) under which the hand is still
     min_displacement: float | None = None  # RMS distance from rest that makes a hold
     steady_s: float = 0.5  # "steady" segmentation (and the steady fallback): window length
+    # "peak" segmentation: the rest posture for a file with no rest of its own when the set
+    # gives none (a single file to predict); found from the training set by the trainer
+    rest_posture: tuple[float, ...] | None = None
 
     def __post_init__(self):
         src = "feature spec"
@@ -74,10 +78,22 @@ class FeatureSpec:
             ):
                 raise SpecError(src, name, f"expected a positive number or null, got {value!r}")
 
+        if self.rest_posture is not None:
+            rest = tuple(self.rest_posture) if isinstance(self.rest_posture, (list, tuple)) \
+                else None
+            if rest is None or len(rest) != len(chans) or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                    for v in rest):
+                raise SpecError(src, "rest_posture", f"expected null or {len(chans)} finite "
+                                "numbers (one per channel)")
+            object.__setattr__(self, "rest_posture", tuple(float(v) for v in rest))
+
     def to_dict(self) -> dict:
         """Plain-JSON form (lists instead of tuples)."""
         d = asdict(self)
         d["channels"] = list(self.channels)
+        if self.rest_posture is not None:
+            d["rest_posture"] = list(self.rest_posture)
         return d
 
     @classmethod
@@ -142,7 +158,9 @@ def feature_vector(values: np.ndarray, segment, spec: FeatureSpec) -> np.ndarray
     else:
         start = max(segment.hold_start, key - segment.window_frames + 1)
         x = values[start : key + 1].mean(axis=0, dtype=np.float64)
-    if spec.reference == "rest":
+    if spec.reference == "rest" and segment.rest_posture is not None:
+        x = x - np.asarray(segment.rest_posture, dtype=np.float64)
+    elif spec.reference == "rest":
         if segment.rest_end <= segment.rest_start:
             raise RecordingError("this segment has no rest posture (a still or already-closed "
                                  "file): use reference: absolute in the feature spec")

@@ -8,7 +8,7 @@ causal state machine (:class:`StreamSegmenter`) that sees one frame at a time â€
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,6 +30,8 @@ class GraspSegment:
     key: int
     window_frames: int = 1
     hold_end: int | None = None
+    #: the rest posture to subtract when the file has none of its own (the subject's rest)
+    rest_posture: np.ndarray | None = field(default=None, compare=False, repr=False)
 
 
 def frames(seconds: float, rate_hz: float) -> int:
@@ -217,3 +219,106 @@ def whole_segment(values: np.ndarray) -> GraspSegment:
     if n == 0:
         raise RecordingError("no frames to segment")
     return GraspSegment(0, 0, 0, n - 1, n, n)
+
+
+#: A file's start or end counts as its own rest when it lies this many times nearer the
+#: subject's rest posture than the file's hold does (else the subject's rest is used).
+OWN_REST_RATIO = 0.5
+#: Hold candidates: frames displaced at least this share of the file's peak from its rest.
+PEAK_SHARE = 0.8
+
+
+def smoothed(values: np.ndarray, n_smooth: int) -> np.ndarray:
+    """A 3-frame running median (drops single-sample dropouts) then an ``n_smooth`` mean."""
+    v = np.asarray(values, dtype=np.float64)
+    if len(v) >= 3:
+        med = np.median(np.stack([v[:-2], v[1:-1], v[2:]]), axis=0)
+        v = np.concatenate([v[:1], med, v[-1:]])
+    n = max(1, min(int(n_smooth), len(v)))
+    if n == 1:
+        return v
+    c = np.cumsum(np.vstack([np.zeros((1, v.shape[1])), v]), axis=0)
+    lo = np.clip(np.arange(len(v)) - n // 2, 0, len(v) - n)
+    return (c[lo + n] - c[lo]) / n
+
+
+def end_windows(values: np.ndarray, rate_hz: float, spec: FeatureSpec) -> np.ndarray:
+    """The mean postures of a file's first and last ``rest_s`` (2, channels), smoothed."""
+    s = smoothed(values, frames(spec.smooth_s, rate_hz))
+    n = min(frames(spec.rest_s, rate_hz), max(1, len(s) // 4))
+    return np.stack([s[:n].mean(axis=0), s[-n:].mean(axis=0)])
+
+
+def rest_posture(candidates: np.ndarray) -> np.ndarray:
+    """The rest posture of a subject from the start/end postures of their files (m, d).
+
+    Rest windows repeat closely while holds spread over the classes, so the rest is the
+    densest cluster: the candidate whose quarter-nearest neighbours lie closest, and the
+    median of the candidates within that radius. No threshold; rests need not be a majority.
+    """
+    c = np.asarray(candidates, dtype=np.float64)
+    if len(c) == 0:
+        raise RecordingError("no postures to find a rest posture in")
+    if len(c) <= 2:
+        return np.median(c, axis=0)
+    dist = np.sqrt(((c[:, None, :] - c[None, :, :]) ** 2).mean(axis=2))
+    k = max(1, len(c) // 4)
+    radius = np.sort(dist, axis=1)[:, k]  # column 0 is the candidate itself
+    best = int(np.argmin(radius))
+    return np.median(c[dist[best] <= radius[best]], axis=0)
+
+
+def _rms_rows(d: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.mean(d * d, axis=-1))
+
+
+def _steadiest_near_peak(s: np.ndarray, ref: np.ndarray, n_window: int) -> tuple[int, int]:
+    """(start, end) of the steadiest ``n_window`` frames displaced >= PEAK_SHARE of the peak."""
+    d = _rms_rows(s - ref)
+    cand = d >= PEAK_SHARE * d.max()
+    n = min(n_window, len(s))
+    step = np.concatenate([[0.0], _rms_rows(np.diff(s, axis=0))]) if len(s) > 1 else np.zeros(1)
+    cs_step = np.concatenate([[0.0], np.cumsum(step)])
+    cs_cand = np.concatenate([[0], np.cumsum(cand)])
+    starts = np.arange(len(s) - n + 1)
+    full = (cs_cand[starts + n] - cs_cand[starts]) == n
+    if not full.any():  # the displaced part is shorter than a window: centre on the peak
+        a = int(np.clip(int(np.argmax(d)) - n // 2, 0, len(s) - n))
+        return a, a + n
+    cost = np.where(full, cs_step[starts + n] - cs_step[starts + 1], np.inf)
+    a = int(np.argmin(cost))
+    return a, a + n
+
+
+def peak_segment(values: np.ndarray, rate_hz: float, spec: FeatureSpec,
+                 subject_rest: np.ndarray | None = None) -> GraspSegment:
+    """The hold of a one-grasp file of any kind: full, slow, partial, mid-grasp, or still.
+
+    The hold is the steadiest ``window_s`` among the frames displaced at least 80 % of the
+    file's peak distance from rest (smoothed; no speed threshold, so slow grasps and holds
+    that keep moving are found). The rest is the file's own first (else last) ``rest_s`` when
+    that lies at least twice as near the subject's rest posture as the hold does; otherwise
+    (a still hand, a file that starts mid-grasp or ends holding) the subject's rest posture
+    is carried in the segment. Without ``subject_rest`` the file's start is the rest.
+    """
+    v = np.asarray(values, dtype=np.float64)
+    if len(v) == 0:
+        raise RecordingError("no frames to segment")
+    s = smoothed(v, frames(spec.smooth_s, rate_hz))
+    n_rest = min(frames(spec.rest_s, rate_hz), max(1, len(s) // 4))
+    n_win = frames(spec.window_s, rate_hz)
+    spans = ((0, n_rest), (len(s) - n_rest, len(s)))
+    if subject_rest is None:
+        a, b = _steadiest_near_peak(s, s[:n_rest].mean(axis=0), n_win)
+        return GraspSegment(0, n_rest, a, b - 1, b - a, b)
+    ref = np.asarray(subject_rest, dtype=np.float64)
+    a, b = _steadiest_near_peak(s, ref, n_win)
+    hold = s[a:b].mean(axis=0)
+    for r0, r1 in spans:
+        own = s[r0:r1].mean(axis=0)
+        if (r1 <= a or r0 >= b) and (
+                _rms_rows(own - ref) < OWN_REST_RATIO * _rms_rows(own - hold)):
+            a, b = _steadiest_near_peak(s, own, n_win)  # the hold seen from the file's rest
+            if r1 <= a or r0 >= b:
+                return GraspSegment(r0, r1, a, b - 1, b - a, b)
+    return GraspSegment(0, 0, a, b - 1, b - a, b, rest_posture=ref)
