@@ -11,10 +11,10 @@ partial holds, session variation). Then the one documented command
         --data DATA --column-map columns.yaml --features features.json
 
 runs with only the set's column map and feature spec (``segmentation: peak``, hold minus
-rest), for the GMM and the MLP; the former absolute spec (``--on-unsegmented steady``) and a
-nearest-class-mean baseline are scored for comparison. ``--ablation`` also switches each
-effect off in turn (and all of them) and scores both specs in-process on the same folds:
-which effect moves accuracy, and by how much. Prints tables and a final JSON line.
+rest), for the GMM and the MLP. ``--ablation`` switches each effect off in turn (and all of
+them) and scores, in-process on the CLI's folds and models, this spec and the former
+absolute one (velocity segmentation, ``--on-unsegmented steady``) with a nearest-class-mean
+baseline: which effect moves accuracy, and by how much. Prints tables and a final JSON line.
 
     .venv/bin/python bench/thirdparty.py [--seeds 100 101 102] [--ablation]
 """
@@ -87,26 +87,22 @@ def headline(args) -> list[dict]:
     for seed in args.seeds:
         with tempfile.TemporaryDirectory() as tmp:
             tp = write_set(tmp, seed, args, Effects())
-            old_spec = Path(tmp) / "absolute.json"
-            old_spec.write_text(json.dumps(absolute_feature_spec()))
             gmm, counts = cli_accuracy("gmm", tp, seed, tp.feature_spec)
             mlp, _ = cli_accuracy("mlp", tp, seed, tp.feature_spec)
-            old_gmm, _ = cli_accuracy("gmm", tp, seed, old_spec, ("--on-unsegmented", "steady"))
-            old_mlp, _ = cli_accuracy("mlp", tp, seed, old_spec, ("--on-unsegmented", "steady"))
             kinds = {k: sum(v == k for v in tp.kinds.values())
                      for k in ("full", "mid_grasp", "truncated", "still")}
         rows.append({"seed": seed, "files": len(tp.kinds), "kinds": kinds,
-                     "segmentation": counts, "gmm": gmm, "mlp": mlp,
-                     "absolute_gmm": old_gmm, "absolute_mlp": old_mlp})
+                     "segmentation": counts, "gmm": gmm, "mlp": mlp})
         print(f"seed {seed}: {len(tp.kinds)} files {kinds}  peak spec: GMM {100 * gmm:.1f} %  "
-              f"MLP {100 * mlp:.1f} %   absolute spec: GMM {100 * old_gmm:.1f} %  "
-              f"MLP {100 * old_mlp:.1f} %", flush=True)
+              f"MLP {100 * mlp:.1f} %", flush=True)
     return rows
 
 
 def ablation(args) -> list[dict]:
     configs = [("all effects", Effects()), *((f"without {n}", Effects().without(n))
                                              for n in EFFECT_NAMES), ("no effect", Effects.off())]
+    if args.configs:
+        configs = [c for c in configs if c[0].split()[-1] in args.configs]
     rows = []
     for seed in args.seeds:
         for name, fx in configs:
@@ -132,6 +128,8 @@ def main_bench(argv=None) -> int:
     ap.add_argument("--ablation", action="store_true",
                     help="switch each effect off in turn (in-process, same folds)")
     ap.add_argument("--no-headline", action="store_true", help="skip the CLI runs")
+    ap.add_argument("--configs", nargs="+", metavar="NAME",
+                    help="ablation: only these rows (effects, 'all', 'effect' for none)")
     ap.add_argument("--models", nargs="+", choices=("gmm", "mlp"), default=["gmm", "mlp"],
                     help="ablation: classifiers to score (nearest mean always)")
     args = ap.parse_args(argv)
@@ -140,8 +138,7 @@ def main_bench(argv=None) -> int:
     ok = True
     if not args.no_headline:
         rows = headline(args)
-        worst = {k: min(r[k] for r in rows) for k in ("gmm", "mlp", "absolute_gmm",
-                                                       "absolute_mlp")}
+        worst = {k: min(r[k] for r in rows) for k in ("gmm", "mlp")}
         print(f"worst over seeds: peak spec GMM {100 * worst['gmm']:.1f} %  MLP "
               f"{100 * worst['mlp']:.1f} %  (goal: GMM and MLP >= 95 %)")
         out.update(rows=rows, worst=worst)

@@ -2,9 +2,10 @@
 
 torch lives in the ``mlp`` extra and is imported only inside this module's functions, so
 ``import graspsim.classify`` works without it. Full-batch Adam on standardised features
-with Gaussian input noise (0.3 standard deviations; ``noise_shape="within"`` shapes it like
-the pooled within-class covariance, so the net learns to ignore the directions in which one
-class's samples spread: subjects, sessions, sensor drift); early stopping on a stratified
+with Gaussian input noise (``noise_shape="isotropic"``: ``input_noise`` standard deviations;
+``"class"``: drawn from each sample's own class covariance plus ``noise_reg``, scaled by
+``input_noise``, so the net learns to ignore the directions in which one class's samples
+spread, as a per-class covariance does: subjects, sessions, sensor drift); early stopping on a stratified
 validation split picks the epoch count, then (``refit=True``) the network is retrained on
 all samples for that many epochs.
 """
@@ -55,11 +56,10 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         max_epochs: int = 600,
         patience: int = 60,
         validation_fraction: float = 0.2,
-        input_noise: float = 0.3,
+        input_noise: float = 0.5,
         refit: bool = True,
-        noise_shape: str = "isotropic",
-        input_space: str = "standardised",
-        whiten_reg: float = 0.1,
+        noise_shape: str = "class",
+        noise_reg: float = 0.1,
         random_state: int | np.random.Generator | None = None,
     ):
         self.hidden = hidden
@@ -72,8 +72,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         self.input_noise = input_noise
         self.refit = refit
         self.noise_shape = noise_shape
-        self.input_space = input_space
-        self.whiten_reg = whiten_reg
+        self.noise_reg = noise_reg
         self.random_state = random_state
 
     def fit(self, X, y) -> MLPGraspClassifier:
@@ -94,14 +93,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         Z = (X - self.scaler_mean_) / self.scaler_scale_
         if self.noise_shape not in NOISE_SHAPES:
             raise ValueError(f"noise_shape must be one of {NOISE_SHAPES}")
-        if self.input_space not in INPUT_SPACES:
-            raise ValueError(f"input_space must be one of {INPUT_SPACES}")
-        whiten = None
-        if self.input_space == "whitened":
-            whiten = within_class_whitener(Z, y_idx, float(self.whiten_reg))
-            Z = Z @ whiten
-        self._noise_factor = (within_class_factor(Z, y_idx) if self.noise_shape == "within"
-                              else class_factors(Z, y_idx, float(self.whiten_reg))
+        self._noise_factor = (class_factors(Z, y_idx, float(self.noise_reg))
                               if self.noise_shape == "class" else None)
         train, val = _stratified_split(y_idx, float(self.validation_fraction), rng)
         threads = torch.get_num_threads()
@@ -120,10 +112,6 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         finally:
             torch.set_num_threads(threads)
         net.eval()
-        if whiten is not None:  # fold the whitening into the first layer: x W^T = z (A W^T)
-            first = net[0]
-            with torch.no_grad():
-                first.weight.copy_(first.weight @ torch.from_numpy(whiten.T.copy()))
         self.network_ = net
         self.n_iter_ = epochs
         self.best_validation_loss_ = float(best_loss) if np.isfinite(best_loss) else None
@@ -154,10 +142,8 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
             opt.zero_grad()
             if noise > 0:
                 eps = torch.randn(Ztr.shape, generator=gen, dtype=Ztr.dtype)
-                if factor is not None and factor.ndim == 3:  # each sample's class covariance
+                if factor is not None:  # shaped like each sample's own class spread
                     eps = torch.einsum("nd,nde->ne", eps, factor[ytr])
-                elif factor is not None:
-                    eps = eps @ factor
                 inputs = Ztr + noise * eps
             else:
                 inputs = Ztr
@@ -220,19 +206,7 @@ class MLPGraspClassifier(ClassifierMixin, BaseEstimator):
         return z / z.sum()
 
 
-NOISE_SHAPES = ("isotropic", "within", "class")
-INPUT_SPACES = ("standardised", "whitened")
-
-
-def within_class_factor(Z: np.ndarray, y_idx: np.ndarray) -> np.ndarray:
-    """R with ``eps @ R`` ~ N(0, S) for S the pooled within-class covariance, scaled to unit
-    mean variance (input noise along the directions samples of one class spread in)."""
-    centred = np.concatenate([Z[y_idx == k] - Z[y_idx == k].mean(axis=0)
-                              for k in np.unique(y_idx)])
-    d = Z.shape[1]
-    cov = centred.T @ centred / max(1, len(centred) - 1)
-    cov = cov / max(np.trace(cov) / d, 1e-12) + 1e-3 * np.eye(d)
-    return np.linalg.cholesky(cov).T.copy()
+NOISE_SHAPES = ("isotropic", "class")
 
 
 def class_factors(Z: np.ndarray, y_idx: np.ndarray, reg: float) -> np.ndarray:
@@ -244,16 +218,6 @@ def class_factors(Z: np.ndarray, y_idx: np.ndarray, reg: float) -> np.ndarray:
         cov = zk.T @ zk / max(1, len(zk) - 1) + reg * np.eye(Z.shape[1])
         out.append(np.linalg.cholesky(cov).T)
     return np.ascontiguousarray(np.array(out))
-
-
-def within_class_whitener(Z: np.ndarray, y_idx: np.ndarray, reg: float) -> np.ndarray:
-    """A with ``Z @ A`` of unit pooled within-class covariance (``reg`` added to its diagonal,
-    as the GMM's ``reg_covar``): subject and session spread becomes isotropic."""
-    centred = np.concatenate([Z[y_idx == k] - Z[y_idx == k].mean(axis=0)
-                              for k in np.unique(y_idx)])
-    cov = centred.T @ centred / max(1, len(centred) - 1) + reg * np.eye(Z.shape[1])
-    vals, vecs = np.linalg.eigh(cov)
-    return vecs / np.sqrt(vals)
 
 
 def _stratified_split(y_idx: np.ndarray, fraction: float, rng: np.random.Generator):

@@ -35,5 +35,6 @@ def test_mlp_leave_one_subject_out_accuracy(shipped_data):
     from graspsim.classify.mlp import MLPGraspClassifier
 
     result = _loso("default-mlp", MLPGraspClassifier, shipped_data)
-    assert result.accuracy >= 0.93, result.table()
-    assert min(result.split_accuracies) >= 0.8
+    # at least the GMM's 98.0 % (class-shaped input noise; 95.75 % with isotropic noise)
+    assert result.accuracy >= 0.98, result.table()
+    assert min(result.split_accuracies) >= 0.85

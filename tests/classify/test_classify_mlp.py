@@ -59,3 +59,34 @@ def _mlp_checks():
 @_mlp_checks()
 def test_sklearn_estimator_checks_mlp(estimator, check):
     check(estimator)
+
+
+def test_class_noise_factors_reproduce_each_class_covariance():
+    from graspsim.classify.mlp import class_factors
+
+    rng = np.random.default_rng(5)
+    Z = np.concatenate([rng.normal([0, 0, 0], [1.0, 0.1, 0.5], (400, 3)),
+                        rng.normal([5, 5, 5], [0.2, 2.0, 0.3], (400, 3))])
+    y = np.repeat([0, 1], 400)
+    R = class_factors(Z, y, 0.1)
+    for k in (0, 1):
+        zk = Z[y == k]
+        np.testing.assert_allclose(R[k].T @ R[k], np.cov(zk.T) + 0.1 * np.eye(3), atol=1e-9)
+
+
+def test_class_shaped_noise_ignores_a_class_own_spread_direction():
+    """Held-out samples shifted along each class's own spread (a new subject) stay right."""
+    rng = np.random.default_rng(6)
+    n = 80
+    # class a spreads along x, class b along y; the test points sit far out along those axes
+    a = np.column_stack([rng.normal(0, 1.0, n), rng.normal(0, 0.05, n)])
+    b = np.column_stack([rng.normal(1.0, 0.05, n), rng.normal(1.0, 1.0, n)])
+    X, y = np.vstack([a, b]), np.repeat(["a", "b"], n)
+    test = np.array([[2.6, 0.0], [-2.6, 0.0], [1.0, 3.5], [1.0, -1.6]])
+    clf = MLPGraspClassifier(random_state=0, noise_shape="class").fit(X, y)
+    assert list(clf.predict(test)) == ["a", "a", "b", "b"]
+    p = clf.predict_proba(test)
+    # confident out there (isotropic noise at this seed: 0.93 and 0.88 for the 1st and 4th)
+    assert min(p[0, 0], p[1, 0], p[2, 1], p[3, 1]) >= 0.97, p
+    with pytest.raises(ValueError, match="noise_shape"):
+        MLPGraspClassifier(noise_shape="pink").fit(X, y)
