@@ -5,9 +5,9 @@ torch lives in the ``mlp`` extra and is imported only inside this module's funct
 with Gaussian input noise (``noise_shape="isotropic"``: ``input_noise`` standard deviations;
 ``"class"``: drawn from each sample's own class covariance plus ``noise_reg``, scaled by
 ``input_noise``, so the net learns to ignore the directions in which one class's samples
-spread, as a per-class covariance does: subjects, sessions, sensor drift); early stopping on a stratified
-validation split picks the epoch count, then (``refit=True``) the network is retrained on
-all samples for that many epochs.
+spread, as a per-class covariance does: subjects, sessions, sensor drift; the default).
+Early stopping on a stratified validation split picks the epoch count, then
+(``refit=True``) the network is retrained on all samples for that many epochs.
 """
 
 from __future__ import annotations
