@@ -70,8 +70,11 @@ def scored(tp, spec: dict, seed: int, on_unsegmented: str = "error",
     splits = splits_for("kfold", data.y, data.groups, np.random.default_rng(seed), folds=5)
     out = {}
     for name in models:
-        out[name] = evaluate(lambda i, n=name: make_estimator(n, seed + i), data.X, data.y,
-                             splits).accuracy
+        # gmm_diag2: the team's plain 2-component diagonal GMM, the real set's reference figure
+        params = {"n_components": 2, "covariance_type": "diag"} if name == "gmm_diag2" else {}
+        out[name] = evaluate(lambda i, n=name, p=params: make_estimator(n.split("_")[0], seed + i,
+                                                                       p),
+                             data.X, data.y, splits).accuracy
     out["nearest_mean"] = evaluate(lambda i: nearest_class_mean(seed + i), data.X, data.y,
                                    splits).accuracy
     return out
@@ -99,10 +102,11 @@ def headline(args) -> list[dict]:
 
 
 def ablation(args) -> list[dict]:
-    configs = [("all effects", Effects()), *((f"without {n}", Effects().without(n))
-                                             for n in EFFECT_NAMES), ("no effect", Effects.off())]
-    if args.configs:
-        configs = [c for c in configs if c[0].split()[-1] in args.configs]
+    configs = [("all", "all effects", Effects()),
+               *((n, f"without {n}", Effects().without(n)) for n in EFFECT_NAMES),
+               ("none", "no effect", Effects.off())]
+    configs = [(name, fx) for key, name, fx in configs
+               if not args.configs or key in args.configs]
     rows = []
     for seed in args.seeds:
         for name, fx in configs:
@@ -129,8 +133,9 @@ def main_bench(argv=None) -> int:
                     help="switch each effect off in turn (in-process, same folds)")
     ap.add_argument("--no-headline", action="store_true", help="skip the CLI runs")
     ap.add_argument("--configs", nargs="+", metavar="NAME",
-                    help="ablation: only these rows (effects, 'all', 'effect' for none)")
-    ap.add_argument("--models", nargs="+", choices=("gmm", "mlp"), default=["gmm", "mlp"],
+                    help="ablation: only these rows ('all', an effect's name, 'none')")
+    ap.add_argument("--models", nargs="+", choices=("gmm", "mlp", "gmm_diag2"),
+                    default=["gmm", "mlp"],
                     help="ablation: classifiers to score (nearest mean always)")
     args = ap.parse_args(argv)
     out: dict = {"bench": "thirdparty", "subjects": args.subjects, "per_class": args.per_class,
