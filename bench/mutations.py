@@ -470,6 +470,13 @@ MUTATIONS += (
       "        return np.clip(h, self._lo, self._hi)",
       "        h = self.basis.origin + q @ self._proj.rows\n        return h",
       ("tests/pmd/test_pmd_teleop.py",), "projected postures leave the joint limits"),
+    M("pmd-group-box-weakest-group", "graspsim/pmd/fit.py",
+      "        ks[m - 1] = max(float(np.quantile(", "        ks[m - 1] = min(float(np.quantile(",
+      ("tests/pmd/test_pmd_fit.py",), "the per-group box holds the coverage of one group only"),
+    M("pmd-group-box-rule-ignored", "graspsim/pmd/fit.py",
+      "samples.groups[keep] if box == \"groups\" else None)",
+      "None)",
+      ("tests/pmd/test_pmd_fit.py",), "fit --box groups sizes the box on the pooled data"),
     # plans, symmetry, search
     M("plan-file-of-another-hand", "graspsim/sim/plan_file.py",
       "        if record.hand != hand.name:", "        if False:",

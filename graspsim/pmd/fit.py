@@ -165,36 +165,48 @@ def pca(h: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return mean, vt * signs[:, None], var
 
 
-def box_multiples(scores: np.ndarray, coverage: float = 0.9) -> tuple[np.ndarray, np.ndarray,
-                                                                         np.ndarray]:
-    """Score mean, std and, per m, the k whose box mean ± k·std over PMDs 1..m holds coverage."""
+def box_multiples(scores: np.ndarray, coverage: float = 0.9,
+                  groups: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Score mean, std and, per m, the k whose box mean ± k·std over PMDs 1..m holds coverage.
+
+    With ``groups`` (one label per score row), k is the smallest for which the box holds
+    ``coverage`` of *every* group's rows (seed 000 §II.B: the groups are equally important).
+    """
     mu, sd = scores.mean(axis=0), scores.std(axis=0)
     safe = np.where(sd > 1e-12, sd, np.inf)
     r = np.abs(scores - mu) / safe
+    labels = [None] if groups is None else list(np.unique(groups))
     ks = np.zeros(scores.shape[1])
     for m in range(1, scores.shape[1] + 1):
         worst = r[:, :m].max(axis=1)
-        ks[m - 1] = float(np.quantile(worst, coverage, method="higher"))
+        ks[m - 1] = max(float(np.quantile(worst if g is None else worst[groups == g], coverage,
+                                          method="higher")) for g in labels)
     return mu, sd, ks
 
 
 #: What the fit does with mapped samples outside the joint limits.
 LIMIT_RULES = ("clip", "drop")
+#: Which data the workspace box must hold ``coverage`` of: all samples pooled (seed 000 §IV)
+#: or each Table I group's samples.
+BOX_RULES = ("all", "groups")
 
 
 def fit_basis(mapping: JointMapping, samples: GloveSamples, origin: str = "mode",
               coverage: float = 0.9, protocol: dict | None = None,
-              limits: str = "clip") -> PmdBasis:
+              limits: str = "clip", box: str = "all") -> PmdBasis:
     """Fit the PMD basis of ``mapping.hand`` from calibrated glove samples.
 
     ``limits="clip"`` puts out-of-limit joints on their limits (the hand is driven so; a thumb
     in full opposition, often past the SAH's abduction limit, stays in the data), ``"drop"``
-    keeps only configurations entirely within the limits.
+    keeps only configurations entirely within the limits. ``box="all"`` sizes the workspace
+    box to hold ``coverage`` of all samples (the seed's), ``"groups"`` of each group's.
     """
     if origin not in ("mode", "mean"):
         raise SpecError("--origin", None, f"expected mode or mean, got {origin!r}")
     if limits not in LIMIT_RULES:
         raise SpecError("--limits", None, f"expected clip or drop, got {limits!r}")
+    if box not in BOX_RULES:
+        raise SpecError("--box", None, f"expected all or groups, got {box!r}")
     if tuple(samples.channels) != tuple(mapping.source_names):
         raise SpecError(mapping.hand.source, "mapping", "samples are not over the mapping's "
                         "source channels")
@@ -212,10 +224,13 @@ def fit_basis(mapping: JointMapping, samples: GloveSamples, origin: str = "mode"
                         f"samples are within the joint limits; need at least {len(names) + 1}")
     mean, comps, var = pca(h)
     h0 = mode_origin(h) if origin == "mode" else mean
-    mu, sd, ks = box_multiples((h - h0) @ comps.T, coverage)
+    mu, sd, ks = box_multiples((h - h0) @ comps.T, coverage,
+                               samples.groups[keep] if box == "groups" else None)
+    extra = {"box_rule": box} if box != "all" else {}
     return PmdBasis(
         mapping.hand.name, tuple(names), h0, mean, comps, var, mu, sd, ks, lower, upper,
         origin, coverage, int(len(h)), int(len(h_all)),
         {n: int(c) for n, c in zip(names, out.sum(axis=0), strict=True)},
         dict(protocol if protocol is not None else samples.protocol), list(samples.sources),
-        samples.source_hash, counts, edges, h.astype(np.float32), samples.groups[keep])
+        samples.source_hash, counts, edges, h.astype(np.float32), samples.groups[keep],
+        extra)

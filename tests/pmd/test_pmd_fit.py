@@ -83,6 +83,43 @@ def test_box_holds_the_coverage_and_no_smaller_box_does():
         assert inside.mean() >= 0.9 > smaller.mean()
 
 
+def test_group_box_holds_the_coverage_of_every_group_the_pooled_one_does_not():
+    rng = np.random.default_rng(3)
+    big = rng.normal(size=(4500, 2))
+    small = rng.normal(size=(500, 2)) * [0.5, 1.0] + [2.5, 0.0]  # a rare group off to one side
+    scores, groups = np.vstack([big, small]), np.repeat([1, 2], [4500, 500])
+
+    def held(ks, mu, sd, m, g, scale=1.0):
+        rows = scores[groups == g, :m]
+        return np.all(np.abs(rows - mu[:m]) <= scale * ks[m - 1] * sd[:m], axis=1).mean()
+
+    mu, sd, pooled = box_multiples(scores, 0.9)
+    _, _, ks = box_multiples(scores, 0.9, groups)
+    for m in (1, 2):
+        assert held(pooled, mu, sd, m, 2) < 0.9  # the pooled box cuts the rare group
+        assert min(held(ks, mu, sd, m, g) for g in (1, 2)) >= 0.9
+        assert min(held(ks, mu, sd, m, g, 0.98) for g in (1, 2)) < 0.9  # and no smaller box
+    assert np.array_equal(box_multiples(scores, 0.9, np.ones(len(scores)))[2], pooled)
+
+
+def test_fit_box_rule_groups_is_recorded_and_widens_the_box(basis, session, sah_mapping,
+                                                             tmp_path):
+    samples = load_samples([session], sah_mapping.source_names)
+    wide = fit_basis(sah_mapping, samples, box="groups")
+    assert np.allclose(wide.components, basis.components) and np.all(wide.box_k >= basis.box_k)
+
+    def worst_group(b):  # the smallest share of a Table I group inside the 3-PMD box
+        q, (lo, hi) = b.project(b.samples, 3), b.box(3)
+        inside = np.all((q >= lo - 1e-6) & (q <= hi + 1e-6), axis=1)
+        return min(inside[b.sample_groups == g].mean() for g in np.unique(b.sample_groups))
+
+    assert worst_group(wide) >= 0.9 > worst_group(basis)  # the pooled box cuts a group
+    assert wide.extra == {"box_rule": "groups"} and "box_rule" not in basis.extra
+    assert load_basis(wide.save(tmp_path / "wide")).extra["box_rule"] == "groups"
+    with pytest.raises(SpecError, match="all or groups"):
+        fit_basis(sah_mapping, samples, box="each")
+
+
 def test_fit_clips_out_of_limit_joints_and_counts_them(basis, session, sah_mapping):
     samples = load_samples([session], sah_mapping.source_names)
     h = map_unclipped(sah_mapping, samples.human)
