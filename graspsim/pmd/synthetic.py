@@ -14,11 +14,11 @@ Joints travel across a subject-specific comfortable part (80–100 %) of the hum
 Two couplings follow what seed 000 reads off its data (§III.B, Tables III–IV, Fig. 7):
 
 - **index–middle**: the two fingers move as one. Their curls share a part ``κ`` (drawn per
-  subject in 0.8–0.95), and a moved finger drags its still partner by ``κ`` of its own
+  subject in 0.7–0.9), and a moved finger drags its still partner by ``κ`` of its own
   motion (the glove sees the partner move). Their 3-PMD lines are then nearly parallel
   (seed: 5.8°), while ring and thumb keep lines of their own (seed: 86–89°).
 - **thumb**: roll (opposition), abduction and flexion follow one "opposition" level with a
-  shared part ``τ`` (drawn per subject in 0.75–0.9): the thumb's joint segments point the same
+  shared part ``τ`` (drawn per subject in 0.6–0.8): the thumb's joint segments point the same
   way (Fig. 7), so its motion is one PMD instead of spreading over several.
 """
 
