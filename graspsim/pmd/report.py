@@ -299,7 +299,9 @@ def _markdown(d: dict, timings: dict) -> str:
     lo, hi = b.box(3)
     out += ["", "## Workspace box (Fig. 9)", "", "![box](fig9_box.png)", "",
             f"Box = score mean ± k·σ per PMD with k = {b.box_k[2]:.3f} (the smallest multiple "
-            f"holding {100 * b.coverage:.0f} % of the fitted samples in 3 PMDs; it holds "
+            f"holding {100 * b.coverage:.0f} % of "
+            + ("each Table I group's samples" if b.extra.get("box_rule") == "groups" else
+               "the fitted samples") + " in 3 PMDs; it holds "
             f"{100 * d['inside'].mean():.1f} %): low {_vec(lo)}, high {_vec(hi)}. "
             f"σ = {_vec(b.score_std[:3])}.", ""]
     if "recon_all" in d:
