@@ -6,11 +6,13 @@ type (the shipped objects whose ``grasp_types`` name it), centred on the first g
 ``postures.py``. Every searched posture and the first guesses are then tried as the type's
 posture on every reference object (rule plans, a few seeds each), and the one holding most
 often is kept (ties: the earlier candidate, the first guesses first): a type has one posture
-for all its objects. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``:
-the hand flipped about the approach, pitched 17 deg either way; a hook from below; a key
-pinch with the finger bases along the plate's thin side) are tried
-with the kept posture the same way, and one is kept only when it holds more often than the
-default rule.
+for all its objects. Then, for a wrap grasp (power, cylindrical), the approach offset inferred
+from the kept posture (``offsets.wrap_offset``: the object's centre where the closed
+fingertips meet) is tried the same way and kept when it holds more often than the default
+rule. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``: the hand
+flipped about the approach, pitched 17 deg either way; a hook from below; a key pinch with
+the finger bases along the plate's thin side) are tried on top of that with the kept posture,
+and one is kept only when it holds more often.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
+from graspsim.handimport.offsets import OFFSET_HOW, WRAP_TYPES, wrap_offset
 from graspsim.handimport.writer import GraspEntry
 
 #: grasp type -> approach-rule overrides tried with the kept posture (hand.yaml ``approach:``)
@@ -113,36 +116,70 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
 
 def _best_approach(runner, hand: str, gtype: str, objects: list[str], entry: GraspEntry,
                    held: int, config: RefineConfig) -> GraspEntry:
-    """The entry with the approach variant that holds most often, if any beats the default."""
+    """The entry with the approach that holds most often: for a wrap grasp first the inferred
+    offset (``offsets.wrap_offset``) against the default rule, then each variant of
+    ``APPROACH_VARIANTS`` on top of the better of the two; a change is kept only when it holds
+    more often than what it would replace."""
     from graspsim.hands.spec import GraspPosture
     from graspsim.sim.planner import rule_plan
     from graspsim.sim.request import TrialRequest
 
     spec = runner.hand(hand)
-    best, best_held, results = None, held, []
-    for variant in APPROACH_VARIANTS.get(gtype, ()):
+
+    def count(variant: dict) -> int:
         grasps = dict(spec.grasps)
         grasps[gtype] = GraspPosture(entry.preshape, entry.closed, dict(variant))
         turned = replace(spec, grasps=grasps)
-        count = 0
+        n = 0
         for obj in objects:
             plan = rule_plan(turned, runner.object(obj), gtype, entry.preshape, entry.closed)
             for s in range(config.trial_seeds):
-                count += bool(runner.run(TrialRequest(hand, obj, gtype, s, plan=plan)).success)
-        results.append(f"{_label(variant)} {count}")
-        if count > best_held:
-            best, best_held = variant, count
-    if not results:
+                n += bool(runner.run(TrialRequest(hand, obj, gtype, s, plan=plan)).success)
+        return n
+
+    return choose_approach(gtype, entry, held, len(objects) * config.trial_seeds, count,
+                           wrap_offset(spec, entry.preshape, entry.closed))
+
+
+def choose_approach(gtype: str, entry: GraspEntry, held: int, total: int,
+                    count: Callable[[dict], int], offset: tuple[float, float, float]
+                    ) -> GraspEntry:
+    """The entry with its approach chosen by ``count(variant)`` (rule trials held of
+    ``total``; ``held``: the default rule's): for a wrap grasp the inferred ``offset`` first,
+    kept when it holds more often, then each of ``APPROACH_VARIANTS`` on top of what was kept,
+    one kept when it holds more often still."""
+    base: dict = {}
+    notes = []
+    if gtype in WRAP_TYPES:
+        n = count({"offset": offset})
+        kept = n > held
+        notes.append(f"{OFFSET_HOW}, {_vec(offset)}: held {n}/{total} against the default "
+                     f"rule's {held}/{total}" + ("" if kept else ", not kept"))
+        if kept:
+            base, held = {"offset": offset}, n
+    best, best_held, results = None, held, []
+    for turn in APPROACH_VARIANTS.get(gtype, ()):
+        variant = {**base, **turn}
+        n = count(variant)
+        results.append(f"{_label(turn)} {n}")
+        if n > best_held:
+            best, best_held = variant, n
+    if not results and not notes:
         return entry
-    total = len(objects) * config.trial_seeds
+    how = entry.how + "".join(f"; {n}" for n in notes)
     tried = ", ".join(results)
     if best is None:
-        return replace(entry, how=f"{entry.how}; approach: the planner's default rule (variants "
-                                  f"held no more: {tried} of {total})")
+        keep = "the inferred offset" if base else "the planner's default rule"
+        more = f" (variants held no more: {tried} of {total})" if results else ""
+        return replace(entry, approach=dict(base), how=f"{how}; approach: {keep}{more}")
     return replace(entry, approach=dict(best),
-                   how=f"{entry.how}; approach {_label(best)}: held {best_held}/{total} "
+                   how=f"{how}; approach {_label(best)}: held {best_held}/{total} "
                        f"(variants: {tried})")
 
 
+def _vec(values) -> str:
+    return "(" + ", ".join(f"{v:g}" for v in values) + ")"
+
+
 def _label(variant: dict) -> str:
-    return "+".join(f"{k}={v}" for k, v in variant.items())
+    return "+".join("offset" if k == "offset" else f"{k}={v}" for k, v in variant.items())

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import yaml
 
+from graspsim.handimport.offsets import OFFSET_HOW
 from graspsim.handimport.roles import HandFrame
 from graspsim.handimport.tree import HandTree
 
@@ -70,10 +71,12 @@ def hand_yaml(h: ImportedHand) -> str:
         "# in metres. Each inferred field says how it was found (re-run the import, or edit a",
         "# field and run `graspsim hands check` on this folder).",
         "# Not inferred:",
-        "# - grasps.*.approach offset: where the object sits in the palm frame comes from the",
-        "#   planner's default rules (graspsim.sim.planner.APPROACH); only a flip, a tilt, a",
-        "#   hook from below or a key pinch across the thin side are tried, and kept where",
-        "#   they hold more often (see each grasp's comment)",
+        "# - grasps.*.approach of the hook, lateral pinch and chuck: where the object sits in",
+        "#   the palm frame comes from the planner's default rules (graspsim.sim.planner.",
+        "#   APPROACH); only a flip, a tilt, a hook from below or a key pinch across the thin",
+        "#   side are tried, and kept where they hold more often (see each grasp's comment).",
+        "#   The power and cylindrical offset is inferred (where the closed fingertips meet)",
+        "#   and kept only where it holds more often than the default rule",
         "# - joint efforts, masses and inertias: as the URDF gives them",
     ]
     lines += [f"# - {n}" for n in notes]
@@ -133,9 +136,13 @@ def hand_yaml(h: ImportedHand) -> str:
                   f"    preshape: {_flow(_deg(g.preshape, spec))}",
                   f"    closed: {_flow(_deg(g.closed, spec))}"]
         if g.approach:
-            shown = {k: round(math.degrees(v), 2) if k == "tilt" else v
+            shown = {k: round(math.degrees(v), 2) if k == "tilt" else
+                     [round(float(x), 4) + 0.0 for x in v] if k == "offset" else v
                      for k, v in g.approach.items()}
-            lines.append(f"    approach: {_flow(shown)}  # tried with this posture (see above)")
+            why = "tried with this posture and kept where it held more often (see above)"
+            if "offset" in g.approach:
+                why = f"{OFFSET_HOW}; {why}"
+            lines.append(f"    approach: {_flow(shown)}  # {why}")
     if h.mapping:
         lines.append(f"mapping:  # {h.mapping_how}")
         body = yaml.safe_dump(h.mapping, sort_keys=False, width=100, default_flow_style=None)

@@ -103,6 +103,7 @@ def test_posture_search_on_one_case(tmp_path):
     report = import_hand(BH3, tmp_path / "s", grasp_types=["cylindrical"], refine=small)
     how = report.grasps["cylindrical"]
     assert "rule trials on bottle_60" in how and "candidates: " in how and "approach" in how
+    assert "where the closed fingertips meet" in how  # the inferred offset was tried
     hand = load_hand(tmp_path / "s")
     assert list(hand.grasps) == ["cylindrical"]
     assert "held" in (tmp_path / "s" / "hand.yaml").read_text()
@@ -133,13 +134,19 @@ def test_approach_overrides_round_trip_through_hand_yaml(tmp_path):
     frame = infer_frame(tree, "t")
     pre, closed = first_guesses(frame, ("power",))["power"]
     entry = GraspEntry(pre, closed, "test", {"flip": True, "tilt": 0.3})
+    wrap = GraspEntry(pre, closed, "test", {"offset": (0.04123, -0.0, 0.055), "flip": True})
     text = hand_yaml(ImportedHand("t", str(BH3), "mesh", "as given", tree, frame,
-                                  named_poses(frame), {"power": entry}, None, "none"))
+                                  named_poses(frame), {"power": entry, "cylindrical": wrap},
+                                  None, "none"))
     (tmp_path / "hand.urdf").write_text(BH3.read_text())
     (tmp_path / "hand.yaml").write_text(text)
     assert "approach: {flip: true, tilt: 17.19}" in text
+    line = next(ln for ln in text.splitlines() if "offset:" in ln and "approach:" in ln)
+    assert "approach: {offset: [0.0412, 0.0, 0.055], flip: true}" in line
+    assert "# offset: where the closed fingertips meet" in line  # how it was found
     hand = load_hand(tmp_path)
     assert hand.grasps["power"].approach == {"flip": True, "tilt": pytest.approx(0.3, abs=1e-4)}
+    assert tuple(hand.grasps["cylindrical"].approach["offset"]) == (0.0412, 0.0, 0.055)
 
 
 def test_a_hand_without_fingers_writes_nothing(tmp_path, capsys):
