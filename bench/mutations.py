@@ -49,6 +49,7 @@ M = Mutation
 TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
                "tests/sim/test_trial.py")
 IMPORT_INFERENCE = ("tests/handimport/test_import_inference.py",)
+IMPORT_OFFSETS = ("tests/handimport/test_import_offsets.py",)
 DESIGN_TESTS = ("tests/design/test_study.py", "tests/design/test_build.py",
                 "tests/design/test_design_spec.py")
 REPORT_TESTS = ("tests/experiments/test_report.py",)
@@ -309,6 +310,31 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("import-rounds-past-limit", "graspsim/handimport/writer.py",
       "if math.radians(d) < j.lower:", "if False:",
       ("tests/handimport/test_import_cli.py",), "a posture at a joint limit is written past it"),
+    # -- hands import: the inferred wrap offset (issue 27, second landing) --------------------
+    M("import-offset-open-tips", "graspsim/handimport/offsets.py",
+      "poses = kin.link_poses(spec.expand(closed))",
+      "poses = kin.link_poses(spec.expand(preshape))",
+      IMPORT_OFFSETS, "the offset is where the pre-shaped fingertips are, not the closed ones"),
+    M("import-offset-no-thumb", "graspsim/handimport/offsets.py",
+      "return tips[moving_fingers(spec, preshape, closed)]",
+      "return tips[[k for k in moving_fingers(spec, preshape, closed) if k != 0]]",
+      IMPORT_OFFSETS, "the thumb's closed tip is left out of the offset"),
+    M("import-offset-all-fingers", "graspsim/handimport/offsets.py",
+      "return tips[moving_fingers(spec, preshape, closed)]", "return tips",
+      IMPORT_OFFSETS, "fingers that do not move count in the offset"),
+    M("import-offset-kept-on-a-tie", "graspsim/handimport/refine.py",
+      "kept = n > held", "kept = n >= held",
+      IMPORT_OFFSETS, "the offset is kept when it holds no more often than the default rule"),
+    M("import-offset-never-tried", "graspsim/handimport/refine.py",
+      "if gtype in WRAP_TYPES:", "if False:",
+      IMPORT_OFFSETS, "the inferred offset is never tried"),
+    M("import-turns-drop-offset", "graspsim/handimport/refine.py",
+      "variant = {**base, **turn}", "variant = dict(turn)",
+      IMPORT_OFFSETS, "a flip or tilt kept on top of the offset loses the offset"),
+    M("import-offset-not-written", "graspsim/handimport/writer.py",
+      '[round(float(x), 4) + 0.0 for x in v] if k == "offset" else v',
+      '[0.0 for x in v] if k == "offset" else v',
+      ("tests/handimport/test_import_cli.py",), "the kept offset is written as zeros"),
 )
 
 # -- the second physics engine (issue 24; appended as one block) ---------------------------
