@@ -4,10 +4,9 @@ For each grasp type, the two-stage search (``sim/search.py`` through the trial d
 ``sim/request.py``; posture space ``joints``) plans the hand on each reference object of that
 type (the shipped objects whose ``grasp_types`` name it), centred on the first guess of
 ``postures.py``. Every searched posture and the first guesses are then tried as the type's
-posture on every reference object (rule plans, a few seeds each), and the first (the first
-guesses come first) that holds on the most objects is kept (``pick_posture``): a type has one
-posture for all its objects, and a posture searched on one object that holds more trials on
-fewer objects does not replace it. Then, for a wrap grasp (power, cylindrical), the approach offset inferred
+posture on every reference object (rule plans, a few seeds each), and the one holding most
+often is kept (ties: the earlier candidate, the first guesses first): a type has one posture
+for all its objects. Then, for a wrap grasp (power, cylindrical), the approach offset inferred
 from the kept posture (``offsets.wrap_offset``: the object's centre where the closed
 fingertips meet) is tried the same way and kept when it holds more often than the default
 rule. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``: the hand
@@ -92,38 +91,27 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                     continue
                 candidates.append((f"the planner's joint-space search on {obj}",
                                    dict(plan.preshape), dict(plan.closed)))
-            per_object = []  # per candidate: rule trials held on each reference object
+            scores = []
             for _, p, c in candidates:
-                per_object.append([sum(bool(runner.run(TrialRequest(
-                    hand, obj, gtype, s, plan="rule", preshape=p, closed=c)).success)
-                    for s in range(config.trial_seeds)) for obj in objects])
-            scores = [sum(row) for row in per_object]
-            k = pick_posture(per_object)
+                held = 0
+                for obj in objects:
+                    for s in range(config.trial_seeds):
+                        r = runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
+                                                    preshape=p, closed=c))
+                        held += bool(r.success)
+                scores.append(held)
+            k = max(range(len(candidates)), key=lambda i: (scores[i], -i))
             total = len(objects) * config.trial_seeds
             tried = ", ".join(f"{s}/{total}" for s in scores)
             how, p, c = candidates[k]
             entry = GraspEntry(p, c, f"{how}; held {scores[k]}/{total} rule trials on "
-                                     f"{', '.join(objects)}, on {_count_held(per_object[k])} "
-                                     f"of the {len(objects)} objects (candidates: {tried}; "
-                                     "kept: the first holding on the most objects)")
+                                     f"{', '.join(objects)} (candidates: {tried})")
             if config.approach_variants:
                 entry = _best_approach(runner, hand, gtype, objects, entry, scores[k], config)
             out[gtype] = entry
             if progress:
                 progress(f"{gtype}: {out[gtype].how}")
     return out
-
-
-def pick_posture(per_object: list[list[int]]) -> int:
-    """The candidate kept for a grasp type: the first (first guesses come first) that holds
-    on the most reference objects. A searched posture specialised to some objects (more
-    trials held on fewer objects) does not replace a posture holding on as many: the plan-time
-    search re-centres every case on the type's one posture."""
-    return max(range(len(per_object)), key=lambda i: (_count_held(per_object[i]), -i))
-
-
-def _count_held(row: list[int]) -> int:
-    return sum(n > 0 for n in row)
 
 
 def _best_approach(runner, hand: str, gtype: str, objects: list[str], entry: GraspEntry,

@@ -91,14 +91,3 @@ def test_wrap_grasps_try_the_offset(gtype):
 
     choose_approach(gtype, ENTRY, 0, 8, count, OFFSET)
     assert seen[0] == {"offset": OFFSET}
-
-
-def test_the_posture_kept_holds_on_the_most_objects():
-    """A searched posture holding more trials on fewer objects does not replace one holding on
-    as many objects or more (penta5's power: a ball-searched posture won 4/8 on the ball and
-    the box and failed every searched can and bottle)."""
-    from graspsim.handimport.refine import pick_posture
-
-    assert pick_posture([[1, 0, 1, 0], [2, 0, 2, 0], [0, 1, 1, 1]]) == 2  # most objects
-    assert pick_posture([[1, 0, 1, 0], [2, 0, 2, 0]]) == 0  # a tie: the first guess
-    assert pick_posture([[0, 0], [0, 1]]) == 1
