@@ -35,6 +35,7 @@ def _fixture_module():
     spec = importlib.util.spec_from_file_location(
         "fixture_hands", ROOT / "tests" / "handimport" / "fixture_hands.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules["fixture_hands"] = module  # its dataclasses look their module up
     spec.loader.exec_module(module)
     return module
 
@@ -76,6 +77,23 @@ def success(results: Path) -> dict:
             "not_run": int((frame["status"] != "ok").sum())}
 
 
+def print_report(got: dict, types: str, seeds: int, run_s: float, seconds: dict) -> None:
+    """The figures of one run, then one JSON line."""
+    print(f"\nplan: search, {seeds} seeds, objects {types} ({run_s:.0f} s):")
+    for key, r in got["hands"].items():
+        print(f"  {key:18s} {100 * r['rate']:5.1f} %  ({r['n']} trials)")
+    print("per grasp type:")
+    for key, r in got["types"].items():
+        print(f"  {key:32s} {100 * r['rate']:5.1f} %")
+    print("per case:")
+    for key, r in got["cases"].items():
+        print(f"  {key:40s} {100 * r['rate']:5.1f} %")
+    print(json.dumps({"bench": "hands_import", "types": types, "seeds": seeds,
+                      "import_s": seconds, "run_s": round(run_s, 1),
+                      "hands": {k: v["rate"] for k, v in got["hands"].items()},
+                      "grasp_types": {k: v["rate"] for k, v in got["types"].items()}}))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Import, run, print."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -110,21 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     if done.returncode != 0:
         raise SystemExit(f"experiment run failed ({done.returncode}): {done.stderr.strip()}")
     run_s = time.perf_counter() - t0
-    got = success(results)
-    print(f"\nplan: search, {args.seeds} seeds, objects {args.types} ({run_s:.0f} s):")
-    for key, r in got["hands"].items():
-        print(f"  {Path(key).name:18s} {100 * r['rate']:5.1f} %  ({r['n']} trials)")
-    print("per grasp type:")
-    for key, r in got["types"].items():
-        print(f"  {key.split('/')[-2] + '/' + key.split('/')[-1]:32s} {100 * r['rate']:5.1f} %")
-    print("per case:")
-    for key, r in got["cases"].items():
-        print(f"  {'/'.join(key.split('/')[-3:]):40s} {100 * r['rate']:5.1f} %")
-    print(json.dumps({"bench": "hands_import", "types": args.types, "seeds": args.seeds,
-                      "import_s": seconds, "run_s": round(run_s, 1),
-                      "hands": {Path(k).name: v["rate"] for k, v in got["hands"].items()},
-                      "grasp_types": {"/".join(Path(k).parts[-2:]): v["rate"]
-                                      for k, v in got["types"].items()}}))
+    print_report(success(results), args.types, args.seeds, run_s, seconds)
     return 0
 
 
