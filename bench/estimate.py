@@ -3,7 +3,9 @@
 Prints the seed-vs-ours table and, last, one JSON line. Every "ours" figure is synthetic: the
 subjects come from graspsim.glove.stretch_synthetic (assumptions in docs/stretch-glove.md).
 Bones and non-calibration joint angles are leave-one-subject-out; self-calibration angles use
-a separate free-motion session of calibration subjects. Run: .venv/bin/python bench/estimate.py
+a separate free-motion session of calibration subjects. Three Kalman observations: the seed's
+counts, the linearised sensor model and ``personal`` (linearised, divided by the wearer's gain
+per trace from the refinement poses). Run: .venv/bin/python bench/estimate.py [--seed N]
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ from graspsim.estimate.thumb import identify_offsets
 from graspsim.glove import stretch_synthetic as ss
 from graspsim.hands.hand10 import FingertipModel, fingertip_positions
 from graspsim.types import STRETCH_JOINTS
+
+MODES = ("counts", "linearised", "personal")
 
 
 def _free(rec, angles):
@@ -52,8 +56,9 @@ def main() -> int:
     init, fin, literal = np.zeros_like(Y), np.zeros_like(Y), np.zeros_like(Y)
     trace_fr = np.linspace(0, 1, 6)
     trace = np.zeros((n, len(trace_fr)))
+    held = [StretchEstimator().fit([p for j, p in enumerate(pop) if j != i]) for i in range(n)]
     for i in range(n):
-        est = StretchEstimator().fit([p for j, p in enumerate(pop) if j != i])
+        est = held[i]
         res = est.personalise(pop[i].session)
         init[i], fin[i] = res["initial_mm"], res["refined_mm"]
         samples = refinement_signals(pop[i].session)
@@ -88,9 +93,10 @@ def main() -> int:
         square.append((q, ss.sensor_counts(s, q, rng, jitter), zero, rest,
                        identify_offsets(rel_meta, rel_prox)))
     modes = {}
-    for mode in ("counts", "linearised"):
-        full = StretchEstimator(mode).fit(pop)
-        held_m = [StretchEstimator(mode).fit([p for j, p in enumerate(pop) if j != i])
+    full_counts = StretchEstimator().fit(pop)
+    for mode in MODES:
+        full = full_counts.with_observation(mode, pop)
+        held_m = [held[i].with_observation(mode, [p for j, p in enumerate(pop) if j != i])
                   for i in range(n)]
         self_err, non_err, tip_err = [], [], {"small": [], "large": []}
         by_group = {"self": {"small": [], "large": []}, "non": {"small": [], "large": []}}
@@ -100,18 +106,18 @@ def main() -> int:
             q = angles[mask]
             zero, rest = zero_pose_signal(rec), rest_signal(rec)
             r = full.personalise(pop[i].session)
-            y = full.observe(rec.values[mask], zero, rest, r["hand_length_mm"])
+            y = full.observe(rec.values[mask], zero, rest, r["hand_length_mm"], r["gain"])
             self_err.append(np.rad2deg(np.abs(full.joint_filter(r["group"]).run(y) - q)).mean(0))
             by_group["self"][subjects[i].group].append(float(self_err[-1].mean()))
             r = held_m[i].personalise(pop[i].session)
-            y = held_m[i].observe(rec.values[mask], zero, rest, r["hand_length_mm"])
+            y = held_m[i].observe(rec.values[mask], zero, rest, r["hand_length_mm"], r["gain"])
             non_err.append(np.rad2deg(np.abs(held_m[i].joint_filter(r["group"]).run(y)
                                              - q)).mean(0))
             by_group["non"][subjects[i].group].append(float(non_err[-1].mean()))
         for i, (q, counts, zero, rest, (a, g)) in enumerate(square):
             s = subjects[i]
             r = held_m[i].personalise(pop[i].session)
-            y = held_m[i].observe(counts, zero, rest, r["hand_length_mm"])
+            y = held_m[i].observe(counts, zero, rest, r["hand_length_mm"], r["gain"])
             q_hat = held_m[i].joint_filter(r["group"]).run(y)
             true_tips = fingertip_positions(s.bones * 1e3, s.alpha_abd, s.gamma_roll, q,
                                             s.dip_ratio)
@@ -160,6 +166,9 @@ def main() -> int:
         ("  linearised sensor: joints self / non-cal, deg", "(future work in the seed)",
          f"{modes['linearised']['self']:.2f} / {modes['linearised']['non']:.2f}"),
         ("  linearised sensor: fingertips small / large, mm", "", tips_fmt("linearised")),
+        ("  personal gain: joints self / non-cal, deg", "",
+         f"{modes['personal']['self']:.2f} / {modes['personal']['non']:.2f}"),
+        ("  personal gain: fingertips small / large, mm", "", tips_fmt("personal")),
         ("thumb alpha_abd / gamma_roll sweep, MAE deg", "-",
          f"{off[:, 0].mean():.2f} / {off[:, 1].mean():.2f}"),
         ("per-frame Kalman + FK, p99 us", "-", f"{p99:.1f}"),
@@ -191,14 +200,16 @@ def main() -> int:
            "alpha_mae_deg": round(float(off[:, 0].mean()), 3),
            "gamma_mae_deg": round(float(off[:, 1].mean()), 3),
            "fingertip_mm": modes["counts"]["tips"],
-           "linearised": {"joint_self_cal_mae_deg": round(modes["linearised"]["self"], 3),
-                          "joint_non_cal_mae_deg": round(modes["linearised"]["non"], 3),
-                          "fingertip_mm": modes["linearised"]["tips"]},
+           **{m: {"joint_self_cal_mae_deg": round(modes[m]["self"], 3),
+                  "joint_non_cal_mae_deg": round(modes[m]["non"], 3),
+                  "fingertip_mm": modes[m]["tips"]} for m in MODES if m != "counts"},
            "per_frame_p99_us": round(p99, 2),
            "goals_met": {"bones_initial": bones_init <= 2.06,
                          "bones_refined": bones_ref < bones_init,
                          "joints_self_cal": modes["counts"]["self"] <= 4.16,
-                         "fingertips": tips_max("counts") <= 4.0, "p99": p99 <= 100.0},
+                         "fingertips_counts": tips_max("counts") <= 4.0,
+                         "fingertips_personal": tips_max("personal") <= 4.0,
+                         "p99": p99 <= 100.0},
            "seconds": round(time.perf_counter() - t_start, 1)}
     print(json.dumps(out))
     return 0

@@ -93,13 +93,32 @@ def rest_signal(rec: Recording) -> np.ndarray:
     return np.mean([rec.values[r].mean(axis=0) for r in runs], axis=0)
 
 
+OBSERVATIONS = ("counts", "linearised", "personal")
+#: bounds of a wearer's per-trace gain (a trace that moved 30 % more or less than the
+#: population's is a bad session, not a hand)
+GAIN_RANGE = (0.7, 1.3)
+#: the frames a wearer's gain is measured on: the refinement poses (``motion`` in an
+#: auto-labelled live session). Adding the session's free motion made it worse (4.0 % mean
+#: gain error against 2.6 %): free motion's range varies more than the poses' amplitude.
+GAIN_LABELS = (*REFINEMENT_LABELS, "motion")
+
+
+def refinement_response(y: np.ndarray) -> np.ndarray:
+    """How far each trace moved over the refinement poses: mean |observation| (9,)."""
+    return np.abs(np.asarray(y, float)).mean(axis=0)
+
+
 class StretchEstimator:
     """Everything calibrated across subjects; then applied to one wearer's session.
 
     ``observation="counts"`` (the seed): the Kalman filter sees counts minus the zero-pose
     counts. ``"linearised"`` (the seed's future work, a nonlinear sensor model): it sees the
     trace elongation per unit of hand size, from the glove's characterisation, which removes
-    most of the pre-stretch dependence a per-group linear H cannot follow.
+    most of the pre-stretch dependence a per-group linear H cannot follow. ``"personal"``:
+    the linearised observation divided by the wearer's own gain per trace (how far each trace
+    moved over the refinement poses, against the population, shrunk by a regression fitted on
+    the calibration subjects), and one Kalman model for everyone: the moment arms of a trace
+    differ between wearers by more than the hand size explains.
     """
 
     def __init__(self, observation: str = "counts",
@@ -108,20 +127,65 @@ class StretchEstimator:
         self.characterisation = characterisation
 
     def observe(self, counts: np.ndarray, zero: np.ndarray, rest: np.ndarray,
-                hand_length_mm: float) -> np.ndarray:
-        """The Kalman observation of counts (n, 9) given the zero-pose and glove-off counts."""
+                hand_length_mm: float, gain: np.ndarray | None = None) -> np.ndarray:
+        """The Kalman observation of counts (n, 9) given the zero-pose and glove-off counts
+        (and, for ``personal``, the wearer's gain per trace from ``personalise``)."""
         if self.observation == "counts":
             return np.asarray(counts, float) - zero
         ch = self.characterisation
         d = (ch.strain(counts, rest) - ch.strain(zero, rest)) * ch.rest_length
-        return d * (190.0 / hand_length_mm) * 1e3  # mm of elongation for a 190 mm hand
+        y = d * (190.0 / hand_length_mm) * 1e3  # mm of elongation for a 190 mm hand
+        if self.observation == "personal":
+            if gain is None:
+                raise ValueError("the personal observation needs the wearer's gain "
+                                 "(personalise(session)['gain'])")
+            y = y / gain
+        return y
+
+    def session_observation(self, rec: Recording, hand_length_mm: float,
+                            labels: tuple[str, ...], gain: np.ndarray | None = None
+                            ) -> np.ndarray:
+        """The observation of a session's frames with these labels (its own zero and rest)."""
+        mask = np.isin(np.asarray(rec.labels), labels)
+        return self.observe(rec.values[mask], zero_pose_signal(rec), rest_signal(rec),
+                            hand_length_mm, gain)
+
+    def wearer_gain(self, rec: Recording, hand_length_mm: float) -> np.ndarray:
+        """Per-trace gain of a wearer from the refinement poses of a session (9,)."""
+        if self.observation != "personal":
+            return np.ones(9)
+        y = self.session_observation(rec, hand_length_mm, GAIN_LABELS, np.ones(9))
+        if not len(y):
+            return np.ones(9)
+        rho = refinement_response(y) / self.response_mean_
+        return np.clip(self.gain_a_ + self.gain_b_ * rho, *GAIN_RANGE)
+
+    def _fit_gain(self, population: list[PopulationSubject], lengths: np.ndarray) -> None:
+        """Regress each calibration subject's own trace gain (true angles) on its response."""
+        free = [np.asarray(p.session.labels) == "free" for p in population]
+        ys = [self.session_observation(p.session, L, ("free",), np.ones(9))
+              for p, L in zip(population, lengths, strict=True)]
+        qs = [p.angles[m] for p, m in zip(population, free, strict=True)]
+        X, Y = np.vstack(qs), np.vstack(ys)
+        H0 = np.linalg.lstsq(X, Y, rcond=None)[0]  # pooled linear model (10, 9)
+        own = np.array([[(y[:, c] @ (q @ H0)[:, c]) / max((q @ H0)[:, c] @ (q @ H0)[:, c],
+                                                           1e-12) for c in range(9)]
+                        for q, y in zip(qs, ys, strict=True)])
+        resp = np.array([refinement_response(self.session_observation(
+            p.session, L, GAIN_LABELS, np.ones(9)))
+            for p, L in zip(population, lengths, strict=True)])
+        self.response_mean_ = resp.mean(axis=0)
+        rho = resp / self.response_mean_
+        self.gain_b_ = np.array([np.polyfit(rho[:, c], own[:, c], 1)[0] for c in range(9)])
+        self.gain_b_ = np.clip(self.gain_b_, 0.0, 1.5)
+        self.gain_a_ = own.mean(axis=0) - self.gain_b_ * rho.mean(axis=0)
 
     def fit(self, population: list[PopulationSubject]) -> StretchEstimator:
         """Fit GP, refinement likelihood, prior covariance and per-group Kalman models."""
-        if self.observation not in ("counts", "linearised"):
-            raise ValueError(f"observation must be 'counts' or 'linearised', "
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, "
                              f"got {self.observation!r}")
-        if self.observation == "linearised" and self.characterisation is None:
+        if self.observation != "counts" and self.characterisation is None:
             self.characterisation = synthetic_glove_characterisation()
         if len(population) < 4:
             raise ValueError(f"need at least 4 calibration subjects, got {len(population)}")
@@ -134,23 +198,45 @@ class StretchEstimator:
         self.prior_var_ = np.maximum(((loo - Y) ** 2).mean(axis=0), 1e-4)
         self.likelihood_ = SignalLikelihood().fit(Y, [refinement_signals(p.session)
                                                       for p in population])
-        lengths = np.array([hand_length_from_bones(b) for b in loo])
-        self.group_threshold_mm_ = float(np.median(lengths))
+        self.loo_lengths_ = np.array([hand_length_from_bones(b) for b in loo])
+        self.group_threshold_mm_ = float(np.median(self.loo_lengths_))
         self.alpha_abd_ = float(np.mean([p.alpha_abd for p in population]))
         self.gamma_roll_ = float(np.mean([p.gamma_roll for p in population]))
+        return self.fit_angles(population)
+
+    def with_observation(self, observation: str,
+                         population: list[PopulationSubject]) -> StretchEstimator:
+        """A copy with the same bone model and another observation (its Kalman refitted)."""
+        import copy
+
+        other = copy.copy(self)
+        other.observation = observation
+        if observation != "counts" and other.characterisation is None:
+            other.characterisation = synthetic_glove_characterisation()
+        return other.fit_angles(population)
+
+    def fit_angles(self, population: list[PopulationSubject]) -> StretchEstimator:
+        """Fit the Kalman models (per hand-size group; one for ``personal``) and the gains."""
+        lengths = self.loo_lengths_
+        gains = [np.ones(9)] * len(population)
+        if self.observation == "personal":
+            self._fit_gain(population, lengths)
+            gains = [self.wearer_gain(p.session, L) for p, L in zip(population, lengths,
+                                                                       strict=True)]
         self.kalman_: dict[str, KalmanModel] = {}
         for group in ("small", "large"):
             qs, ys = [], []
-            for p, L in zip(population, lengths, strict=True):
-                if self.group_of_length(L) != group:
+            for p, L, g in zip(population, lengths, gains, strict=True):
+                if self.observation != "personal" and self.group_of_length(L) != group:
                     continue
-                mask = np.asarray(p.session.labels) == "free"
-                qs.append(p.angles[mask])
-                ys.append(self.observe(p.session.values[mask], zero_pose_signal(p.session),
-                                       rest_signal(p.session), L))
+                qs.append(p.angles[np.asarray(p.session.labels) == "free"])
+                ys.append(self.session_observation(p.session, L, ("free",), g))
             if not qs:
                 raise ValueError(f"no calibration subject falls in the {group} group")
-            self.kalman_[group] = fit_kalman(qs, ys)
+            if self.observation == "personal" and group == "large":
+                self.kalman_[group] = self.kalman_["small"]  # one model for everyone
+                continue
+            self.kalman_[group] = fit_kalman(qs, ys, centre=self.observation == "personal")
         return self
 
     def group_of_length(self, hand_length_mm: float) -> str:
@@ -181,6 +267,7 @@ class StretchEstimator:
         group = self.group_of_length(length)
         return {"initial_mm": x0, "refined_mm": refined, "group": group,
                 "hand_length_mm": length, "rest_counts": rest_signal(rec),
+                "gain": self.wearer_gain(rec, length),
                 "alpha_abd": self.alpha_abd_, "gamma_roll": self.gamma_roll_,
                 "refinement_samples": int(len(samples))}
 
