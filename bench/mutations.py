@@ -61,6 +61,7 @@ LOADING_TESTS = ("tests/glove/test_calibration_lookup.py", "tests/pipeline/test_
 STRETCH_TESTS = ("tests/glove/test_stretch_protocol.py",)
 ESTIMATE_TESTS = ("tests/estimate/test_angle_filter.py",
                   "tests/estimate/test_stretch_estimation.py")
+PERSONAL_TESTS = ("tests/estimate/test_personal_observation.py",)
 PLAN_TESTS = ("tests/sim/test_plan_file.py", "tests/sim/test_request.py")
 SEARCH_TESTS = ("tests/sim/test_search.py", "tests/sim/test_stage1_agreement.py")
 MUTATIONS: tuple[Mutation, ...] = (
@@ -460,6 +461,17 @@ MUTATIONS += (
     M("refine-covariance-never-shrinks", "graspsim/estimate/refine.py",
       "            P = (I - K @ M) @ P\n", "",
       ESTIMATE_TESTS, "the refinement's uncertainty never shrinks"),
+    M("personal-gain-not-applied", "graspsim/estimate/personal.py",
+      "            y = y / gain\n", "",
+      PERSONAL_TESTS, "the personal observation forgets the wearer's gain"),
+    M("personal-gain-slope-sign", "graspsim/estimate/personal.py",
+      "np.clip(self.gain_a_ + self.gain_b_ * rho, *GAIN_RANGE)",
+      "np.clip(self.gain_a_ - self.gain_b_ * rho, *GAIN_RANGE)",
+      PERSONAL_TESTS, "a trace that moved more is given a smaller gain"),
+    M("kalman-centred-intercept-ignored", "graspsim/estimate/kalman.py",
+      "self.x = self._F @ self.x + self._K @ (y - self._y0)",
+      "self.x = self._F @ self.x + self._K @ y",
+      PERSONAL_TESTS, "a centred Kalman model sees signals without their mean removed"),
     # PMD projection
     M("pmd-box-clip-one-side", "graspsim/pmd/teleop.py",
       "return np.clip(q, self._proj.lo, self._proj.hi) if self.box else q",
