@@ -83,21 +83,6 @@ def main(argv=None) -> int:
         q_own = own_kf.run(est.observe(counts, zero, rest, r["hand_length_mm"]))
         case["own-session Kalman"] = _tip_error(r["refined_mm"], a, g, q_own,
                                                 DEFAULT_DIP_RATIO, truth)
-        # the fix: the personal observation (the wearer's gain per trace, one Kalman model),
-        # and what it leaves: the common index-middle abduction the nine traces cannot see
-        per = est.with_observation("personal", [p for j, p in enumerate(pop) if j != i])
-        r_per = per.personalise(pop[i].session)
-        q_per = per.joint_filter(r_per["group"]).run(per.observe(counts, zero, rest,
-                                                                 r_per["hand_length_mm"],
-                                                                 r_per["gain"]))
-        case["personal observation"] = _tip_error(r["refined_mm"], a, g, q_per,
-                                                  DEFAULT_DIP_RATIO, truth)
-        q_abd = q_per.copy()
-        abd = [STRETCH_JOINTS.index(j) for j in ("index.mcp_abd", "middle.mcp_abd",
-                                                 "thumb.cmc_abd")]
-        q_abd[:, abd] = q[:, abd]
-        case["personal + true abductions"] = _tip_error(r["refined_mm"], a, g, q_abd,
-                                                        DEFAULT_DIP_RATIO, truth)
         for k, name in enumerate(STRETCH_JOINTS):
             qk = q_hat.copy()
             qk[:, k] = q[:, k]
