@@ -45,13 +45,22 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
     src = open_stretch_source("emulate", subject=str(out), seed=2, speed=6.0)
     assert src.name.startswith("emulate:/dev/")
     with Session(SessionConfig(hands=(str(tmp_path / "me"),)), load_model("default")) as s:
-        events = s.run_source(src)
         (driver,) = s.drivers.values()
-        moved = driver.joint_positions()
+        moved = np.zeros(len(driver.hand.joint_names))  # the farthest each joint went
+        follow = driver.follow
+
+        def watched(human22):
+            targets = follow(human22)
+            np.maximum(moved, np.abs(driver.joint_positions()), out=moved)
+            return targets
+
+        driver.follow = watched
+        events = s.run_source(src)
         frames, dropped = s.frames, s.dropped
     assert frames > 1000 and dropped == 0
     assert len(events) >= 3  # the wearer's grasps were found in the Kalman angles
-    assert np.abs(moved).max() > 0.3  # the glove's grasps drove the personal hand
+    # the glove's grasps drove the personal hand (over the run: the stream may end at rest)
+    assert moved.max() > 0.3
 
 
 def test_personalise_rejects_a_cyberglove_recording(tmp_path, capsys):
