@@ -140,6 +140,9 @@ def test_a_joint_capped_far_below_its_effort_barely_moves_in_both_engines(worlds
         free = _step_response(w, "joint")[-1]
         w.reset()
         w.set_gravity(False)
+        # in free space, as in _step_response: where reset leaves the hand depends on the
+        # tests before (the module shares its worlds), and a finger on the table is pushed
+        w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
         middle = (w.hand.lower + w.hand.upper) / 2.0
         w.set_joint_positions(middle)
         w.set_joint_targets(middle)
