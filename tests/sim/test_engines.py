@@ -95,8 +95,11 @@ def test_mujoco_joints_close_at_their_velocity_limit(worlds):
     assert np.max(speed[leaders] / limits[leaders]) > 0.9  # saturated motors run at the limit
 
 
-def _step_response(w, move) -> np.ndarray:
-    """Per-step progress (fraction of a small target step covered) of the palm or a joint."""
+def _still_in_free_space(w) -> int:
+    """Reset ``w`` with gravity off, the hand high above the table at mid-range, held there;
+    returns the index of the joint the drive tests move (where reset leaves the hand depends
+    on the tests before, as the module shares its worlds, and a finger on the table is
+    pushed)."""
     w.reset()
     w.set_gravity(False)
     w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
@@ -104,7 +107,12 @@ def _step_response(w, move) -> np.ndarray:
     w.set_joint_positions(middle)
     w.set_joint_targets(middle)
     w.step(4)
-    k = w.joint_names.index("index.inner")
+    return w.joint_names.index("index.inner")
+
+
+def _step_response(w, move) -> np.ndarray:
+    """Per-step progress (fraction of a small target step covered) of the palm or a joint."""
+    k = _still_in_free_space(w)
     start = w.palm_pose()[0][2] if move == "palm" else w.joint_array()[k]
     size = 0.01 if move == "palm" else 0.02
     if move == "palm":
@@ -138,16 +146,7 @@ def test_a_joint_capped_far_below_its_effort_barely_moves_in_both_engines(worlds
     """The torque cap in force (not the spec's effort) bounds what a drive can do."""
     for engine, w in worlds.items():
         free = _step_response(w, "joint")[-1]
-        w.reset()
-        w.set_gravity(False)
-        # in free space, as in _step_response: where reset leaves the hand depends on the
-        # tests before (the module shares its worlds), and a finger on the table is pushed
-        w.teleport_hand(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 0.0, 1.0]))
-        middle = (w.hand.lower + w.hand.upper) / 2.0
-        w.set_joint_positions(middle)
-        w.set_joint_targets(middle)
-        w.step(4)
-        k = w.joint_names.index("index.inner")
+        k = _still_in_free_space(w)
         start, targets = w.joint_array()[k], w.joint_targets
         targets[k] += 0.02
         w.set_joint_targets(targets, forces=np.full(len(targets), 1e-5))
