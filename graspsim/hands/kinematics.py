@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from graspsim.hands.spec import HandSpec
-from graspsim.model.transforms import transform
+from graspsim.model.transforms import cross_matrix, transform
 
 
 class HandKinematics:
@@ -39,7 +39,7 @@ class HandKinematics:
         for d in sorted(groups):
             joints = groups[d]
             origins = np.array([transform(j.origin_xyz, j.origin_rpy) for j in joints])
-            ks = np.array([_cross_matrix(j.axis) for j in joints])
+            ks = np.array([cross_matrix(j.axis) for j in joints])
             levels.append((np.array([link[j.child] for j in joints]),
                            np.array([link[j.parent] for j in joints]),
                            origins[:, :3, :3], origins[:, :3, 3],
@@ -63,7 +63,7 @@ class HandKinematics:
         rot[:, palm] = np.eye(3)
         pos[:, palm] = 0.0
         for children, parents, o_rot, o_pos, cols, k, kk in self._levels:
-            angles = flat[:, cols][..., None, None]  # Rodrigues, as axis_angle_matrices
+            angles = flat[:, cols][..., None, None]  # Rodrigues (model/transforms.cross_matrix)
             joint = np.eye(3) + np.sin(angles) * k + (1.0 - np.cos(angles)) * kk
             r_parent = rot[:, parents]
             pos[:, children] = pos[:, parents] + np.einsum("nkij,kj->nki", r_parent, o_pos)
@@ -91,8 +91,3 @@ class HandKinematics:
         xyz, rpy = self.hand.palm_frame
         return transform(xyz, rpy)
 
-
-def _cross_matrix(axis) -> np.ndarray:
-    """The cross-product matrix K of an axis (K @ v = axis x v)."""
-    x, y, z = (float(a) for a in axis)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])

@@ -62,14 +62,11 @@ def transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     return out
 
 
-def axis_angle_matrices(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rotation matrices (..., 3, 3) about a unit axis for an array of angles (Rodrigues)."""
-    angles = np.asarray(angles, dtype=float)
+def cross_matrix(axis: Sequence[float]) -> np.ndarray:
+    """The cross-product matrix K of an axis (K @ v = axis x v; Rodrigues: R = I + sin K +
+    (1 - cos) K @ K for a unit axis)."""
     x, y, z = (float(a) for a in axis)
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    s = np.sin(angles)[..., None, None]
-    c = np.cos(angles)[..., None, None]
-    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 def segment_pose(start: Sequence[float], end: Sequence[float]) -> tuple[np.ndarray, tuple, float]:
