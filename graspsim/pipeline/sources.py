@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from graspsim.errors import GraspSimError
+from graspsim.glove.background import BackgroundReader
 from graspsim.types import GloveFrame
 
 SOURCE_KINDS = ("replay", "serial", "emulate", "synthetic")
@@ -66,9 +67,10 @@ def serial_source(port: str, baud: int = 115200, calibration=None, rate_hz: floa
     if calibration is None:
         raise GraspSimError(f"{port}: a live glove needs --calibration (graspsim glove calibrate)")
     glove = SerialGlove(port, baud=baud, rate_hz=rate_hz).open()
-    frames = _timed(iter(glove), seconds)
+    reader = BackgroundReader(glove).start()  # the glove streams on while a trial runs
+    frames = _timed(iter(reader), seconds)
     return SessionSource(f"serial:{port}", frames, tuple(glove.channels), rate_hz, "raw",
-                         Calibration.load(calibration), False, closers=[glove.close])
+                         Calibration.load(calibration), False, closers=[reader.close])
 
 
 def _timed(frames: Iterator[GloveFrame], seconds: float | None) -> Iterator[GloveFrame]:
@@ -101,23 +103,24 @@ def emulate_source(seed: int = 0, rate_hz: float = 100.0, baud: int = 115200,
     values = np.vstack([r.values for r in recs])
     emulator = GloveEmulator(values=values, sensors=22, rate_hz=rate_hz * speed, rng=rng).start()
     glove = SerialGlove(emulator.port, baud=baud, rate_hz=rate_hz * speed).open()
+    reader = BackgroundReader(glove).start()
     if seconds is None:  # the emulator loops its data: stop after one pass
-        frames = itertools.islice(_until_stall(glove), len(values))
+        frames = itertools.islice(_until_stall(reader), len(values))
     else:
-        frames = _timed(_until_stall(glove), seconds)
-    # per-frame truth, exact while no record is lost on the line (the emulator drops none
-    # unless told to)
+        frames = _timed(_until_stall(reader), seconds)
+    # per-frame truth, exact while no record is lost on the line: the emulator drops none
+    # unless told to, and the reader drains the line while a trial runs
     labels = tuple(label for r in recs for label in r.labels)
     return SessionSource(f"emulate:{emulator.port}", frames, tuple(glove.channels), rate_hz,
                          "raw", subject.sensor.true_calibration(), False,
-                         closers=[glove.close, emulator.stop], labels=labels)
+                         closers=[reader.close, emulator.stop], labels=labels)
 
 
-def _until_stall(glove) -> Iterator[GloveFrame]:
+def _until_stall(frames) -> Iterator[GloveFrame]:
     from graspsim.errors import GloveTimeoutError
 
     try:
-        yield from glove
+        yield from frames
     except GloveTimeoutError:
         return
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from graspsim.errors import GraspSimError, RecordingError
 from graspsim.estimate.stretch_stream import StretchAngleStream, to_human_angles  # noqa: F401
+from graspsim.glove.background import BackgroundReader
 from graspsim.pipeline.sources import SessionSource, _timed, _until_stall
 from graspsim.types import CYBERGLOVE22_CHANNELS, STRETCH9_CHANNELS, GloveFrame  # noqa: F401
 
@@ -56,9 +57,9 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
 
         if not arg:
             raise GraspSimError("--source serial:PORT needs a port")
-        glove = StretchSerialGlove(arg, baud=baud).open()
-        frames = _timed(iter(glove), seconds)
-        closers.append(glove.close)
+        reader = BackgroundReader(StretchSerialGlove(arg, baud=baud).open()).start()
+        frames = _timed(iter(reader), seconds)
+        closers.append(reader.close)
         name = f"serial:{arg}"
     else:
         from graspsim.glove import stretch_synthetic as ss
@@ -78,11 +79,11 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
                             ss.sensor_counts(wearer, grasps, rng, jitter)])
         truth = ("rest",) * len(still) + grasp_labels
         emulator = StretchGloveEmulator(values, rate_hz=60.0 * speed, rng=rng).start()
-        glove = StretchSerialGlove(emulator.port, baud=baud).open()
-        frames = itertools.islice(_until_stall(glove), len(values) - 2)
+        reader = BackgroundReader(StretchSerialGlove(emulator.port, baud=baud).open()).start()
+        frames = itertools.islice(_until_stall(reader), len(values) - 2)
         if seconds is not None:
             frames = _timed(frames, seconds)
-        closers += [glove.close, emulator.stop]
+        closers += [reader.close, emulator.stop]
         name = f"emulate:{emulator.port}"
         labels = truth[:len(values) - 2]
     if group is None:
