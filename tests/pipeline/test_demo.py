@@ -2,11 +2,14 @@
 
 import csv
 
+import pytest
 from golden_demo import COLUMNS, decisive_rows, read_golden
 
 from graspsim.cli import main
 
 
+# 45 physics trials and their plans: ~2 min alone, past the default 300 s limit on a loaded machine
+@pytest.mark.timeout(900)
 def test_demo_matches_its_golden_results(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--quiet"]) == 0
     out = capsys.readouterr().out
