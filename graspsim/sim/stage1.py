@@ -376,6 +376,9 @@ class BatchScorer:
                 "penetration": np.where(within.any(axis=1), np.maximum(depth, 0.0), 0.0),
                 "joint_limit": (margin < self.cfg.limit_margin).astype(float),
             }
+        if len(rows):
+            scored = self._batch_scored(xs[rows], touched[k_rows], s_end[k_rows], bounds,
+                                        batch_terms, q_pre[rows], q_closed[rows])
         for i in range(n):
             if reasons[i] is not None:
                 out.append(self._rejected(xs[i], reasons[i], ()))
@@ -388,10 +391,8 @@ class BatchScorer:
                 c.palm = (palm[i].copy(), quats[i].copy())
                 out.append(c)
                 continue
-            terms = {t: float(v[j]) for t, v in batch_terms.items()}
-            out.append(self._scored(xs[i], names, terms, touched[k], s_end[k], bounds[j],
-                                    wrench_sets[j], final_q[i], q_pre[i], q_closed[i],
-                                    quats[i], palm[i], d[i]))
+            out.append(self._candidate(xs[i], names, scored, j, wrench_sets[j], final_q[i],
+                                       quats[i], palm[i], d[i]))
         return out
 
     def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
@@ -540,36 +541,50 @@ class BatchScorer:
                 sets[owner] = flat[start * width:(start + count) * width]
         return bounds, sets
 
-    def _scored(self, x, touching, geometric: dict[str, float], touched, s_end, bound,
-                wrenches, q_final, q_pre, q_closed, quat, palm, d) -> Candidate:
-        cfg, hand = self.cfg, self.hand
-        epsilon = float(bound) if wrenches is not None else -1.0
+    def _batch_scored(self, xs, touched, s_end, bounds, geometric: dict[str, np.ndarray],
+                      q_pre, q_closed) -> dict[str, np.ndarray]:
+        """Score terms, scores and physics targets of the placed candidates of a batch (rows
+        of every argument), each term summed in ``SCORE_TERMS`` order as ``_score`` does."""
+        cfg = self.cfg
+        epsilon = np.asarray(bounds, dtype=float)  # -1 where no wrench set is kept
         terms = {
-            "epsilon": max(epsilon, 0.0),
-            "force_closure": 1.0 if epsilon > 0 else 0.0,
-            "contacts": float(len(touching)),
+            "epsilon": np.maximum(epsilon, 0.0),
+            "force_closure": np.where(epsilon > 0, 1.0, 0.0),
+            "contacts": touched.sum(axis=1).astype(float),
             "gap": geometric["gap"],
             "penetration": geometric["penetration"],
             "joint_limit": geometric["joint_limit"],
-            "back_off": float(max(x[5], 0.0)),
+            "back_off": np.maximum(xs[:, 5], 0.0),
         }
-        score = self._score(terms)
+        score = np.zeros(len(xs))
+        for t, (w, sign) in SCORE_TERMS.items():
+            score = score + sign * getattr(cfg, w) * terms[t]
         # physics targets: past the contact along each finger's line; a finger that never
         # touches closes to the end in a wrap and stays at its pre-shape in a precision grasp
         # (closing it would only push the light object out of the fingers that hold it)
         target = q_pre.copy()
         free = 0.0 if self.grasp_type in PRECISION else 1.0
         for f, ids in enumerate(self._finger_joints):
-            frac = min(1.0, s_end[f] + cfg.closed_margin) if touched[f] else free
-            target[ids] = q_pre[ids] + frac * (q_closed[ids] - q_pre[ids])
-        names = hand.independent_joints
-        plan = GraspPlan({nm: float(v) for nm, v in zip(names, q_pre[self._ind], strict=True)},
-                         {nm: float(v) for nm, v in zip(names, target[self._ind], strict=True)},
+            frac = np.where(touched[:, f], np.minimum(1.0, s_end[:, f] + cfg.closed_margin),
+                            free)[:, None]
+            target[:, ids] = q_pre[:, ids] + frac * (q_closed[:, ids] - q_pre[:, ids])
+        return {"epsilon": epsilon, "terms": terms, "score": score,
+                "preshape": q_pre[:, self._ind].tolist(), "target": target[:, self._ind].tolist()}
+
+    def _candidate(self, x, touching, scored: dict, j: int, wrenches, q_final, quat, palm,
+                   d) -> Candidate:
+        """Row j of ``_batch_scored`` as a Candidate with its plan."""
+        cfg, names = self.cfg, self.hand.independent_joints
+        plan = GraspPlan(dict(zip(names, scored["preshape"][j], strict=True)),
+                         dict(zip(names, scored["target"][j], strict=True)),
                          palm.copy(), quat.copy(), d.copy(),
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
-        return Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
-                         posture=q_final.copy(), palm=(palm.copy(), plan.palm_orientation.copy()),
+        epsilon = float(scored["epsilon"][j])
+        terms = {t: float(v[j]) for t, v in scored["terms"].items()}
+        return Candidate(x.copy(), float(scored["score"][j]), epsilon, tuple(touching), plan,
+                         terms, posture=q_final.copy(),
+                         palm=(palm.copy(), plan.palm_orientation.copy()),
                          bounded=wrenches is not None, wrenches=wrenches)
 
     def _score(self, terms: dict[str, float]) -> float:
@@ -604,15 +619,22 @@ class BatchScorer:
 
     def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
         """Sort best first, settling bounded candidates until the first k are exact (a
-        candidate's bound is tightened first; the hull only if it still ranks in the top)."""
+        candidate's bound is tightened first; the hull only if it still ranks in the top).
+
+        The order is ``Candidate.rank``'s, descending and stable (ties keep their order), as
+        ``sorted(..., key=rank, reverse=True)`` gives; the keys are read once, and again only
+        for the candidates a pass changed."""
+        keys = np.array([c.rank for c in candidates], dtype=float).reshape(-1, 3)
         while True:
-            ranked = sorted(candidates, key=lambda c: c.rank, reverse=True)
-            loose = [c for c in ranked[:k] if c.bounded]
-            if not loose:
-                return ranked
-            for c in loose:
-                if c.tightened:
-                    self.settle(c)
-            fresh = [c for c in loose if not c.tightened]
+            order = np.lexsort((-keys[:, 2], -keys[:, 1], -keys[:, 0]))
+            top = [int(i) for i in order[:k] if candidates[i].bounded]
+            if not top:
+                return [candidates[i] for i in order]
+            for i in top:
+                if candidates[i].tightened:
+                    self.settle(candidates[i])
+            fresh = [i for i in top if not candidates[i].tightened]
             if fresh:
-                self.tighten(fresh)
+                self.tighten([candidates[i] for i in fresh])
+            for i in top:
+                keys[i] = candidates[i].rank
