@@ -7,6 +7,11 @@ sees every primitive wrench on its far side (``max_i u . w_i <= 0``) the origin 
 their hull: no force closure, epsilon -1, and no hull is needed. This module tries a fixed set
 of directions (random ones and the 12 signed axes); ``min_u max_i u . w_i`` over them is also
 an upper bound of epsilon. ``epsilon_upper_bounds`` does it for many grasps in one product.
+``separation_bounds`` tries the directions away from Frank-Wolfe iterates towards the hull's
+point nearest the origin, which find the separating direction of most grasps without closure
+that the fixed set misses (measured on stage 1: 391 -> 56 bounds refined and 61 -> 45 hulls
+on the SAH's can_66 cylindrical grasp); ``refined_upper_bounds`` lowers a bound by a local
+search. Every bound is an upper bound, so the exact top of a ranking does not depend on them.
 """
 
 from __future__ import annotations
@@ -19,6 +24,8 @@ N_DIRECTIONS = 256
 _U = np.random.default_rng(20261216).standard_normal((N_DIRECTIONS, 6))
 _U /= np.linalg.norm(_U, axis=1, keepdims=True)
 _U = np.vstack([_U, np.eye(6), -np.eye(6)])
+#: Frank-Wolfe steps of ``separation_bounds``
+SEPARATION_ITERATIONS = 40
 
 
 def epsilon_upper_bound(wrenches: np.ndarray) -> float:
@@ -37,6 +44,43 @@ def epsilon_upper_bounds(wrenches: np.ndarray, starts: np.ndarray) -> np.ndarray
         return np.zeros(0)
     support = np.maximum.reduceat(w @ _U.T, np.asarray(starts, dtype=int), axis=0)
     return support.min(axis=1)
+
+
+def separation_bounds(sets: list[np.ndarray], iterations: int = SEPARATION_ITERATIONS
+                      ) -> np.ndarray:
+    """Upper bounds of epsilon from the directions away from the wrench hull's point nearest
+    the origin (Frank-Wolfe steps towards it, all sets at once): where the origin lies
+    outside the hull, ``-x / |x|`` of an iterate x near that point sees every wrench on its
+    far side (bound <= 0: no force closure, without the hull). Each set's bound is the least
+    ``max_i u . w_i`` over the iterates' directions u (inf for none)."""
+    if not sets:
+        return np.zeros(0)
+    w = _padded(sets)  # (C, R, 6)
+    c = len(w)
+    rows = np.arange(c)
+    x = w[rows, np.argmin(np.einsum("crk,crk->cr", w, w), axis=1)]
+    best = np.full(c, np.inf)
+    for _ in range(iterations):
+        g = np.einsum("crk,ck->cr", w, x)  # w_i . x
+        s = np.argmin(g, axis=1)
+        norm = np.sqrt(np.einsum("ck,ck->c", x, x))
+        ok = norm > 1e-12
+        # h(-x/|x|) = max_i -w_i . x / |x| = -min_i w_i . x / |x|
+        h = np.where(ok, -g[rows, s] / np.maximum(norm, 1e-300), np.inf)
+        best = np.minimum(best, h)
+        d = w[rows, s] - x
+        dd = np.einsum("ck,ck->c", d, d)
+        gamma = np.clip(-np.einsum("ck,ck->c", x, d) / np.maximum(dd, 1e-300), 0.0, 1.0)
+        x = x + gamma[:, None] * d
+    return best
+
+
+def _padded(sets: list[np.ndarray]) -> np.ndarray:
+    """Wrench sets stacked (C, R, 6), each padded with copies of its last row (the max over
+    rows, hence the hull, does not change)."""
+    rows = max(len(w) for w in sets)
+    return np.stack([np.vstack([s, np.repeat(s[-1:], rows - len(s), axis=0)])
+                     for s in (np.asarray(x, dtype=float).reshape(-1, 6) for x in sets)])
 
 
 def refined_upper_bound(wrenches: np.ndarray, levels: int = 6) -> float:
@@ -66,10 +110,7 @@ def refined_upper_bounds(sets: list[np.ndarray], levels: int = 6) -> np.ndarray:
     (a set that stopped improving at a level waits while the others go on)."""
     if not sets:
         return np.zeros(0)
-    rows = max(len(w) for w in sets)
-    # pad each set with copies of its last row: the max over rows does not change
-    w = np.stack([np.vstack([s, np.repeat(s[-1:], rows - len(s), axis=0)])
-                  for s in (np.asarray(x, dtype=float).reshape(-1, 6) for x in sets)])
+    w = _padded(sets)
     support = (w @ _U.T).max(axis=1)  # (C, directions)
     k = np.argmin(support, axis=1)
     u, best = _U[k], support[np.arange(len(sets)), k]

@@ -30,7 +30,12 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.pmd.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bounds
+from graspsim.sim.closure import (
+    epsilon_upper_bounds,
+    exact_epsilon,
+    refined_upper_bounds,
+    separation_bounds,
+)
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches
 from graspsim.sim.search_config import SearchConfig
@@ -231,13 +236,11 @@ class BatchScorer:
     # ---------------------------------------------------------------- geometry queries
     def link_frames(self, rot, pos, q) -> tuple[np.ndarray, np.ndarray]:
         """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
-        r_link, t_link = self.kin.link_frames(q)  # in the palm link's frame
-        r_link, t_link = r_link[:, self._model_links], t_link[:, self._model_links]
         inv = self._palm_from_link
         r_world = rot @ inv[:3, :3]  # world from the palm link
         t_world = pos + rot @ inv[:3, 3]
-        return (r_world[:, None] @ r_link,
-                np.einsum("nij,nlj->nli", r_world, t_link) + t_world[:, None, :])
+        r_link, t_link = self.kin.link_frames(q, root=(r_world, t_world))
+        return r_link[:, self._model_links], t_link[:, self._model_links]
 
     def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """Object distance of sphere centres: exact while the sphere is within the contact
@@ -535,10 +538,15 @@ class BatchScorer:
         owners, first, counts = np.unique(rows, return_index=True, return_counts=True)
         flat = per_contact.reshape(-1, 6)
         b = epsilon_upper_bounds(flat, first * width)
-        for owner, start, count, bound in zip(owners, first, counts, b, strict=True):
-            if count * width > 6 and bound > 1e-9:
-                bounds[owner] = bound
-                sets[owner] = flat[start * width:(start + count) * width]
+        keep = [g for g in range(len(owners)) if counts[g] * width > 6 and b[g] > 1e-9]
+        kept = [flat[first[g] * width:(first[g] + counts[g]) * width] for g in keep]
+        # the directions away from the hull's nearest point: most grasps without closure
+        # are certified here (bound <= 0) rather than by the hull in settle_top
+        for g, w, bound in zip(keep, kept, np.minimum(b[keep], separation_bounds(kept)),
+                               strict=True):
+            if bound > 1e-9:
+                bounds[owners[g]] = bound
+                sets[owners[g]] = w
         return bounds, sets
 
     def _batch_scored(self, xs, touched, s_end, bounds, geometric: dict[str, np.ndarray],

@@ -104,3 +104,34 @@ def test_the_batched_refinement_gives_each_sets_own_refined_bound():
     alone = np.array([refined_upper_bound(w) for w in sets])
     np.testing.assert_allclose(batched, alone, rtol=0, atol=1e-12)
     assert len(set(np.round(alone, 9))) > 20  # the sets differ: the test compares something
+
+
+def test_the_separation_bound_is_above_the_exact_epsilon_and_certifies_what_the_plain_misses():
+    """Frank-Wolfe directions: every bound is >= the hull's epsilon, a certificate (bound <= 0)
+    only for grasps without closure, and it certifies grasps the 268 directions do not."""
+    from graspsim.sim.closure import separation_bounds
+
+    rng = np.random.default_rng(11)
+    sets, exact, plain = [], [], []
+    for _ in range(150):
+        k = int(rng.integers(2, 6))
+        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.2, size=k)
+        z = rng.uniform(-0.03, 0.03, size=k)
+        points = np.stack([0.02 * np.cos(theta), 0.02 * np.sin(theta), z], axis=1)
+        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+        w = contact_wrenches(points, normals, np.zeros(3), 0.04, 0.8, 4, 0.0034)
+        sets.append(w)
+        exact.append(hull_epsilon(w)[0])
+        plain.append(epsilon_upper_bound(w))
+    exact, plain = np.array(exact), np.array(plain)
+    bounds = separation_bounds(sets)
+    closed = exact > 0
+    assert closed.sum() > 20
+    assert np.all(bounds[closed] >= exact[closed] - 1e-12)
+    certified = bounds <= 1e-9
+    assert np.all(exact[certified] <= 1e-9)  # never wrong
+    # most grasps without closure certified, and some the plain directions left uncertain
+    assert certified.sum() >= 0.8 * (exact <= 1e-9).sum()
+    assert (certified & (plain > 1e-9)).sum() >= 5
+    # each set's bound is its own: a batch of one gives the same as the whole batch
+    assert all(separation_bounds([sets[i]])[0] == bounds[i] for i in range(0, 150, 15))

@@ -326,3 +326,33 @@ def test_searches_side_by_side_return_what_each_returns_alone(sah_pen):
         assert np.array_equal(np.array([c.x for c in a]), np.array([c.x for c in b]))
     assert together[0][0].score != together[1][0].score or not np.array_equal(
         together[0][0].x, together[1][0].x)
+
+
+def test_each_candidate_keeps_the_epsilon_of_its_own_contacts():
+    """The bounds and the settled epsilons are those of the candidate's own contacts: the exact
+    hull of the wrenches at its closed posture and palm pose gives its settled epsilon (-1
+    without closure), and lies below a bound that was never settled."""
+    from scipy.spatial.transform import Rotation
+
+    from graspsim.sim.closure import exact_epsilon
+
+    with World() as world:
+        world.add_hand(load_hand("bh3"))
+        world.add_object(load_object("box_70"))
+        scorer = stage1_scorer(world, "power", SearchConfig(budget=96, population=48))
+    ranked = cross_entropy(scorer, np.random.default_rng(0))
+    placed = [c for c in ranked if c.reason is None]
+    settled = bounded = 0
+    for c in placed:
+        rot = Rotation.from_quat(c.palm[1]).as_matrix()[None]
+        frames = scorer.link_frames(rot, c.palm[0][None], c.posture[None])
+        clear, centres = scorer._contacts(frames)
+        _, sets = scorer._wrench_sets(clear, centres)
+        exact = -1.0 if sets[0] is None else exact_epsilon(sets[0])
+        if c.bounded:
+            bounded += 1
+            assert c.epsilon >= exact - 1e-9
+        else:
+            settled += exact > 0
+            assert c.epsilon == pytest.approx(exact, abs=1e-7)
+    assert settled >= 3 and bounded >= 3
