@@ -618,6 +618,12 @@ MUTATIONS += (
     M("stage1-separation-other-sets", "graspsim/sim/stage1.py",
       "* width] for g in keep]", "* width] for g in keep[::-1]]",
       SEARCH_TESTS, "each candidate's bound and hull from another candidate's contacts"),
+    M("distance-hull-edges-of-the-next-face", "graspsim/scene/distance.py",
+      "        k, f = np.nonzero(visible & ~inside[:, None])\n",
+      "        k, f = np.nonzero(visible & ~inside[:, None])\n"
+      "        f = (f + 1) % len(self.normals)\n",
+      ("tests/scene/test_distance.py",),
+      "a hull's exact distance beyond an edge measured to the edges of the wrong faces"),
     M("kinematics-sine-sign", "graspsim/hands/kinematics.py",
       "out[..., 0:3] + s * out[..., 3:6]", "out[..., 0:3] - s * out[..., 3:6]",
       ("tests/hands/test_hand_models.py",), "every joint turns the wrong way"),

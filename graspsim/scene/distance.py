@@ -138,6 +138,13 @@ class _Planes:
         v = np.asarray(mesh.vertices, dtype=float)
         self.edge_a, self.edge_b = v[edges[:, 0]], v[edges[:, 1]]
         self.edge_planes = self.group[adj[feature]]  # (E, 2) the planes either side
+        # each plane's edges, as one list and per plane its start and count
+        sides = np.concatenate([self.edge_planes[:, 0], self.edge_planes[:, 1]])
+        ids = np.tile(np.arange(len(self.edge_planes)), 2)
+        order = np.argsort(sides, kind="stable")
+        self.plane_edges = ids[order]
+        self.plane_edge_count = np.bincount(sides, minlength=len(self.normals))
+        self.plane_edge_start = np.cumsum(self.plane_edge_count) - self.plane_edge_count
 
     def __call__(self, p: np.ndarray, grad: bool = True,
                  exact_below=0.0) -> tuple[np.ndarray, np.ndarray | None]:
@@ -166,8 +173,13 @@ class _Planes:
         at_foot = values - value[:, None] * self.gram[plane]
         at_foot[np.arange(len(q)), plane] = 0.0
         inside = at_foot.max(axis=1) <= 1e-12
-        seen = visible[:, self.edge_planes[:, 0]] | visible[:, self.edge_planes[:, 1]]
-        k, e = np.nonzero(seen & ~inside[:, None])
+        # the (point, edge) pairs: every edge of every face the point sees (an edge between
+        # two seen faces comes twice; the minimum does not change)
+        k, f = np.nonzero(visible & ~inside[:, None])
+        counts = self.plane_edge_count[f]
+        k = np.repeat(k, counts)
+        e = self.plane_edges[np.repeat(self.plane_edge_start[f] - np.cumsum(counts) + counts,
+                                       counts) + np.arange(counts.sum())]
         exact, closest = value.copy(), foot.copy()
         if len(k):
             a, ab = self.edge_a[e], self.edge_b[e] - self.edge_a[e]
@@ -175,12 +187,14 @@ class _Planes:
                         / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0.0, 1.0)
             points = a + t[:, None] * ab
             dist = np.linalg.norm(q[k] - points, axis=1)
-            order = np.lexsort((dist, k))
-            k, dist, points = k[order], dist[order], points[order]
-            first = np.ones(len(k), dtype=bool)
-            first[1:] = k[1:] != k[:-1]
-            exact[k[first]] = dist[first]
-            closest[k[first]] = points[first]
+            # k ascends (nonzero is row-major): each point's nearest edge by a segment minimum
+            start = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
+            least = np.minimum.reduceat(dist, start)
+            owner = k[start]
+            hit = np.flatnonzero(dist == np.repeat(least, np.diff(np.r_[start, len(k)])))
+            first = hit[np.r_[True, k[hit[1:]] != k[hit[:-1]]]]
+            exact[owner] = least
+            closest[owner] = points[first]
         return exact, closest
 
 

@@ -54,6 +54,11 @@ SCORE_TERMS: dict[str, tuple[str, float]] = {
     "back_off": ("weight_back_off", -1.0),  # m the hand was backed off after the cast
 }
 
+#: levels of the bound refinement (closure.refined_upper_bounds) before a hull: 3 rather than
+#: its default 6 ran stage 1 1.1-1.25x faster on power grasps (more hulls, fewer refinement
+#: steps; the bound only decides which candidates get the hull, not the exact top)
+REFINE_LEVELS = 3
+
 #: factor of the over-relaxed sphere-tracing steps of the approach cast (1: plain steps)
 CAST_RELAXATION = 1.6
 
@@ -613,8 +618,8 @@ class BatchScorer:
 
     def tighten(self, candidates: list[Candidate]) -> None:
         """Lower bounded candidates' epsilon bounds (and scores) by a local search (batched)."""
-        for c, bound in zip(candidates, refined_upper_bounds([c.wrenches for c in candidates]),
-                            strict=True):
+        bounds = refined_upper_bounds([c.wrenches for c in candidates], REFINE_LEVELS)
+        for c, bound in zip(candidates, bounds, strict=True):
             bound = float(bound)
             if bound <= 1e-9:  # certainly no force closure
                 c.wrenches = None
