@@ -208,7 +208,9 @@ def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
     default budget each, best of ``repeats``; wall and CPU time) and, in the same world, the
     wall time of one physics trial of the plan stage 2 would verify first (the best stage-1
     candidate's, mean of 5 seeds; the rule's plan as well, for comparison): their product is
-    the number of candidates stage 1 scores in the time of one trial."""
+    the number of candidates stage 1 scores in the time of one trial. The same ratio in CPU
+    time (stage 1's CPU rate times the trial's CPU time, PyBullet running in this process)
+    is printed beside it: on a shared machine it moves less with the load than wall time."""
     from graspsim.hands import load_hand
     from graspsim.scene import load_object
     from graspsim.sim.request import trial_in
@@ -216,8 +218,9 @@ def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
     from graspsim.sim.world import World
 
     rates, cpu_rates, ratios, rule_ratios, per_hand = {}, {}, {}, {}, defaultdict(list)
+    cpu_ratios, cpu_per_hand = {}, defaultdict(list)
     print(f"\n{'case':34} {'cand/s':>8} {'cpu':>8} {'trial s':>8} {'cand/trial':>10} "
-          f"{'(rule plan)':>11}")
+          f"{'(rule plan)':>11} {'cpu/trial':>9}")
     for h, o, g in SPEED_CASES:
         with World() as world:
             world.add_hand(load_hand(h))
@@ -232,31 +235,42 @@ def part_speed(figures, repeats: int = 2, friction_edges: int | None = None):
                 best_rate = max(best_rate, scorer.evaluations / (time.perf_counter() - t0))
                 best_cpu = max(best_cpu, scorer.evaluations / (time.process_time() - c0))
             plan = next(c.plan for c in runs[0] if c.plan is not None)
-            trial_s = {}
+            trial_s, trial_cpu = {}, {}
             for label, p in (("searched", plan), ("rule", scorer.prior)):
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 for seed in range(5):
                     trial_in(world, g, p, seed=seed)
                 trial_s[label] = (time.perf_counter() - t0) / 5
+                trial_cpu[label] = (time.process_time() - c0) / 5
         key = f"{h}/{o}/{g}"
         rates[key], cpu_rates[key] = round(best_rate, 1), round(best_cpu, 1)
         ratios[key] = round(best_rate * trial_s["searched"], 1)
         rule_ratios[key] = round(best_rate * trial_s["rule"], 1)
+        cpu_ratios[key] = round(best_cpu * trial_cpu["searched"], 1)
         per_hand[h].append(best_rate)
+        cpu_per_hand[h].append(best_cpu)
         print(f"{key:34} {best_rate:8.1f} {best_cpu:8.1f} {trial_s['searched']:8.3f} "
-              f"{ratios[key]:10.1f} {rule_ratios[key]:11.1f}", flush=True)
+              f"{ratios[key]:10.1f} {rule_ratios[key]:11.1f} {cpu_ratios[key]:9.1f}", flush=True)
     figures["stage1_candidates_per_s"] = rates
     figures["stage1_candidates_per_cpu_s"] = cpu_rates
     figures["stage1_candidates_per_trial"] = ratios
     figures["stage1_candidates_per_rule_trial"] = rule_ratios
     figures["stage1_candidates_per_s_median"] = {
         h: round(float(np.median(v)), 1) for h, v in per_hand.items()}
+    figures["stage1_candidates_per_cpu_s_median"] = {
+        h: round(float(np.median(v)), 1) for h, v in cpu_per_hand.items()}
+    figures["stage1_candidates_per_trial_cpu"] = cpu_ratios
+    figures["candidates_in_the_cpu_time_of_one_physics_trial"] = round(
+        float(np.median(list(cpu_ratios.values()))), 1)
     ratio = float(np.median(list(ratios.values())))
     figures["candidates_in_the_time_of_one_physics_trial"] = round(ratio, 1)
     print("median stage-1 candidates/s per hand: " + ", ".join(
         f"{h} {np.median(v):.0f}" for h, v in per_hand.items()))
+    print("median stage-1 candidates per CPU second per hand: " + ", ".join(
+        f"{h} {np.median(v):.0f}" for h, v in cpu_per_hand.items()))
     print(f"candidates in the time of one physics trial: {ratio:.0f} (median over cases; "
-          f"{np.median(list(rule_ratios.values())):.0f} in the time of the rule plan's trial)")
+          f"{np.median(list(rule_ratios.values())):.0f} in the time of the rule plan's trial; "
+          f"{figures['candidates_in_the_cpu_time_of_one_physics_trial']:.0f} in its CPU time)")
 
 
 def part_cases(figures):
