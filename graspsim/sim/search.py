@@ -34,7 +34,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from graspsim.errors import SimulationError
 from graspsim.pmd.posture_space import PostureSpace
@@ -99,8 +99,19 @@ def cross_entropies(scorer: BatchScorer, rngs: list[np.random.Generator],
     slower with two threads on a shared two-core machine), and one thread sums in the same
     order everywhere.
     """
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _blas().limit(limits=1, user_api="blas"):
         return _cross_entropies(scorer, rngs, progress)
+
+
+_CONTROLLER: list[ThreadpoolController] = []
+
+
+def _blas() -> ThreadpoolController:
+    """The process's thread-pool controller, made once: making one scans every loaded library
+    (about 20 ms, measured: 2 % of a case's stage 1)."""
+    if not _CONTROLLER:
+        _CONTROLLER.append(ThreadpoolController())
+    return _CONTROLLER[0]
 
 
 class _Search:
