@@ -30,7 +30,12 @@ from graspsim.hands.collision import hand_collision_model
 from graspsim.hands.kinematics import HandKinematics
 from graspsim.pmd.posture_space import PostureSpace, posture_space
 from graspsim.scene.distance import ObjectDistanceField
-from graspsim.sim.closure import epsilon_upper_bounds, exact_epsilon, refined_upper_bounds
+from graspsim.sim.closure import (
+    epsilon_upper_bounds,
+    exact_epsilon,
+    refined_upper_bounds,
+    separation_bounds,
+)
 from graspsim.sim.planner import GraspPlan, default_postures, moving_fingers
 from graspsim.sim.quality import contact_wrenches
 from graspsim.sim.search_config import SearchConfig
@@ -48,6 +53,11 @@ SCORE_TERMS: dict[str, tuple[str, float]] = {
     "joint_limit": ("weight_joint_limit", -1.0),  # 1 when a joint ends within limit_margin
     "back_off": ("weight_back_off", -1.0),  # m the hand was backed off after the cast
 }
+
+#: levels of the bound refinement (closure.refined_upper_bounds) before a hull: 3 rather than
+#: its default 6 ran stage 1 1.1-1.25x faster on power grasps (more hulls, fewer refinement
+#: steps; the bound only decides which candidates get the hull, not the exact top)
+REFINE_LEVELS = 3
 
 #: factor of the over-relaxed sphere-tracing steps of the approach cast (1: plain steps)
 CAST_RELAXATION = 1.6
@@ -231,13 +241,11 @@ class BatchScorer:
     # ---------------------------------------------------------------- geometry queries
     def link_frames(self, rot, pos, q) -> tuple[np.ndarray, np.ndarray]:
         """World rotations (N, L, 3, 3) and origins (N, L, 3) of every link."""
-        r_link, t_link = self.kin.link_frames(q)  # in the palm link's frame
-        r_link, t_link = r_link[:, self._model_links], t_link[:, self._model_links]
         inv = self._palm_from_link
         r_world = rot @ inv[:3, :3]  # world from the palm link
         t_world = pos + rot @ inv[:3, 3]
-        return (r_world[:, None] @ r_link,
-                np.einsum("nij,nlj->nli", r_world, t_link) + t_world[:, None, :])
+        r_link, t_link = self.kin.link_frames(q, root=(r_world, t_world))
+        return r_link[:, self._model_links], t_link[:, self._model_links]
 
     def _sphere_field(self, p: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """Object distance of sphere centres: exact while the sphere is within the contact
@@ -376,6 +384,9 @@ class BatchScorer:
                 "penetration": np.where(within.any(axis=1), np.maximum(depth, 0.0), 0.0),
                 "joint_limit": (margin < self.cfg.limit_margin).astype(float),
             }
+        if len(rows):
+            scored = self._batch_scored(xs[rows], touched[k_rows], s_end[k_rows], bounds,
+                                        batch_terms, q_pre[rows], q_closed[rows])
         for i in range(n):
             if reasons[i] is not None:
                 out.append(self._rejected(xs[i], reasons[i], ()))
@@ -388,10 +399,8 @@ class BatchScorer:
                 c.palm = (palm[i].copy(), quats[i].copy())
                 out.append(c)
                 continue
-            terms = {t: float(v[j]) for t, v in batch_terms.items()}
-            out.append(self._scored(xs[i], names, terms, touched[k], s_end[k], bounds[j],
-                                    wrench_sets[j], final_q[i], q_pre[i], q_closed[i],
-                                    quats[i], palm[i], d[i]))
+            out.append(self._candidate(xs[i], names, scored, j, wrench_sets[j], final_q[i],
+                                       quats[i], palm[i], d[i]))
         return out
 
     def _cast(self, frames, d, clearance, bottom, active) -> np.ndarray:
@@ -534,42 +543,61 @@ class BatchScorer:
         owners, first, counts = np.unique(rows, return_index=True, return_counts=True)
         flat = per_contact.reshape(-1, 6)
         b = epsilon_upper_bounds(flat, first * width)
-        for owner, start, count, bound in zip(owners, first, counts, b, strict=True):
-            if count * width > 6 and bound > 1e-9:
-                bounds[owner] = bound
-                sets[owner] = flat[start * width:(start + count) * width]
+        keep = [g for g in range(len(owners)) if counts[g] * width > 6 and b[g] > 1e-9]
+        kept = [flat[first[g] * width:(first[g] + counts[g]) * width] for g in keep]
+        # the directions away from the hull's nearest point: most grasps without closure
+        # are certified here (bound <= 0) rather than by the hull in settle_top
+        for g, w, bound in zip(keep, kept, np.minimum(b[keep], separation_bounds(kept)),
+                               strict=True):
+            if bound > 1e-9:
+                bounds[owners[g]] = bound
+                sets[owners[g]] = w
         return bounds, sets
 
-    def _scored(self, x, touching, geometric: dict[str, float], touched, s_end, bound,
-                wrenches, q_final, q_pre, q_closed, quat, palm, d) -> Candidate:
-        cfg, hand = self.cfg, self.hand
-        epsilon = float(bound) if wrenches is not None else -1.0
+    def _batch_scored(self, xs, touched, s_end, bounds, geometric: dict[str, np.ndarray],
+                      q_pre, q_closed) -> dict[str, np.ndarray]:
+        """Score terms, scores and physics targets of the placed candidates of a batch (rows
+        of every argument), each term summed in ``SCORE_TERMS`` order as ``_score`` does."""
+        cfg = self.cfg
+        epsilon = np.asarray(bounds, dtype=float)  # -1 where no wrench set is kept
         terms = {
-            "epsilon": max(epsilon, 0.0),
-            "force_closure": 1.0 if epsilon > 0 else 0.0,
-            "contacts": float(len(touching)),
+            "epsilon": np.maximum(epsilon, 0.0),
+            "force_closure": np.where(epsilon > 0, 1.0, 0.0),
+            "contacts": touched.sum(axis=1).astype(float),
             "gap": geometric["gap"],
             "penetration": geometric["penetration"],
             "joint_limit": geometric["joint_limit"],
-            "back_off": float(max(x[5], 0.0)),
+            "back_off": np.maximum(xs[:, 5], 0.0),
         }
-        score = self._score(terms)
+        score = np.zeros(len(xs))
+        for t, (w, sign) in SCORE_TERMS.items():
+            score = score + sign * getattr(cfg, w) * terms[t]
         # physics targets: past the contact along each finger's line; a finger that never
         # touches closes to the end in a wrap and stays at its pre-shape in a precision grasp
         # (closing it would only push the light object out of the fingers that hold it)
         target = q_pre.copy()
         free = 0.0 if self.grasp_type in PRECISION else 1.0
         for f, ids in enumerate(self._finger_joints):
-            frac = min(1.0, s_end[f] + cfg.closed_margin) if touched[f] else free
-            target[ids] = q_pre[ids] + frac * (q_closed[ids] - q_pre[ids])
-        names = hand.independent_joints
-        plan = GraspPlan({nm: float(v) for nm, v in zip(names, q_pre[self._ind], strict=True)},
-                         {nm: float(v) for nm, v in zip(names, target[self._ind], strict=True)},
+            frac = np.where(touched[:, f], np.minimum(1.0, s_end[:, f] + cfg.closed_margin),
+                            free)[:, None]
+            target[:, ids] = q_pre[:, ids] + frac * (q_closed[:, ids] - q_pre[:, ids])
+        return {"epsilon": epsilon, "terms": terms, "score": score,
+                "preshape": q_pre[:, self._ind].tolist(), "target": target[:, self._ind].tolist()}
+
+    def _candidate(self, x, touching, scored: dict, j: int, wrenches, q_final, quat, palm,
+                   d) -> Candidate:
+        """Row j of ``_batch_scored`` as a Candidate with its plan."""
+        cfg, names = self.cfg, self.hand.independent_joints
+        plan = GraspPlan(dict(zip(names, scored["preshape"][j], strict=True)),
+                         dict(zip(names, scored["target"][j], strict=True)),
                          palm.copy(), quat.copy(), d.copy(),
                          cfg.standoff, cfg.sweep_time,
                          "force" if self.grasp_type in PRECISION else "position")
-        return Candidate(x.copy(), score, float(epsilon), tuple(touching), plan, terms,
-                         posture=q_final.copy(), palm=(palm.copy(), plan.palm_orientation.copy()),
+        epsilon = float(scored["epsilon"][j])
+        terms = {t: float(v[j]) for t, v in scored["terms"].items()}
+        return Candidate(x.copy(), float(scored["score"][j]), epsilon, tuple(touching), plan,
+                         terms, posture=q_final.copy(),
+                         palm=(palm.copy(), plan.palm_orientation.copy()),
                          bounded=wrenches is not None, wrenches=wrenches)
 
     def _score(self, terms: dict[str, float]) -> float:
@@ -590,8 +618,8 @@ class BatchScorer:
 
     def tighten(self, candidates: list[Candidate]) -> None:
         """Lower bounded candidates' epsilon bounds (and scores) by a local search (batched)."""
-        for c, bound in zip(candidates, refined_upper_bounds([c.wrenches for c in candidates]),
-                            strict=True):
+        bounds = refined_upper_bounds([c.wrenches for c in candidates], REFINE_LEVELS)
+        for c, bound in zip(candidates, bounds, strict=True):
             bound = float(bound)
             if bound <= 1e-9:  # certainly no force closure
                 c.wrenches = None
@@ -604,15 +632,22 @@ class BatchScorer:
 
     def settle_top(self, candidates: list[Candidate], k: int) -> list[Candidate]:
         """Sort best first, settling bounded candidates until the first k are exact (a
-        candidate's bound is tightened first; the hull only if it still ranks in the top)."""
+        candidate's bound is tightened first; the hull only if it still ranks in the top).
+
+        The order is ``Candidate.rank``'s, descending and stable (ties keep their order), as
+        ``sorted(..., key=rank, reverse=True)`` gives; the keys are read once, and again only
+        for the candidates a pass changed."""
+        keys = np.array([c.rank for c in candidates], dtype=float).reshape(-1, 3)
         while True:
-            ranked = sorted(candidates, key=lambda c: c.rank, reverse=True)
-            loose = [c for c in ranked[:k] if c.bounded]
-            if not loose:
-                return ranked
-            for c in loose:
-                if c.tightened:
-                    self.settle(c)
-            fresh = [c for c in loose if not c.tightened]
+            order = np.lexsort((-keys[:, 2], -keys[:, 1], -keys[:, 0]))
+            top = [int(i) for i in order[:k] if candidates[i].bounded]
+            if not top:
+                return [candidates[i] for i in order]
+            for i in top:
+                if candidates[i].tightened:
+                    self.settle(candidates[i])
+            fresh = [i for i in top if not candidates[i].tightened]
             if fresh:
-                self.tighten(fresh)
+                self.tighten([candidates[i] for i in fresh])
+            for i in top:
+                keys[i] = candidates[i].rank
