@@ -37,6 +37,12 @@ def evaluate(hand, obj, grasp, plan, seeds) -> int:
         return sum(trial_in(world, grasp, plan, seed=s).success for s in seeds)
 
 
+def split_label(label: str, closing: str = "hand") -> tuple[str, str]:
+    """``pmd:3`` -> ("pmd:3", closing); ``joints@space`` -> ("joints", "space")."""
+    name, _, how = label.partition("@")
+    return name, how or closing
+
+
 def build_spaces(hand, labels) -> tuple[dict, dict]:
     """Each posture space of the hand (None: rule) and the seconds it took to build."""
     from graspsim.pmd.posture_space import posture_space
@@ -44,12 +50,14 @@ def build_spaces(hand, labels) -> tuple[dict, dict]:
     spaces, seconds = {}, {}
     for label in labels:
         t0 = time.perf_counter()
-        spaces[label] = None if label == "rule" else posture_space(hand, label)
+        name = split_label(label)[0]
+        spaces[label] = None if name == "rule" else posture_space(hand, name)
         seconds[label] = round(time.perf_counter() - t0, 2)
     return spaces, seconds
 
 
-def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds) -> dict:
+def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds, closing="hand",
+        cases=None) -> dict:
     """Plan every (hand, case, space, search seed); returns the rows and the summaries."""
     from graspsim.errors import SimulationError
     from graspsim.hands import load_hand
@@ -63,10 +71,13 @@ def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds) -> dict:
         hand = load_hand(h)
         spaces, build[h] = build_spaces(hand, labels)
         for _, o, g in library_cases((h,)):
+            if cases and f"{o}:{g}" not in cases:
+                continue
             obj = load_object(o)
             for label in labels:
+                name, how = split_label(label, closing)
                 cfg = SearchConfig(budget=budget, top_k=top_k, seeds=seeds, include_rule=False,
-                                   posture_space=label)
+                                   posture_space=name, closing=how)
                 for s in search_seeds:
                     t0 = time.perf_counter()
                     try:
@@ -165,19 +176,26 @@ def main(argv=None) -> int:
     ap.add_argument("--search-seeds", default="0", help="search seeds, comma-separated")
     ap.add_argument("--eval-seeds", type=int, default=5,
                     help="held-out trial seeds per plan (default 5: seeds 100..104)")
+    ap.add_argument("--closing", choices=("hand", "space"), default="hand",
+                    help="SearchConfig.closing of every space without an @closing suffix "
+                         "(e.g. joints@space); default hand")
+    ap.add_argument("--cases", default="",
+                    help="only these cases, comma-separated object:grasp (default: all)")
     args = ap.parse_args(argv)
     hands = tuple(args.hands.split(","))
     labels = tuple(args.spaces.split(","))
     search_seeds = [int(s) for s in args.search_seeds.split(",")]
     t0 = time.perf_counter()
+    cases = set(filter(None, args.cases.split(",")))
     result = run(hands, labels, args.budget, args.top_k, args.seeds, search_seeds,
-                 args.eval_seeds)
+                 args.eval_seeds, args.closing, cases)
     summary = summarise(result["rows"], labels)
     print_tables(result["rows"], summary, labels, hands)
     print(f"\nbuilding the spaces (s): {result['build_s']}")
     figures = {"settings": {"hands": hands, "spaces": labels, "budget": args.budget,
                             "top_k": args.top_k, "seeds": args.seeds,
-                            "search_seeds": search_seeds, "eval_seeds": args.eval_seeds},
+                            "search_seeds": search_seeds, "eval_seeds": args.eval_seeds,
+                            "closing": args.closing, "cases": sorted(cases) or "all"},
                "summary": summary, "build_s": result["build_s"],
                "cases": [{k: r[k] for k in ("hand", "object", "grasp", "space", "seed",
                                             "success", "trials", "plan_s")}

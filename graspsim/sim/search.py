@@ -10,23 +10,29 @@ approach direction tilted by (tilt_1, tilt_2) rad, the hand rolled about it, the
 line shifted sideways (m); the hand, pre-shaped, is cast along the approach until it first
 touches the object or the table and backed off by ``back_off`` (m). The synergy amplitudes
 ``a`` move the pre-shape (half as much) and the closed posture along the hand's posture
-basis (its PMD basis when it has one, else the PCA of its own grasp postures). Then each
-finger closes alone along its pre-shape -> closed line until it touches (GraspIt's
-auto-grasp), and the contacts are scored by named terms (``stage1.SCORE_TERMS``: epsilon of
-``sim/quality.py`` with soft-finger torsion, force closure, fingers in contact, the gap of
-fingers that do not touch, penetration, joint-limit margin, back-off), each weighted by a
-``SearchConfig`` field. The cross-entropy method (explicit Generator) searches x, scoring a
-whole population per batch.
+basis (a synergy hand's motors; else its PMD basis when it has one, else the PCA of its own
+grasp postures). Then each finger closes alone along its pre-shape -> closed line until it
+touches (GraspIt's auto-grasp), and the contacts are scored by named terms
+(``stage1.SCORE_TERMS``: epsilon of ``sim/quality.py`` with soft-finger torsion, force
+closure, fingers in contact, the gap of fingers that do not touch, penetration, joint-limit
+margin, back-off), each weighted by a ``SearchConfig`` field. The cross-entropy method
+(explicit Generator) searches x, scoring a whole population per batch.
 
 ``SearchConfig.posture_space`` chooses what the amplitudes ``a`` move (seed 000 §IV.A):
 ``rule`` (the default, as the shipped plans were made) offsets the rule's postures along the
 basis above; ``joints``, ``pmd:M`` and ``eigen:M`` (``pmd/posture_space.py``) search
-inside that space: the rule's pre-shape and closed posture are projected into it (coordinates
-held in its box) and ``a`` moves the closed coordinates by ``a`` steps and the pre-shape's
-by half, so every pre-shape and closed posture tried is a point of the space (clipped to the
-joint limits). Only the auto-grasp's per-finger stop points leave it, as in GraspIt's
-eigengrasp planner. Stage 2 runs the best distinct candidates through the full trial protocol on
-jittered seeds; the plan is the candidate with the highest success rate (ties: epsilon).
+inside that space, the rule's pre-shape projected into it (coordinates held in its box).
+``SearchConfig.closing`` says what the space restricts. ``hand`` (the default; GraspIt's
+eigengrasp planner, Ciocarlie & Allen, seed 000's ref. [8]): ``a`` moves the pre-shape's
+coordinates by ``a`` steps, so every pre-shape tried is a point of the space, and the
+fingers close from it along the grasp type's own closing motion (its closed posture minus
+its pre-shape, in joint space, clipped to the limits) until they touch: the space holds
+the pre-grasp posture, not the closing. ``space``: the closed posture is projected too and
+``a`` moves its coordinates by ``a`` steps and the pre-shape's by half, so the closing line
+lies in the space; only the per-finger stop points leave it.
+
+Stage 2 runs the best distinct candidates through the full trial protocol on jittered seeds;
+the plan is the candidate with the highest success rate (ties: epsilon).
 """
 
 from __future__ import annotations

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from graspsim.errors import GraspSimError
 from graspsim.pmd.posture_space import parse_posture_space
+
+#: SearchConfig.closing: the hand's own closing motion, or a closed posture in the space
+CLOSINGS = ("hand", "space")
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,13 @@ class SearchConfig:
     tries: int = 3
     #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
     posture_space: str = "rule"
+    #: how the fingers close in a posture space (not ``rule``): ``hand`` (GraspIt's eigengrasp
+    #: planner, Ciocarlie & Allen, seed 000's ref. [8]): the space holds the searched
+    #: pre-shape, and each finger closes from it along the grasp type's own closing motion
+    #: (closed − pre-shape of the hand's grasp, in joint space) until it touches; ``space``:
+    #: the closed posture is a point of the space too (moved by the amplitudes, the pre-shape
+    #: by half), so the closing line lies in the space
+    closing: str = "hand"
     # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)
     weight_epsilon: float = 10.0
     weight_force_closure: float = 1.0
@@ -61,3 +72,6 @@ class SearchConfig:
     def __post_init__(self) -> None:
         if self.posture_space != "rule":
             parse_posture_space(self.posture_space)
+        if self.closing not in CLOSINGS:
+            raise GraspSimError(f"closing: expected one of {', '.join(CLOSINGS)}, "
+                                f"got {self.closing!r}")

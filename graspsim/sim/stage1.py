@@ -97,9 +97,17 @@ class Candidate:
 def posture_basis(hand, m: int) -> np.ndarray:
     """(m, J_independent) posture directions scaled by their spread (radians).
 
-    The hand's PMD basis when ``pmd/`` sits beside its hand.yaml; otherwise the principal
-    components of the pre-shape and closed postures of its grasp types.
+    A synergy hand's own motor directions, one step a quarter of the motor's range (as the
+    ``joints`` space steps its joints): what it can move, and nothing it cannot, so every
+    motor is searched on its own (the principal components of its designed postures, the
+    fallback below, move the thumb's motor only together with the fingers'). Otherwise the
+    hand's PMD basis when ``pmd/`` sits beside its hand.yaml, else the principal components
+    of the pre-shape and closed postures of its grasp types.
     """
+    syn = getattr(hand, "synergies", None)
+    if syn is not None:
+        k = min(m, len(syn.names))
+        return syn.matrix[:k] * ((syn.upper - syn.lower)[:k, None] / 4.0)
     folder = Path(hand.source).parent / "pmd"
     if (folder / "manifest.json").exists():
         from graspsim.pmd.basis import load_basis
@@ -166,6 +174,8 @@ class BatchScorer:
             self.q_pre0 = space.clip(space.coordinates(self.pre0))
             self.q_closed0 = space.clip(space.coordinates(self.closed0))
             self.dims = POSE_DIMS + space.dim
+        #: the grasp type's own closing motion (closed − pre-shape, independent joints)
+        self.closing_motion = self.closed0 - self.pre0
         ind = [hand.joint_names.index(n) for n in names]
         self._ind = np.array(ind, dtype=int)
         self._lo, self._hi = hand.lower[self._ind], hand.upper[self._ind]
@@ -197,11 +207,15 @@ class BatchScorer:
         self.evaluations = 0
 
     # ---------------------------------------------------------------- candidate -> pose
-    def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Pre-shape and closed coordinates of candidates in the posture space (box-clipped)."""
+    def coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Pre-shape and closed coordinates of candidates in the posture space (box-clipped);
+        closed is None with ``closing: hand`` (the closed posture is not a point of the space).
+        """
         if self.space is None:
             raise SimulationError("posture_space rule has no coordinates (offsets only)")
         a = self.space.scale * np.asarray(x, dtype=float)[..., POSE_DIMS:]
+        if self.cfg.closing == "hand":  # the amplitudes are the pre-shape's (eigengrasps)
+            return self.space.clip(self.q_pre0 + a), None
         return self.space.clip(self.q_pre0 + 0.5 * a), self.space.clip(self.q_closed0 + a)
 
     def postures(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -209,7 +223,10 @@ class BatchScorer:
         x = np.asarray(x, dtype=float)
         if self.space is not None:
             q_pre, q_closed = self.coordinates(x)
-            return self.space.posture(q_pre), self.space.posture(q_closed)
+            pre = self.space.posture(q_pre)
+            if q_closed is None:  # the grasp type's own closing motion from the pre-shape
+                return pre, np.clip(pre + self.closing_motion, self._lo, self._hi)
+            return pre, self.space.posture(q_closed)
         delta = x[..., POSE_DIMS:] @ self.basis if len(self.basis) else 0.0
         pre = np.clip(self.pre0 + 0.5 * delta, self._lo, self._hi)
         closed = np.clip(self.closed0 + delta, self._lo, self._hi)

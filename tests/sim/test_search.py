@@ -127,6 +127,19 @@ def test_posture_basis_pmd_for_sah_pca_for_the_human_hand():
     assert POSE_DIMS == 6
 
 
+def test_a_synergy_hands_basis_is_its_motors_each_searched_on_its_own():
+    """sah_pmd3 / sah_pmd2: one search direction per motor, a quarter of its range a step,
+    so a unit amplitude moves that motor's input alone by a quarter of its range."""
+    for name, k in (("sah_pmd3", 3), ("sah_pmd2", 2)):
+        hand = load_hand(name)
+        syn = hand.synergies
+        basis = posture_basis(hand, 3)
+        assert basis.shape == (k, len(hand.independent_joints))
+        inputs = basis @ np.linalg.pinv(syn.matrix)  # motor inputs of each direction
+        assert np.allclose(inputs, np.diag((syn.upper - syn.lower) / 4.0), atol=1e-9)
+        assert posture_basis(hand, 1).shape == (1, len(hand.independent_joints))
+
+
 def test_same_seed_same_plan_through_both_stages_and_the_search_block():
     from graspsim.sim.library import plan_case
 
@@ -185,10 +198,21 @@ def spaces():
             "eigen:3": eigen_space(sah, 3, default_grasp_recordings()[::40])}
 
 
+def _in_space(space, q, h) -> None:
+    """h is the point q of the space: box-held, off the span only where a joint is at a limit."""
+    assert np.all(q >= space.low - 1e-12) and np.all(q <= space.high + 1e-12)
+    assert np.allclose(h, space.posture(q), rtol=0, atol=1e-12)
+    off = np.abs(h - (space.origin + q @ space.directions)) > 1e-9
+    at_limit = (np.isclose(h, space.joint_lower) | np.isclose(h, space.joint_upper))
+    assert not np.any(off & ~at_limit)
+
+
 @pytest.mark.parametrize("label", ["pmd:3", "eigen:3", "joints"])
 def test_the_search_tries_only_postures_of_the_chosen_space(sah_pen, spaces, label):
+    """closing space: pre-shape and closed posture are points of the space."""
     space = spaces[label]
-    scorer = stage1_scorer(sah_pen, "chuck", SMALL, space)
+    cfg = SearchConfig(budget=72, population=24, closing="space")
+    scorer = stage1_scorer(sah_pen, "chuck", cfg, space)
     assert scorer.dims == POSE_DIMS + space.dim
     ranked = cross_entropy(scorer, np.random.default_rng(1))
     names = sah_pen.hand.independent_joints
@@ -197,17 +221,61 @@ def test_the_search_tries_only_postures_of_the_chosen_space(sah_pen, spaces, lab
         q_pre, q_closed = scorer.coordinates(c.x)
         pre, closed = scorer.postures(c.x)
         for q, h in ((q_pre, pre), (q_closed, closed)):
-            assert np.all(q >= space.low - 1e-12) and np.all(q <= space.high + 1e-12)
-            assert np.array_equal(h, space.posture(q))
-            # off the span only where a joint sits at its limit
-            off = np.abs(h - (space.origin + q @ space.directions)) > 1e-9
-            at_limit = (np.isclose(h, space.joint_lower) | np.isclose(h, space.joint_upper))
-            assert not np.any(off & ~at_limit)
+            _in_space(space, q, h)
         if c.plan is not None:  # the plan's pre-shape is the candidate's
             planned += 1
             assert np.allclose([c.plan.preshape[n] for n in names], pre)
     assert planned > 0
     sah_pen.reset()
+
+
+@pytest.mark.parametrize("label", ["pmd:3", "joints"])
+def test_closing_hand_searches_the_preshape_and_closes_along_the_grasp_types_motion(
+        sah_pen, spaces, label):
+    """closing hand (the default; GraspIt's eigengrasp planner): the amplitudes move only the
+    pre-shape, a point of the space; the fingers close from it along the grasp type's own
+    closing motion (closed - pre-shape), joint-limit clipped, out of the space."""
+    space = spaces[label]
+    hand = sah_pen.hand
+    scorer = stage1_scorer(sah_pen, "chuck", SMALL, space)
+    g = hand.grasps["chuck"]
+    names = hand.independent_joints
+    motion = np.array([g.closed.get(n, 0.0) - g.preshape.get(n, 0.0) for n in names])
+    assert np.any(np.abs(motion) > 0.1)
+    lo, hi = space.joint_lower, space.joint_upper
+    rng = np.random.default_rng(2)
+    xs = np.zeros((5, scorer.dims))
+    xs[:, POSE_DIMS:] = rng.uniform(-2.0, 2.0, (5, space.dim))
+    q_pre, q_closed = scorer.coordinates(xs)
+    assert q_closed is None
+    pre, closed = scorer.postures(xs)
+    for k in range(len(xs)):
+        _in_space(space, q_pre[k], pre[k])
+        assert np.allclose(q_pre[k], space.clip(scorer.q_pre0 + space.scale * xs[k, POSE_DIMS:]))
+        assert np.allclose(closed[k], np.clip(pre[k] + motion, lo, hi))
+    # the same amplitudes with the space's own closed posture give another closing
+    other = stage1_scorer(sah_pen, "chuck", SearchConfig(budget=72, closing="space"), space)
+    assert not np.allclose(other.postures(xs)[1], closed)
+    ranked = cross_entropy(scorer, np.random.default_rng(1))
+    plans = [c for c in ranked if c.plan is not None]
+    assert plans
+    for c in plans[:10]:  # each finger's target lies on its pre-shape -> closed line
+        pre_c, closed_c = scorer.postures(c.x)
+        p = np.array([c.plan.preshape[n] for n in names])
+        t = np.array([c.plan.closed[n] for n in names])
+        assert np.allclose(p, pre_c)
+        moving = np.abs(closed_c - pre_c) > 1e-9
+        frac = (t - p)[moving] / (closed_c - pre_c)[moving]
+        assert np.all(frac >= -1e-9) and np.all(frac <= 1 + 1e-9)
+        assert np.allclose(t[~moving], p[~moving])
+    sah_pen.reset()
+
+
+def test_unknown_closing_is_refused():
+    from graspsim.errors import GraspSimError
+
+    with pytest.raises(GraspSimError, match="closing"):
+        SearchConfig(posture_space="pmd:3", closing="spaces")
 
 
 def test_unknown_posture_space_is_refused():
