@@ -632,6 +632,11 @@ MUTATIONS += (
     M("synergy-basis-step-whole-range", "graspsim/sim/stage1.py",
       "((syn.upper - syn.lower)[:k, None] / 4.0)", "((syn.upper - syn.lower)[:k, None])",
       ("tests/sim/test_search.py",), "a synergy hand's search step is the motor's whole range"),
+    M("space-origin-grasp-turns-the-space", "graspsim/sim/stage1.py",
+      "off = self.pre0 - (space.origin + space.coordinates(self.pre0) @ space.directions)",
+      "off = self.pre0 - space.origin",
+      ("tests/sim/test_search.py",), "space_origin grasp moves the origin by the whole "
+      "pre-shape, not its part off the space"),
     M("closing-modes-swapped", "graspsim/sim/stage1.py",
       'if self.cfg.closing == "hand":', 'if self.cfg.closing == "space":',
       ("tests/sim/test_search.py",), "closing hand and space swapped"),

@@ -57,7 +57,7 @@ def build_spaces(hand, labels) -> tuple[dict, dict]:
 
 
 def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds, closing="hand",
-        cases=None) -> dict:
+        cases=None, origin="space") -> dict:
     """Plan every (hand, case, space, search seed); returns the rows and the summaries."""
     from graspsim.errors import SimulationError
     from graspsim.hands import load_hand
@@ -77,7 +77,7 @@ def run(hands, labels, budget, top_k, seeds, search_seeds, eval_seeds, closing="
             for label in labels:
                 name, how = split_label(label, closing)
                 cfg = SearchConfig(budget=budget, top_k=top_k, seeds=seeds, include_rule=False,
-                                   posture_space=name, closing=how)
+                                   posture_space=name, closing=how, space_origin=origin)
                 for s in search_seeds:
                     t0 = time.perf_counter()
                     try:
@@ -179,6 +179,8 @@ def main(argv=None) -> int:
     ap.add_argument("--closing", choices=("hand", "space"), default="hand",
                     help="SearchConfig.closing of every space without an @closing suffix "
                          "(e.g. joints@space); default hand")
+    ap.add_argument("--origin", choices=("space", "grasp"), default="space",
+                    help="SearchConfig.space_origin of every space (default space)")
     ap.add_argument("--cases", default="",
                     help="only these cases, comma-separated object:grasp (default: all)")
     args = ap.parse_args(argv)
@@ -188,14 +190,15 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     cases = set(filter(None, args.cases.split(",")))
     result = run(hands, labels, args.budget, args.top_k, args.seeds, search_seeds,
-                 args.eval_seeds, args.closing, cases)
+                 args.eval_seeds, args.closing, cases, args.origin)
     summary = summarise(result["rows"], labels)
     print_tables(result["rows"], summary, labels, hands)
     print(f"\nbuilding the spaces (s): {result['build_s']}")
     figures = {"settings": {"hands": hands, "spaces": labels, "budget": args.budget,
                             "top_k": args.top_k, "seeds": args.seeds,
                             "search_seeds": search_seeds, "eval_seeds": args.eval_seeds,
-                            "closing": args.closing, "cases": sorted(cases) or "all"},
+                            "closing": args.closing, "origin": args.origin,
+                            "cases": sorted(cases) or "all"},
                "summary": summary, "build_s": result["build_s"],
                "cases": [{k: r[k] for k in ("hand", "object", "grasp", "space", "seed",
                                             "success", "trials", "plan_s")}

@@ -60,6 +60,10 @@ class SearchConfig:
     #: the closed posture is a point of the space too (moved by the amplitudes, the pre-shape
     #: by half), so the closing line lies in the space
     closing: str = "hand"
+    #: where a posture space sits: ``space`` (its own origin: the PMD basis's h̄, seed 000);
+    #: ``grasp``: translated (not turned) so that it passes through the grasp type's
+    #: pre-shape: the same directions and box, the pre-shape's part off the space added
+    space_origin: str = "space"
     # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)
     weight_epsilon: float = 10.0
     weight_force_closure: float = 1.0
@@ -72,6 +76,9 @@ class SearchConfig:
     def __post_init__(self) -> None:
         if self.posture_space != "rule":
             parse_posture_space(self.posture_space)
+        if self.space_origin not in ("space", "grasp"):
+            raise GraspSimError(f"space_origin: expected space or grasp, got "
+                                f"{self.space_origin!r}")
         if self.closing not in CLOSINGS:
             raise GraspSimError(f"closing: expected one of {', '.join(CLOSINGS)}, "
                                 f"got {self.closing!r}")

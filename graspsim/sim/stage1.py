@@ -19,6 +19,7 @@ carries a ``reason`` instead of a score.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -165,6 +166,11 @@ class BatchScorer:
         if space is not None and tuple(space.joint_names) != tuple(names):
             raise SimulationError(f"posture space {space.label} is not over the independent "
                                   f"joints of {hand.name}")
+        if space is not None and config.space_origin == "grasp":
+            # through the grasp type's pre-shape: add its part off the space to the origin
+            off = self.pre0 - (space.origin + space.coordinates(self.pre0) @ space.directions)
+            space = dataclasses.replace(space, origin=space.origin + off,
+                                        label=f"{space.label}@grasp")
         self.space = space
         if space is None:
             self.basis = posture_basis(hand, config.synergy_dims)

@@ -271,6 +271,27 @@ def test_closing_hand_searches_the_preshape_and_closes_along_the_grasp_types_mot
     sah_pen.reset()
 
 
+def test_space_origin_grasp_translates_the_space_through_the_grasp_types_preshape(
+        sah_pen, spaces):
+    """space_origin grasp: same directions, box and steps; the origin moves by the
+    pre-shape's part off the space, so amplitude 0 is the grasp type's own pre-shape."""
+    space = spaces["pmd:3"]
+    hand = sah_pen.hand
+    pre0 = np.array([hand.grasps["chuck"].preshape.get(n, 0.0) for n in hand.independent_joints])
+    own = stage1_scorer(sah_pen, "chuck", SMALL, space)
+    moved = stage1_scorer(sah_pen, "chuck", SearchConfig(budget=72, space_origin="grasp"), space)
+    for f in ("directions", "low", "high", "scale"):
+        assert np.array_equal(getattr(moved.space, f), getattr(space, f))
+    assert moved.space.label == "pmd:3@grasp"
+    assert np.allclose((moved.space.origin - space.origin) @ space.directions.T, 0, atol=1e-12)
+    x = np.zeros(moved.dims)
+    assert np.allclose(moved.postures(x)[0], pre0, atol=1e-9)  # pen cap chuck: inside the box
+    assert not np.allclose(own.postures(x)[0], pre0, atol=1e-3)  # the seed's space misses it
+    assert np.allclose(moved.coordinates(x)[0], own.coordinates(x)[0])
+    with pytest.raises(Exception, match="space_origin"):
+        SearchConfig(space_origin="mode")
+
+
 def test_unknown_closing_is_refused():
     from graspsim.errors import GraspSimError
 
