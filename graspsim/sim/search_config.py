@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from graspsim.errors import GraspSimError
 from graspsim.pmd.posture_space import parse_posture_space
+
+#: SearchConfig.closing: the hand's own closing motion, or a closed posture in the space
+CLOSINGS = ("hand", "space")
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,17 @@ class SearchConfig:
     tries: int = 3
     #: rule (offsets along the hand's basis around the rule's postures), joints, pmd:M, eigen:M
     posture_space: str = "rule"
+    #: how the fingers close in a posture space (not ``rule``): ``hand`` (GraspIt's eigengrasp
+    #: planner, Ciocarlie & Allen, seed 000's ref. [8]): the space holds the searched
+    #: pre-shape, and each finger closes from it along the grasp type's own closing motion
+    #: (closed − pre-shape of the hand's grasp, in joint space) until it touches; ``space``:
+    #: the closed posture is a point of the space too (moved by the amplitudes, the pre-shape
+    #: by half), so the closing line lies in the space
+    closing: str = "hand"
+    #: where a posture space sits: ``space`` (its own origin: the PMD basis's h̄, seed 000);
+    #: ``grasp``: translated (not turned) so that it passes through the grasp type's
+    #: pre-shape: the same directions and box, the pre-shape's part off the space added
+    space_origin: str = "space"
     # weights of the score terms (stage1.SCORE_TERMS; rewards add, penalties subtract)
     weight_epsilon: float = 10.0
     weight_force_closure: float = 1.0
@@ -61,3 +76,9 @@ class SearchConfig:
     def __post_init__(self) -> None:
         if self.posture_space != "rule":
             parse_posture_space(self.posture_space)
+        if self.space_origin not in ("space", "grasp"):
+            raise GraspSimError(f"space_origin: expected space or grasp, got "
+                                f"{self.space_origin!r}")
+        if self.closing not in CLOSINGS:
+            raise GraspSimError(f"closing: expected one of {', '.join(CLOSINGS)}, "
+                                f"got {self.closing!r}")
