@@ -16,10 +16,11 @@ from pathlib import Path
 
 from graspsim.errors import UnknownNameError
 
-DATA_KINDS = ("models", "objects", "classifiers", "recordings", "experiments")
+DATA_KINDS = ("models", "objects", "classifiers", "recordings", "experiments", "designs")
 #: What one entry of each data directory is called in messages.
 _ENTRY = {"models": "hand", "objects": "object", "classifiers": "classifier",
-          "recordings": "recording", "experiments": "experiment"}
+          "recordings": "recording", "experiments": "experiment",
+          "designs": "design spec"}
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
@@ -36,14 +37,23 @@ def data_dir(kind: str) -> Path:
     return candidates[-1]
 
 
-def experiment_file(path: str | os.PathLike) -> Path:
-    """``path`` resolved, or the shipped ``experiments/NAME.yaml`` a bare name stands for."""
+def _spec_file(kind: str, path: str | os.PathLike) -> Path:
     source = Path(path)
     if not source.exists() and "/" not in str(path) and not source.suffix:
-        shipped = data_dir("experiments") / f"{path}.yaml"
+        shipped = data_dir(kind) / f"{path}.yaml"
         if shipped.is_file():
             source = shipped
     return source.resolve()
+
+
+def experiment_file(path: str | os.PathLike) -> Path:
+    """``path`` resolved, or the shipped ``experiments/NAME.yaml`` a bare name stands for."""
+    return _spec_file("experiments", path)
+
+
+def design_file(path: str | os.PathLike) -> Path:
+    """``path`` resolved, or the shipped ``designs/NAME.yaml`` a bare name stands for."""
+    return _spec_file("designs", path)
 
 
 def search_path(kind: str) -> list[tuple[str, Path]]:

@@ -383,8 +383,8 @@ def parse_design(data: dict, source: Path) -> DesignSpec:
 
 
 def load_design(path: str | os.PathLike) -> DesignSpec:
-    """Read and validate a design YAML file (or a shipped one by name, e.g. ``design_bh3``)."""
-    from graspsim.assets import experiment_file
+    """Read and validate a design YAML file (or a shipped one by name, e.g. ``bh3_links``)."""
+    from graspsim.assets import design_file
 
-    source = experiment_file(path)
+    source = design_file(path)
     return parse_design(read_yaml_mapping(source, "design spec"), source)

@@ -87,7 +87,7 @@ def test_every_shipped_design_spec_loads():
     from graspsim.assets import data_dir
     from graspsim.design.build import base_values
 
-    specs = sorted(data_dir("experiments").glob("design_*.yaml"))
+    specs = sorted(data_dir("designs").glob("*.yaml"))
     assert len(specs) >= 2
     for path in specs:
         spec = load_design(path)

@@ -4,9 +4,9 @@
 # points (the stock SAH's 13 independently driven joints cost 26), so the Pareto front of
 # success vs actuators is the figure to read. The SAH's trials are 2.5 times slower than the
 # BH3's.
-#   graspsim design run experiments/design_sah_synergies.yaml -o design-sah/ --jobs 2
+#   graspsim design run designs/sah_synergies.yaml -o design-sah/ --jobs 2
 #   graspsim design report design-sah/ -o design-sah-report/
-name: design_sah_synergies
+name: sah_synergies
 description: SAH driven by 2-8 PMD synergy motors, thumb abduction range
 base: sah
 parameters:

@@ -6,12 +6,12 @@
 # objects were too few: the best design's +10 points there were +1 on these 24 (docs/
 # design-search.md). A seed only jitters the object by 2 mm and 2 deg, so objects, not seeds,
 # are what narrows the interval honestly.
-#   graspsim design run experiments/design_bh3.yaml -o design-bh3/ [--budget 24]
+#   graspsim design run designs/bh3_links.yaml -o design-bh3/ [--budget 24]
 #   graspsim design report design-bh3/ -o design-bh3-report/
 # Values are in hand.yaml's own units (the BH3 says units: deg); a scale parameter multiplies
 # every path's base value, so one number stretches a link together with its collision
 # capsule and fingertip point.
-name: design_bh3
+name: bh3_links
 description: BH3 link lengths, spread and thumb base for precision grasps
 base: bh3
 parameters:
