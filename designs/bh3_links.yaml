@@ -57,7 +57,11 @@ constraints:
   max_span: 0.30          # m
   max_mass: 1.0           # kg
 objective:
-  objects: [pen_cap, card, sphere_25]
+  # 12 generated objects of the held-out kinds, a draw of their own (seed 2025; the spec
+  # refuses a draw that shares an object with the held-out one): 24 trials a design, where
+  # pen_cap, card and sphere_25 (6 trials) let 6 of 24 designs score 100 % (docs/
+  # design-search.md)
+  household: {count: 12, seed: 2025, kinds: [pen_cap, small_sphere, card, key]}
   grasp_types: suited
   seeds: 2
   search: {budget: 192}
@@ -70,5 +74,6 @@ optimiser:
   sampler: tpe
   seed: 0
   designs: 24
-  prune_after: 2          # a design below the median after 2 of the 3 objects stops there
+  prune_after: 4          # a design below the median after 4 of the 8 objects (one of each
+                          # kind) stops there
   startup: 5

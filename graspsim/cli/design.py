@@ -95,7 +95,9 @@ def _show(args: argparse.Namespace) -> int:
         b = base[p.name]
         print(f"  {p.name:<16} [{p.low:g}, {p.high:g}] base {'-' if b is None else f'{b:g}'}"
               f"  {what}")
-    print(f"  training: {len(spec.objects)} objects x {spec.seeds} seeds; held-out: "
+    drawn = (spec.training_household or {}).get("count", 0)
+    print(f"  training: {len(spec.objects) + drawn} objects ({drawn} generated) x {spec.seeds} "
+          f"seeds; held-out: "
           f"{len(spec.heldout_objects) or (spec.household or {}).get('count', 0)} objects")
     return 0
 

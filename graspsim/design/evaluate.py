@@ -15,6 +15,7 @@ from pathlib import Path
 from graspsim.design.build import check_design, write_design
 from graspsim.design.constraints import violations
 from graspsim.design.objective import Engine, Tally, score_hand
+from graspsim.design.objectsets import training_objects
 from graspsim.design.spec import DesignSpec
 from graspsim.errors import GraspSimError
 
@@ -94,10 +95,11 @@ def evaluate_design(spec: DesignSpec, values: dict[str, float], name: str, root:
     def step(k: int, tally: Tally) -> bool:
         return after_object is None or after_object(k, tally.rate - cost)
 
-    out.tally, out.objects_run = score_hand(spec, folder, spec.objects, spec.seeds,
+    objects = training_objects(spec, root)
+    out.tally, out.objects_run = score_hand(spec, folder, objects, spec.seeds,
                                             spec.grasp_types, root / "trials" / name, engine,
                                             step)
-    out.pruned = out.objects_run < len(spec.objects)
+    out.pruned = out.objects_run < len(objects)
     out.score = out.tally.rate - cost
     return out
 
@@ -110,7 +112,8 @@ def evaluate_base(spec: DesignSpec, root: str | Path, engine: Engine) -> Outcome
     out = describe(spec, base.source.parent, "base", {})
     out.rejected = ""  # the reference is scored whatever its constraints say
     cost = penalty(spec, out)
-    out.tally, out.objects_run = score_hand(spec, base.source.parent, spec.objects, spec.seeds,
+    out.tally, out.objects_run = score_hand(spec, base.source.parent,
+                                            training_objects(spec, root), spec.seeds,
                                             spec.grasp_types, root / "trials" / "base", engine)
     out.score = out.tally.rate - cost
     return out

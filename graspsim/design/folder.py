@@ -29,7 +29,7 @@ BASE = "base.json"
 HELDOUT = "heldout.json"
 #: Everything a study writes into its folder (what --force replaces).
 OUTPUTS = (MANIFEST, STUDY_DB, HISTORY, EVENTS, BASE, HELDOUT, "hands", "trials", "heldout",
-           "heldout_objects")
+           "heldout_objects", "training_objects")
 
 
 def storage_url(root: str | Path) -> str:

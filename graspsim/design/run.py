@@ -18,8 +18,8 @@ from pathlib import Path
 
 from graspsim.design import folder as files
 from graspsim.design.evaluate import REJECTED, evaluate_base, evaluate_design
-from graspsim.design.heldout import heldout_objects
 from graspsim.design.objective import Engine, score_hand
+from graspsim.design.objectsets import heldout_objects, training_objects
 from graspsim.design.spec import DesignSpec
 from graspsim.design.study import (
     finished,
@@ -204,7 +204,8 @@ def run_design_study(spec: DesignSpec, out: str | Path, budget: int | None = Non
         ray = _start_ray(engine)
         base = files.read_json(root / files.BASE)
         if base is None:
-            _say(quiet, f"scoring the base hand {spec.base} on {len(spec.objects)} object(s)")
+            _say(quiet, f"scoring the base hand {spec.base} on "
+                        f"{len(training_objects(spec, root))} object(s)")
             base = evaluate_base(spec, root, engine).to_dict()
             files.write_json(root / files.BASE, base)
         summary.base = base

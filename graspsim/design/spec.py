@@ -15,7 +15,8 @@
       max_span: 0.30              # m: largest extent of the hand at that pose
       max_mass: 1.5               # kg
     objective:                    # planned-grasp success over objects x grasp types x seeds
-      objects: [can_66, box_70]
+      objects: [can_66, box_70]   # named objects, and/or (after them) a generated draw:
+      household: {count: 8, seed: 5, kinds: [can, box]}   # disjoint from heldout's draw
       grasp_types: suited         # or a list
       seeds: 2
       search: {budget: 96}        # the planner's SearchConfig overrides (experiment spec's)
@@ -48,7 +49,8 @@ _TOP = ("name", "description", "base", "parameters", "constraints", "objective",
         "optimiser")
 _PARAM = ("path", "paths", "range", "scale", "synergies", "log")
 _CONSTRAINTS = ("pose", "max_span", "max_mass")
-_OBJECTIVE = ("objects", "grasp_types", "seeds", "search", "trial", "penalties", "plan")
+_OBJECTIVE = ("objects", "household", "grasp_types", "seeds", "search", "trial", "penalties",
+              "plan")
 _PENALTIES = ("motors", "dof", "mass")
 _HELDOUT = ("objects", "household", "seeds", "finalists", "grasp_types")
 _HOUSEHOLD = ("count", "seed", "kinds")
@@ -93,7 +95,7 @@ class DesignSpec:
     source: Path
     base: str  # what load_hand is given
     parameters: tuple[Parameter, ...]
-    objects: tuple[str, ...]
+    objects: tuple[str, ...]  # the named training objects (the generated ones follow them)
     seeds: int
     grasp_types: tuple[str, ...] | None = None  # None: each object's suited types
     search: dict = field(default_factory=dict)
@@ -113,12 +115,14 @@ class DesignSpec:
     prune_after: int = 1
     startup: int = 4
     description: str = ""
+    training_household: dict | None = None  # a generated training draw {count, seed, kinds}
 
     def to_dict(self) -> dict:
         """The spec as plain JSON (what its hash covers)."""
         return {"name": self.name, "base": self.base,
                 "parameters": [p.to_dict() for p in self.parameters],
-                "objects": list(self.objects), "seeds": self.seeds,
+                "objects": list(self.objects), "training_household": self.training_household,
+                "seeds": self.seeds,
                 "grasp_types": None if self.grasp_types is None else list(self.grasp_types),
                 "search": dict(sorted(self.search.items())),
                 "trial": dict(sorted(self.trial.items())),
@@ -283,8 +287,9 @@ def _objective(source: Path, data: dict) -> dict:
     from graspsim.experiments.spec import _parameters, _search
 
     obj = _mapping(source, data.get("objective"), "objective", _OBJECTIVE)
-    if "objects" not in obj:
-        raise SpecError(source, "objective.objects", "missing (the training objects)")
+    if "objects" not in obj and "household" not in obj:
+        raise SpecError(source, "objective.objects", "missing (the training objects, or a "
+                                                     "generated draw: objective.household)")
     if obj.get("plan", "search") != "search":
         raise SpecError(source, "objective.plan", "designs are judged by planned grasps: "
                                                   "only 'search' is allowed")
@@ -294,7 +299,10 @@ def _objective(source: Path, data: dict) -> dict:
         trial = _parameters(source, obj.get("trial"), "trial", sweep=False)
     except SpecError as exc:
         raise SpecError(source, f"objective.{exc.field}", str(exc).split(": ", 2)[-1]) from None
-    return {"objects": _objects(source, obj["objects"], "objective.objects"),
+    return {"objects": (_objects(source, obj["objects"], "objective.objects")
+                        if "objects" in obj else ()),
+            "training_household": (_household(source, obj["household"], "objective.household")
+                                   if "household" in obj else None),
             "grasp_types": _grasp_types(source, obj.get("grasp_types"), "objective.grasp_types"),
             "seeds": _int(source, obj.get("seeds", 2), "objective.seeds", 1, 1000),
             "search": search, "trial": trial,
@@ -313,22 +321,40 @@ def _heldout(source: Path, data: dict) -> dict:
     if "objects" in held:
         out["heldout_objects"] = _objects(source, held["objects"], "heldout.objects")
     if "household" in held:
-        from graspsim.scene.household import KINDS
-
-        hh = _mapping(source, held["household"], "heldout.household", _HOUSEHOLD)
-        kinds = hh.get("kinds", list(KINDS))
-        if not isinstance(kinds, list) or not kinds:
-            raise SpecError(source, "heldout.household.kinds", "expected a list of kinds")
-        for k, kind in enumerate(kinds):
-            if kind not in KINDS:
-                raise SpecError(source, f"heldout.household.kinds[{k}]",
-                                f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
-        out["household"] = {
-            "count": _int(source, hh.get("count", len(kinds)), "heldout.household.count", 1,
-                          500),
-            "seed": _int(source, hh.get("seed", 0), "heldout.household.seed", 0, 2**31),
-            "kinds": list(kinds)}
+        out["household"] = _household(source, held["household"], "heldout.household")
     return out
+
+
+def _household(source: Path, value, where: str) -> dict:
+    from graspsim.scene.household import KINDS
+
+    hh = _mapping(source, value, where, _HOUSEHOLD)
+    kinds = hh.get("kinds", list(KINDS))
+    if not isinstance(kinds, list) or not kinds:
+        raise SpecError(source, f"{where}.kinds", "expected a list of kinds")
+    for k, kind in enumerate(kinds):
+        if kind not in KINDS:
+            raise SpecError(source, f"{where}.kinds[{k}]",
+                            f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
+    return {"count": _int(source, hh.get("count", len(kinds)), f"{where}.count", 1, 500),
+            "seed": _int(source, hh.get("seed", 0), f"{where}.seed", 0, 2**31),
+            "kinds": list(kinds)}
+
+
+def _disjoint(source: Path, spec: DesignSpec) -> None:
+    """Refuse a study whose training objects include a held-out one."""
+    from graspsim.design.draws import shared_objects
+
+    named = sorted(set(spec.objects) & set(spec.heldout_objects))
+    if named:
+        raise SpecError(source, "heldout.objects", f"{', '.join(named)} also in "
+                        "objective.objects: training would see the held-out objects")
+    shared = shared_objects(spec.training_household, spec.household)
+    if shared:
+        pairs = ", ".join(f"{a} = {b}" for a, b in shared[:3])
+        raise SpecError(source, "objective.household",
+                        f"{len(shared)} of its objects are held-out ones ({pairs}): draw the "
+                        "training set with another seed than heldout.household")
 
 
 def _optimiser(source: Path, data: dict) -> dict:
@@ -377,9 +403,11 @@ def parse_design(data: dict, source: Path) -> DesignSpec:
     limits = {k: (None if cons.get(k) is None else
                   _number(source, cons[k], f"constraints.{k}", positive=True))
               for k in ("max_span", "max_mass")}
-    return DesignSpec(name=name.strip(), source=source, base=base, parameters=parameters,
+    spec = DesignSpec(name=name.strip(), source=source, base=base, parameters=parameters,
                       pose=pose, description=description, **limits, **_objective(source, data),
                       **_heldout(source, data), **_optimiser(source, data))
+    _disjoint(source, spec)
+    return spec
 
 
 def load_design(path: str | os.PathLike) -> DesignSpec:
