@@ -28,7 +28,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("graspsim", "tests", "models", "objects", "classifiers", "recordings",
-          "pyproject.toml")
+          "experiments", "designs", "pyproject.toml")
 #: seconds per test run of one mutation; a mutation that makes the code hang is caught by it
 RUN_TIMEOUT = 600
 
@@ -52,6 +52,7 @@ IMPORT_INFERENCE = ("tests/handimport/test_import_inference.py",)
 IMPORT_OFFSETS = ("tests/handimport/test_import_offsets.py",)
 DESIGN_TESTS = ("tests/design/test_study.py", "tests/design/test_build.py",
                 "tests/design/test_design_spec.py")
+DRAW_TESTS = ("tests/design/test_draws.py", "tests/design/test_objectsets.py")
 REPORT_TESTS = ("tests/experiments/test_report.py",)
 STORE_TESTS = ("tests/experiments/test_row_units.py", "tests/experiments/test_store_integrity.py",
                "tests/experiments/test_run.py", "tests/experiments/test_resume_grow.py")
@@ -612,8 +613,8 @@ MUTATIONS += (
       SEARCH_TESTS, "a hand that closes into the table is scored"),
     # -- hand-design study (issue 26) --------------------------------------------------------
     M("design-penalty-rewards", "graspsim/design/evaluate.py",
-      "    out.pruned = out.objects_run < len(spec.objects)\n    out.score = out.tally.rate - cost",
-      "    out.pruned = out.objects_run < len(spec.objects)\n    out.score = out.tally.rate + cost",
+      "    out.pruned = out.objects_run < len(objects)\n    out.score = out.tally.rate - cost",
+      "    out.pruned = out.objects_run < len(objects)\n    out.score = out.tally.rate + cost",
       DESIGN_TESTS, "a design's size penalty adds to its score"),
     M("design-self-collision-ignored", "graspsim/design/constraints.py",
       "        if pairs:\n", "        if not pairs:\n",
@@ -628,6 +629,23 @@ MUTATIONS += (
     M("design-sampler-seed-ignores-k", "graspsim/design/study.py",
       "SeedSequence([seed, k])", "SeedSequence([seed, 0])",
       DESIGN_TESTS, "every design of a study is proposed from the same sampler seed"),
+    M("design-draws-same-by-name", "graspsim/design/draws.py",
+      "    return obj.kind, tuple(sorted(", "    return obj.name, tuple(sorted(",
+      DRAW_TESTS, "a training object is never the held-out one it copies (names differ)"),
+    M("design-shared-draws-accepted", "graspsim/design/spec.py",
+      "    _disjoint(source, spec)\n    return spec\n", "    return spec\n",
+      DRAW_TESTS, "a spec whose training draw holds held-out objects is accepted"),
+    M("design-training-draw-dropped", "graspsim/design/objectsets.py",
+      'return (*spec.objects, *_generated(spec, spec.training_household, root, "training"))',
+      "return spec.objects",
+      DRAW_TESTS, "designs are trained on the named objects only, not the generated draw"),
+    M("design-training-draw-as-heldout", "graspsim/design/objectsets.py",
+      '_generated(spec, spec.training_household, root, "training")',
+      '_generated(spec, spec.training_household, root, "heldout")',
+      DRAW_TESTS, "the training draw is written (and named) as held-out objects"),
+    M("design-training-draw-not-hashed", "graspsim/design/spec.py",
+      '"training_household": self.training_household,', '"training_household": None,',
+      DRAW_TESTS, "a study of one training draw resumes as a study of another"),
 )
 
 
