@@ -168,7 +168,7 @@ def test_heldout_scoring_changes_without_a_new_search(tmp_path, finished_study):
     reference, _ = finished_study
     root = tmp_path / "study"
     shutil.copytree(reference, root)
-    held = TINY + ("heldout: {objects: [can_66], grasp_types: [cylindrical], seeds: 1, "
+    held = TINY + ("heldout: {objects: [bottle_60], grasp_types: [cylindrical], seeds: 1, "
                    "finalists: 1}\n")
     spec = load_design(write_spec(tmp_path, held))
     assert spec.hash == load_design(write_spec(tmp_path, TINY, "plain.yaml")).hash
