@@ -1,11 +1,10 @@
 # Hand-design search on the BH3 (issue 26): finger link lengths, finger spread, the thumb's
 # base pose and its lateral range, judged by planned precision grasps (chuck, lateral pinch:
-# the BH3's weak grasp types) on three shipped objects; the finalists also on 24 generated
-# held-out household objects (caps, small spheres, cards, keys), 3 seeds each: 72 trials a
-# hand. The first 8 objects are the earlier 8-object set (the generator draws them first); 8
-# objects were too few: the best design's +10 points there were +1 on these 24 (docs/
-# design-search.md). A seed only jitters the object by 2 mm and 2 deg, so objects, not seeds,
-# are what narrows the interval honestly.
+# the BH3's weak grasp types) on 12 generated training objects (caps, small spheres, cards,
+# keys in stands; a draw of their own, seed 2025) x 2 seeds; the finalists also on 24 generated
+# held-out objects of the same kinds (seed 2026; the spec refuses a training draw sharing one
+# of them), 3 seeds each: 72 trials a hand. A seed only jitters the object by 2 mm and 2 deg,
+# so objects, not seeds, are what narrows the interval honestly.
 #   graspsim design run designs/bh3_links.yaml -o design-bh3/ [--budget 24]
 #   graspsim design report design-bh3/ -o design-bh3-report/
 # Values are in hand.yaml's own units (the BH3 says units: deg); a scale parameter multiplies
