@@ -24,7 +24,8 @@ def register(subparsers) -> None:
         description="Scores the base hand, then designs until the budget, then the finalists "
                     "on the held-out objects. The study is an SQLite database in OUT: the "
                     "same command resumes it after an interruption (even kill -9).")
-    q.add_argument("spec", help="design spec YAML (see docs/design-search.md)")
+    q.add_argument("spec", help="design spec YAML, or a shipped one by name (designs/: "
+                                "bh3_links, sah_synergies; see docs/design-search.md)")
     q.add_argument("-o", "--output", required=True, metavar="DIR", help="study folder")
     q.add_argument("--budget", type=positive_int, help="designs in all (default: the spec's "
                                                        "optimiser.designs)")
@@ -40,7 +41,7 @@ def register(subparsers) -> None:
     q.set_defaults(func=_run)
 
     q = sub.add_parser("show", help="validate a design spec and list its parameters")
-    q.add_argument("spec", help="design spec YAML")
+    q.add_argument("spec", help="design spec YAML, or a shipped one by name (bh3_links)")
     q.add_argument("--json", action="store_true", help="print JSON only")
     q.set_defaults(func=_show)
 
