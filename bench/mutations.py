@@ -644,7 +644,8 @@ MUTATIONS += (
       '_generated(spec, spec.training_household, root, "heldout")',
       DRAW_TESTS, "the training draw is written (and named) as held-out objects"),
     M("design-training-draw-not-hashed", "graspsim/design/spec.py",
-      '"training_household": self.training_household,', '"training_household": None,',
+      'data["training_household"] = self.training_household',
+      'data["training_household"] = None',
       DRAW_TESTS, "a study of one training draw resumes as a study of another"),
 )
 

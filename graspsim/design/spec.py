@@ -119,10 +119,9 @@ class DesignSpec:
 
     def to_dict(self) -> dict:
         """The spec as plain JSON (what its hash covers)."""
-        return {"name": self.name, "base": self.base,
+        data = {"name": self.name, "base": self.base,
                 "parameters": [p.to_dict() for p in self.parameters],
-                "objects": list(self.objects), "training_household": self.training_household,
-                "seeds": self.seeds,
+                "objects": list(self.objects), "seeds": self.seeds,
                 "grasp_types": None if self.grasp_types is None else list(self.grasp_types),
                 "search": dict(sorted(self.search.items())),
                 "trial": dict(sorted(self.trial.items())),
@@ -134,6 +133,9 @@ class DesignSpec:
                                         else list(self.heldout_grasp_types)),
                 "finalists": self.finalists, "sampler": self.sampler, "seed": self.seed,
                 "prune_after": self.prune_after, "startup": self.startup}
+        if self.training_household is not None:  # without one, the hash is what it was before
+            data["training_household"] = self.training_household
+        return data
 
     @property
     def hash(self) -> str:

@@ -66,3 +66,5 @@ def test_the_training_draw_is_part_of_the_study_hash(tmp_path):
          a.replace("count: 2, seed: 5", "count: 4, seed: 5")])]
     assert len({s.hash for s in specs}) == 3
     assert len({s.heldout_key() for s in specs}) == 1
+    # a spec without a draw keeps the hash it had before draws existed (its studies resume)
+    assert "training_household" not in load_design(write_spec(tmp_path, TINY)).to_dict()
