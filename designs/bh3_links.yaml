@@ -1,17 +1,16 @@
 # Hand-design search on the BH3 (issue 26): finger link lengths, finger spread, the thumb's
 # base pose and its lateral range, judged by planned precision grasps (chuck, lateral pinch:
-# the BH3's weak grasp types) on three shipped objects; the finalists also on 24 generated
-# held-out household objects (caps, small spheres, cards, keys), 3 seeds each: 72 trials a
-# hand. The first 8 objects are the earlier 8-object set (the generator draws them first); 8
-# objects were too few: the best design's +10 points there were +1 on these 24 (docs/
-# design-search.md). A seed only jitters the object by 2 mm and 2 deg, so objects, not seeds,
-# are what narrows the interval honestly.
-#   graspsim design run experiments/design_bh3.yaml -o design-bh3/ [--budget 24]
+# the BH3's weak grasp types) on 12 generated training objects (caps, small spheres, cards,
+# keys in stands; a draw of their own, seed 2025) x 2 seeds; the finalists also on 24 generated
+# held-out objects of the same kinds (seed 2026; the spec refuses a training draw sharing one
+# of them), 3 seeds each: 72 trials a hand. A seed only jitters the object by 2 mm and 2 deg,
+# so objects, not seeds, are what narrows the interval honestly.
+#   graspsim design run designs/bh3_links.yaml -o design-bh3/ [--budget 24]
 #   graspsim design report design-bh3/ -o design-bh3-report/
 # Values are in hand.yaml's own units (the BH3 says units: deg); a scale parameter multiplies
 # every path's base value, so one number stretches a link together with its collision
 # capsule and fingertip point.
-name: design_bh3
+name: bh3_links
 description: BH3 link lengths, spread and thumb base for precision grasps
 base: bh3
 parameters:
@@ -57,7 +56,11 @@ constraints:
   max_span: 0.30          # m
   max_mass: 1.0           # kg
 objective:
-  objects: [pen_cap, card, sphere_25]
+  # 12 generated objects of the held-out kinds, a draw of their own (seed 2025; the spec
+  # refuses a draw that shares an object with the held-out one): 24 trials a design, where
+  # pen_cap, card and sphere_25 (6 trials) let 6 of 24 designs score 100 % (docs/
+  # design-search.md)
+  household: {count: 12, seed: 2025, kinds: [pen_cap, small_sphere, card, key]}
   grasp_types: suited
   seeds: 2
   search: {budget: 192}
@@ -70,5 +73,6 @@ optimiser:
   sampler: tpe
   seed: 0
   designs: 24
-  prune_after: 2          # a design below the median after 2 of the 3 objects stops there
+  prune_after: 4          # a design below the median after 4 of the 8 objects (one of each
+                          # kind) stops there
   startup: 5
