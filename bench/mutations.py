@@ -382,6 +382,7 @@ MUTATIONS: tuple[Mutation, ...] = (
 
 # -- the second physics engine (issue 24; appended as one block) ---------------------------
 ENGINE_TESTS = ("tests/sim/test_engines.py",)
+FRICTION_LAW_TESTS = ("tests/sim/test_pinch_rig.py",)
 MUTATIONS += (
     M("mujoco-no-velocity-limit", "graspsim/sim/mujoco_world.py",
       "d.qvel[self._rotor_v] = np.clip(self._drive_gain * error, -self._drive_vmax,\n"
@@ -412,6 +413,18 @@ MUTATIONS += (
     M("mujoco-pads-not-soft", "graspsim/sim/mujoco_world.py",
       'pad = s.hand_spinning_friction if name.startswith("pad__") else 0.0', "pad = 0.0",
       ENGINE_TESTS, "the finger pads lose their torsional (soft-finger) friction in MuJoCo"),
+    M("mujoco-friction-creeps", "graspsim/sim/engine_protocol.yaml",
+      "noslip_iterations: 10", "noslip_iterations: 0", FRICTION_LAW_TESTS,
+      "MuJoCo's soft friction creeps under load: a twist slips at 0.37 of pybullet's limit"),
+    M("mujoco-shared-friction-budget", "graspsim/sim/engine_protocol.yaml",
+      "friction_law: cylinder", "friction_law: ellipsoid", FRICTION_LAW_TESTS,
+      "MuJoCo's elliptic cone shares one budget between sliding and torsion (pybullet: apart)"),
+    M("mujoco-cylinder-blind-to-torsion", "graspsim/sim/mujoco_world.py",
+      "v = abs(force[a + 3])", "v = abs(force[a + 2])", FRICTION_LAW_TESTS,
+      "the friction law reads a sliding row as the torsion it scales the cone for"),
+    M("mujoco-friction-scale-not-restored", "graspsim/sim/mujoco_world.py",
+      "            self._friction_law.restore(self.model, law)", "            pass",
+      ENGINE_TESTS, "a restored MuJoCo state keeps the friction scales of the step before"),
     M("runner-ignores-engine", "graspsim/sim/request.py",
       "world = open_world(request.engine, self.settings)",
       'world = open_world("pybullet", self.settings)',

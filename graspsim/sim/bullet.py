@@ -209,9 +209,11 @@ def render_view(client: int, eye, target, up, size: int, fov_deg: float,
 
 
 def pinch_slip_load(rig, load: str, rate: float, max_time: float, spin: float,
-                    slide: float) -> float:
+                    slide: float, hold: float = 0.0) -> float:
     """Run the two-pad pinch rig of graspsim/sim/pinch_rig.py (``rig``: its PinchRig) in a new
-    client; the ramped load at which the plate slips (``inf``: it never does)."""
+    client; the ramped load at which the plate slips (``inf``: it never does). ``hold``: a
+    constant load of the other kind (N m under a force ramp, N under a torque ramp) held on
+    the plate from the start of the ramp."""
     cid = connect_direct()
     p, kw = pybullet, {"physicsClientId": cid}
     try:
@@ -245,11 +247,12 @@ def pinch_slip_load(rig, load: str, rate: float, max_time: float, spin: float,
         steps = int(round(max_time / rig.timestep))
         for k in range(1, steps + 1):
             value = rate * k * rig.timestep
+            torque, force = (value, hold) if load == "torque" else (hold, value)
             pos = p.getBasePositionAndOrientation(plate, **kw)[0]
-            if load == "torque":
-                p.applyExternalTorque(plate, -1, [value, 0, 0], p.WORLD_FRAME, **kw)
-            else:
-                p.applyExternalForce(plate, -1, [0, value, 0], pos, p.WORLD_FRAME, **kw)
+            if torque:
+                p.applyExternalTorque(plate, -1, [torque, 0, 0], p.WORLD_FRAME, **kw)
+            if force:
+                p.applyExternalForce(plate, -1, [0, force, 0], pos, p.WORLD_FRAME, **kw)
             p.stepSimulation(**kw)
             lin, ang = p.getBaseVelocity(plate, **kw)
             if load == "torque" and abs(ang[0]) > spin:

@@ -13,7 +13,10 @@ motor_gain: 24.0
 
 pybullet:
   solver: sequential impulse (btMultiBody), numSolverIterations = PhysicsSettings.solver_iterations
-  friction_cone: pyramid (pybullet's only cone)
+  # measured on the pinch rig (graspsim/sim/pinch_rig.py): a tangential load slips at mu N
+  # along an axis and at 45 deg alike (a disc, not a pyramid), and a twist at gamma N whatever
+  # tangential load the contact carries (up to 0.9 mu N measured)
+  friction_cone: sliding within mu N (a disc), torsion within gamma N, bounded apart
   lateral_friction: mu_hand * mu_object (pybullet multiplies the two bodies' coefficients)
   torsional_friction: pad * mu_object + spinning_object * mu_pad on the finger pads (tip links)
   rolling_friction: the object's rolling coefficient
@@ -31,8 +34,30 @@ mujoco:
   # implicitfast: velocity-dependent forces integrated implicitly (the drives themselves are
   # constraints, solved implicitly by any integrator)
   integrator: implicitfast
-  # 0: noslip post-processing costs a second solve per step; measured not needed for holding
-  noslip_iterations: 0
+  # The friction law, matched to pybullet's on the two-pad pinch rig of
+  # graspsim/sim/pinch_rig.py (5 N, mu 0.8, gamma 2 mm; tests/sim/test_pinch_rig.py), as the
+  # load at slip over pybullet's limit (2 mu N across, 2 gamma N twist):
+  #                          twist  across  twist with 0.5 / 0.9 of 2 mu N held across
+  #   pybullet               1.01   1.01    1.01 / 1.01  (sliding and torsion bounded apart)
+  #   elliptic, no no-slip   0.37   1.01    0.40 / none in 4 s (friction creeps)
+  #   pyramidal, no no-slip  0.22   0.85    0.23 / 0.02  (0.65 across at 45 deg)
+  #   elliptic + no-slip     1.01   1.02    0.88 / 0.45  (one budget: sqrt(1 - 0.5^2))
+  #   + friction_law         1.01   1.02    1.01 / 1.01
+  # The no-slip pass (a second, friction-only solve each step) makes a contact stick until
+  # its load reaches the cone, as pybullet's does. Without it MuJoCo's soft friction creeps
+  # under any load (its rows only damp velocity): on experiments/hands.yaml the BH3 card
+  # lateral pinch held 3/10 and the SAH can_66 cylindrical 0/10 in MuJoCo (pybullet: 10/10
+  # and 7/10): their objects had crept, not slipped; with the pass 10/10 and 10/10. Three
+  # iterations measured the same on the rig, 30 no better; the pass costs little.
+  noslip_iterations: 10
+  # cylinder: pybullet's law (sliding within mu N and torsion within gamma N, apart) on
+  # MuJoCo's elliptic cone, which shares one budget between them: before each step a pair's
+  # sliding and torsional coefficients are scaled by |(u, v)| / max(u, v) (1 to sqrt 2), u
+  # and v the fractions of mu N and gamma N its contact used in the last step, so that the
+  # ellipsoid reaches the cylinder along the load (pure sliding or twist: MuJoCo's own cone).
+  # (ellipsoid: MuJoCo's cone as it is.) The pyramidal cone cannot be matched by a scale: it
+  # bounds |f1|/mu + |f2|/mu + |tau|/gamma, narrower than the disc along the diagonals.
+  friction_law: cylinder
   # condim 4: sliding friction plus torsional (soft-finger) friction, no rolling; hand-object
   # and object-table contacts are explicit pairs carrying pybullet's friction combination
   condim: 4

@@ -11,7 +11,10 @@ drive aiming at ``ratio * leader target + offset``, as in PyBullet (which ignore
 ``<mimic>``). The object is built from its spec: primitives natively, meshes as the
 convex parts PyBullet collides with. Hand-object and object-table contacts are explicit pairs
 carrying PyBullet's friction combination (torsional friction on the pads,
-condim 4); every value and its reason stand in graspsim/sim/engine_protocol.yaml.
+condim 4), and PyBullet's friction law: a no-slip pass so that contacts stick instead of
+creeping, and ``FrictionCylinder``, which bounds sliding and torsion apart as PyBullet does on
+MuJoCo's elliptic cone. ``pinch_slip_load`` runs the two-pad pinch rig with the same contact
+settings. Every value and its reason stand in graspsim/sim/engine_protocol.yaml.
 """
 
 from __future__ import annotations
@@ -36,11 +39,12 @@ except ImportError as exc:  # pragma: no cover - the extra is missing
     raise MissingExtraError("the MuJoCo engine needs the mujoco extra: "
                             "pip install 'graspsim[mujoco]'") from exc
 
-__all__ = ["MujocoWorld", "protocol"]
+__all__ = ["MujocoWorld", "pinch_slip_load", "protocol"]
 
 # collision filter bits: the hand meets the table by default; hand-object and
 # object-table contacts are explicit pairs (their friction is pybullet's combination)
 _HAND, _TABLE, _OBJECT = 2, 4, 8
+_SQRT2 = math.sqrt(2.0)
 #: the palm's slides (along the palm link's own axes)
 _PALM_SLIDES = (("palm_x", (1, 0, 0)), ("palm_y", (0, 1, 0)), ("palm_z", (0, 0, 1)))
 
@@ -91,6 +95,162 @@ def _hand_spec(hand) -> mujoco.MjSpec:
         raise SimulationError(f"{hand.urdf_path}: MuJoCo cannot read it: {exc}") from exc
 
 
+def _set_options(opt, cfg: dict, timestep: float, iterations: int, gravity: float) -> None:
+    """The protocol's solver, friction cone, no-slip pass and integrator on an MjSpec option."""
+    opt.timestep = timestep
+    opt.iterations = iterations
+    opt.ls_iterations = int(cfg["ls_iterations"])
+    opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{cfg['cone'].upper()}")
+    opt.impratio = float(cfg["impratio"])
+    opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{cfg['integrator'].upper()}")
+    opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{cfg['solver'].upper()}")
+    opt.noslip_iterations = int(cfg["noslip_iterations"])
+    opt.gravity = (0.0, 0.0, -gravity)
+
+
+def _contact_pair(spec, name: str, geom1: str, geom2: str, cfg: dict):
+    """An explicit contact pair with the protocol's dimension and softness."""
+    pair = spec.add_pair(name=name, geomname1=geom1, geomname2=geom2, condim=int(cfg["condim"]))
+    pair.solref = tuple(cfg["contact_solref"])
+    pair.solimp = tuple(cfg["contact_solimp"])
+    return pair
+
+
+class FrictionCylinder:
+    """pybullet's friction law on MuJoCo's elliptic cone: sliding bounded by mu N and torsion
+    by gamma N apart (a cylinder), where one ellipsoid shares a single budget.
+
+    For each step the sliding and torsional coefficients of every pair with torsional
+    friction are scaled by ``k = |(u, v)| / max(u, v)`` (1 to sqrt 2), u and v being the
+    fractions of mu N and gamma N its contact used in the last step: the ellipsoid then reaches
+    the cylinder's surface along the load's direction (pure sliding or pure torsion: k = 1,
+    MuJoCo's own cone). A pair with several contacts takes the largest k.
+    """
+
+    def __init__(self, model):
+        self.rebase(model)
+
+    def rebase(self, model) -> None:
+        """Take the model's pair frictions as the unscaled coefficients."""
+        self.base = model.pair_friction.copy()
+        self.pair_of: dict[tuple[int, int], int] = {}
+        for p in np.flatnonzero((self.base[:, 0] > 0) & (self.base[:, 2] > 0)
+                                & (model.pair_dim >= 4)):
+            g1, g2 = int(model.pair_geom1[p]), int(model.pair_geom2[p])
+            self.pair_of[g1, g2] = self.pair_of[g2, g1] = int(p)
+        self.inv_mu = [1.0 / v if v > 0 else 0.0 for v in self.base[:, 0].tolist()]
+        self.inv_gamma = [1.0 / v if v > 0 else 0.0 for v in self.base[:, 2].tolist()]
+        self.scaled: dict[int, float] = {}
+
+    def save(self) -> dict[int, float]:
+        """The pairs' scale factors now (part of the physics state: they shape the next step)."""
+        return dict(self.scaled)
+
+    def restore(self, model, saved: dict[int, float]) -> None:
+        """Put back the scale factors ``save`` returned, on the current coefficients."""
+        model.pair_friction[:] = self.base
+        for p, k in saved.items():
+            model.pair_friction[p, :3] = self.base[p, :3] * k
+        self.scaled = dict(saved)
+
+    def update(self, model, data) -> None:
+        """After a step: scale the pair frictions of the next one by this step's use of sliding
+        and torsion (so that a saved state holds the cone its next step will use)."""
+        # plain Python: a hand holds a few to a few tens of contacts, and numpy's per-call
+        # cost on such short arrays was as long as the MuJoCo step itself
+        n = data.ncon
+        k_of: dict[int, float] = {}
+        if n:
+            con = data.contact
+            pairs = [self.pair_of.get(g) for g in zip(con.geom1[:n].tolist(),
+                                                      con.geom2[:n].tolist(), strict=True)]
+            if any(p is not None for p in pairs):
+                force = data.efc_force.tolist()
+                for p, a in zip(pairs, con.efc_address[:n].tolist(), strict=True):
+                    if p is None or a < 0:
+                        continue
+                    u = math.hypot(force[a + 1], force[a + 2]) * self.inv_mu[p]
+                    v = abs(force[a + 3]) * self.inv_gamma[p]
+                    top = max(u, v)
+                    if top > 0.0:
+                        k = min(math.hypot(u, v) / top, _SQRT2)
+                        if k > k_of.get(p, 1.0):
+                            k_of[p] = k
+        friction, base, last = model.pair_friction, self.base, self.scaled
+        for p in last.keys() - k_of.keys():
+            friction[p, :3] = base[p, :3]
+        for p, k in k_of.items():
+            if abs(k - last.get(p, 1.0)) > 1e-6:  # unchanged: nothing to write
+                friction[p, :3] = base[p, :3] * k
+        self.scaled = k_of
+
+
+def _cylinder(model, cfg: dict) -> FrictionCylinder | None:
+    """The protocol's friction law: a FrictionCylinder, or None for MuJoCo's own ellipsoid."""
+    law = cfg["friction_law"]
+    if law not in ("cylinder", "ellipsoid"):
+        raise SimulationError(f"engine_protocol.yaml: friction_law {law!r} is not "
+                              f"'cylinder' or 'ellipsoid'")
+    return FrictionCylinder(model) if law == "cylinder" else None
+
+
+def pinch_slip_load(rig, load: str, rate: float, max_time: float, spin: float, slide: float,
+                    hold: float = 0.0) -> float:
+    """The two-pad pinch rig of graspsim/sim/pinch_rig.py (``rig``: its PinchRig) in MuJoCo,
+    with the world's contact protocol; the ramped load at which the plate slips (``inf``: it
+    never does). ``hold``: a constant load of the other kind (N m under a force ramp, N under
+    a torque ramp) held on the plate from the start of the ramp."""
+    cfg = protocol()["mujoco"]
+    spec = mujoco.MjSpec()
+    _set_options(spec.option, cfg, rig.timestep, rig.solver_iterations, 0.0)
+    half, r = rig.plate_size[0] / 2.0, rig.pad_radius
+    sphere = mujoco.mjtGeom.mjGEOM_SPHERE
+    spec.worldbody.add_geom(name="pad_a", type=sphere, size=(r, 0, 0), pos=(-half - r, 0, 0),
+                            contype=0, conaffinity=0)
+    plate = spec.worldbody.add_body(name="plate")
+    plate.add_freejoint(name="plate")
+    plate.add_geom(name="plate", type=mujoco.mjtGeom.mjGEOM_BOX, contype=0, conaffinity=0,
+                   size=tuple(v / 2.0 for v in rig.plate_size), mass=rig.plate_mass)
+    slider = spec.worldbody.add_body(name="slider", pos=(half + r, 0, 0))
+    slider.add_joint(name="slider", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=(-1, 0, 0))
+    slider.add_geom(name="pad_b", type=sphere, size=(r, 0, 0), mass=0.05, contype=0,
+                    conaffinity=0)
+    mu = rig.pad_friction * rig.plate_friction
+    gamma = pad_torsional_friction(rig.pad_spinning, rig.pad_friction, rig.plate_spinning,
+                                   rig.plate_friction)
+    for pad in ("pad_a", "pad_b"):
+        _contact_pair(spec, pad, pad, "plate", cfg).friction = _pair_friction(mu, gamma, 0.0)
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    law = _cylinder(m, cfg)
+    press = m.joint("slider").dofadr[0]
+    free, body = m.joint("plate").dofadr[0], m.body("plate").id
+    for _ in range(240):  # press (a constant force of normal_force) and settle
+        d.qfrc_applied[press] = rig.normal_force
+        mujoco.mj_step(m, d)
+        if law is not None:
+            law.update(m, d)
+    d.qvel[free:free + 6] = 0.0
+    for k in range(1, int(round(max_time / rig.timestep)) + 1):
+        value = rate * k * rig.timestep
+        torque, force = (value, hold) if load == "torque" else (hold, value)
+        d.xfrc_applied[body] = (0.0, force, 0.0, torque, 0.0, 0.0)
+        mujoco.mj_step(m, d)
+        if law is not None:
+            law.update(m, d)
+        lin, ang = d.qvel[free:free + 3], d.qvel[free + 3:free + 6]
+        if load == "torque" and abs(ang[0]) > spin:
+            return value
+        if load == "force" and float(np.linalg.norm(lin)) > slide:
+            return value
+    return float("inf")
+
+
+def _pair_friction(mu: float, torsional: float, rolling: float) -> tuple[float, ...]:
+    """A contact pair's five coefficients: sliding twice, torsional, rolling twice."""
+    return (mu, mu, torsional, rolling, rolling)
+
+
 class MujocoWorld:
     """One MuJoCo model and data with a table plane at z = 0, a hand and an object.
 
@@ -137,16 +297,7 @@ class MujocoWorld:
         """Compile the spec of the table, hand and object loaded so far (state starts anew)."""
         cfg, s = protocol()["mujoco"], self.settings
         spec = _hand_spec(self.hand) if self.hand is not None else mujoco.MjSpec()
-        opt = spec.option
-        opt.timestep = s.timestep
-        opt.iterations = s.solver_iterations
-        opt.ls_iterations = int(cfg["ls_iterations"])
-        opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{cfg['cone'].upper()}")
-        opt.impratio = float(cfg["impratio"])
-        opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{cfg['integrator'].upper()}")
-        opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{cfg['solver'].upper()}")
-        opt.noslip_iterations = int(cfg["noslip_iterations"])
-        opt.gravity = (0.0, 0.0, -s.gravity)
+        _set_options(spec.option, cfg, s.timestep, s.solver_iterations, s.gravity)
         table = spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_PLANE,
                                         size=(0, 0, 1), contype=_TABLE, conaffinity=_HAND)
         table.friction = (protocol()["table_friction"], 0.0, 0.0)
@@ -161,6 +312,7 @@ class MujocoWorld:
             where = self.hand.urdf_path if self.hand is not None else "the MuJoCo world"
             raise SimulationError(f"{where}: MuJoCo cannot compile it: {exc}") from exc
         self.data = mujoco.MjData(self.model)
+        self._friction_law = _cylinder(self.model, cfg)
         self._index_model()
         self.set_gravity(self._gravity_on)
 
@@ -243,10 +395,7 @@ class MujocoWorld:
         pads = {f.tip_link for f in self.hand.fingers} if self.hand is not None else set()
         hand_geoms = [g for g in spec.geoms if g.parent.name not in ("world", "object")]
         for k in range(len(obj.collision)):
-            table = spec.add_pair(name=f"table__object_{k}", geomname1="table",
-                                  geomname2=f"object_{k}", condim=int(cfg["condim"]))
-            table.solref = tuple(cfg["contact_solref"])
-            table.solimp = tuple(cfg["contact_solimp"])
+            _contact_pair(spec, f"table__object_{k}", "table", f"object_{k}", cfg)
             for h, g in enumerate(hand_geoms):
                 if not g.name:
                     g.name = f"hand_geom_{h}"
@@ -365,7 +514,9 @@ class MujocoWorld:
                 pad = s.hand_spinning_friction if name.startswith("pad__") else 0.0
                 mu, spin = mu_hand * lateral, pad_torsional_friction(pad, mu_hand, spinning,
                                                                      lateral)
-            m.pair_friction[p] = (mu, mu, spin, rolling, rolling)
+            m.pair_friction[p] = _pair_friction(mu, spin, rolling)
+        if self._friction_law is not None:
+            self._friction_law.rebase(m)
 
     # ------------------------------------------------------------------ state
     def _invalidate(self) -> None:
@@ -380,17 +531,21 @@ class MujocoWorld:
         self.set_gravity(True)
 
     def save(self) -> Snapshot:
-        """Save the physics state with the current targets."""
+        """Save the physics state (with the friction law's scaled pair frictions) and the
+        current targets."""
         spec = mujoco.mjtState.mjSTATE_INTEGRATION
         state = np.empty(mujoco.mj_stateSize(self.model, spec))
         mujoco.mj_getState(self.model, self.data, state, spec)
-        return Snapshot(state, self._joint_targets.copy(), self._joint_forces.copy(),
+        law = self._friction_law.save() if self._friction_law is not None else None
+        return Snapshot((state, law), self._joint_targets.copy(), self._joint_forces.copy(),
                         (self._palm_target[0].copy(), self._palm_target[1].copy()))
 
     def restore(self, snap: Snapshot) -> None:
         """Restore a snapshot and its motor and palm targets."""
-        mujoco.mj_setState(self.model, self.data, snap.state,
-                           mujoco.mjtState.mjSTATE_INTEGRATION)
+        state, law = snap.state
+        mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        if law is not None and self._friction_law is not None:
+            self._friction_law.restore(self.model, law)
         self.set_joint_targets(snap.joint_targets, forces=snap.joint_forces)
         self.set_palm_target(*snap.palm_target)
         mujoco.mj_forward(self.model, self.data)
@@ -485,6 +640,8 @@ class MujocoWorld:
             d.qvel[self._rotor_v] = np.clip(self._drive_gain * error, -self._drive_vmax,
                                             self._drive_vmax)
             mujoco.mj_step(m, d)
+            if self._friction_law is not None:  # the cone of the next step
+                self._friction_law.update(m, d)
         if self.object_id is not None:
             d.xfrc_applied[self.object_id, :3] = 0.0
         mujoco.mj_kinematics(m, d)

@@ -1,4 +1,5 @@
-"""A two-pad pinch rig that measures what a soft-finger contact holds (no hand, no table).
+"""A two-pad pinch rig that measures what a soft-finger contact holds (no hand, no table), in
+either engine (the MuJoCo rig uses the contact protocol of the MuJoCo world).
 
 Pad A is a fixed sphere; pad B is a sphere on a prismatic slider pressed toward A by a
 velocity motor whose force is capped at ``normal_force``, so at rest the plate between them
@@ -17,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from graspsim.sim.bullet import pinch_slip_load
+from graspsim.sim.engine import DEFAULT_ENGINE, check_engine
 
 
 def combined_lateral(mu_a: float, mu_b: float) -> float:
@@ -45,8 +47,11 @@ class PinchRig:
     solver_iterations: int = 50
 
     def slip_load(self, load: str, rate: float, max_time: float = 4.0,
-                  slip_speed: float | None = None) -> float:
-        """Ramp a ``torque`` (N m/s) about the pinch axis or a ``force`` (N/s) across it.
+                  slip_speed: float | None = None, hold: float = 0.0,
+                  engine: str = DEFAULT_ENGINE) -> float:
+        """Ramp a ``torque`` (N m/s) about the pinch axis or a ``force`` (N/s) across it, in
+        the named engine, optionally holding a constant load of the other kind (``hold``: N
+        under a torque ramp, N m under a force ramp) from the start.
 
         Returns the load at which the plate starts to move (angular speed above 0.5 rad/s,
         or linear speed above 0.02 m/s); ``inf`` if it never slips within ``max_time``.
@@ -55,7 +60,11 @@ class PinchRig:
             raise ValueError(f"load must be 'torque' or 'force', got {load!r}")
         spin = 0.5 if slip_speed is None else slip_speed
         slide = 0.02 if slip_speed is None else slip_speed
-        return pinch_slip_load(self, load, rate, max_time, spin, slide)
+        if check_engine(engine) == "mujoco":
+            from graspsim.sim.mujoco_world import pinch_slip_load as mujoco_slip_load
+
+            return mujoco_slip_load(self, load, rate, max_time, spin, slide, hold)
+        return pinch_slip_load(self, load, rate, max_time, spin, slide, hold)
 
     def torsion_limit(self) -> float:
         """Soft-finger limit (N m): two contacts of combined torsional friction times N."""

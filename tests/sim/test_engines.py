@@ -269,3 +269,20 @@ def test_mujoco_friction_override_reaches_the_contact_pairs(worlds):
     assert pads and links
     assert np.all(w.model.pair_friction[pads, 2] > w.model.pair_friction[links, 2].max())
     w.set_object_friction(base)
+
+
+def test_mujoco_save_restore_in_a_loaded_grasp_returns_to_the_same_state():
+    """Mid-grasp, under a load that works the contacts' friction, a restored state steps as the
+    saved one did: the friction law's pair scales are part of the state."""
+    with TrialRunner() as runner:
+        request = _request("sah", "can_66", "cylindrical", seed=1)
+        assert runner.run(request).success
+        w = runner.world(request)
+        push = np.array([0.0, 3.0, -2.0])
+        w.step(10, object_force=push)
+        snap = w.save()
+        w.step(30, object_force=push)
+        after = w.object_matrix()
+        w.restore(snap)
+        w.step(30, object_force=push)
+        np.testing.assert_array_equal(w.object_matrix(), after)
