@@ -385,9 +385,8 @@ ENGINE_TESTS = ("tests/sim/test_engines.py",)
 FRICTION_LAW_TESTS = ("tests/sim/test_pinch_rig.py",)
 MUTATIONS += (
     M("mujoco-no-velocity-limit", "graspsim/sim/mujoco_world.py",
-      "d.qvel[self._rotor_v] = np.clip(self._drive_gain * error, -self._drive_vmax,\n"
-      "                                            self._drive_vmax)",
-      "d.qvel[self._rotor_v] = self._drive_gain * error",
+      "d.qvel[self._rotor_v] = np.minimum(np.maximum(speed, -vmax), vmax)",
+      "d.qvel[self._rotor_v] = speed",
       ENGINE_TESTS, "MuJoCo drives no longer cap a joint's speed at its velocity limit"),
     M("mujoco-palm-at-joint-rate", "graspsim/sim/mujoco_world.py",
       'np.full(3, float(cfg["palm_rate"]))', 'np.full(3, float(protocol()["motor_gain"]))',
@@ -420,7 +419,7 @@ MUTATIONS += (
       "friction_law: cylinder", "friction_law: ellipsoid", FRICTION_LAW_TESTS,
       "MuJoCo's elliptic cone shares one budget between sliding and torsion (pybullet: apart)"),
     M("mujoco-cylinder-blind-to-torsion", "graspsim/sim/mujoco_world.py",
-      "v = abs(force[a + 3])", "v = abs(force[a + 2])", FRICTION_LAW_TESTS,
+      "v = abs(torque)", "v = abs(f2)", FRICTION_LAW_TESTS,
       "the friction law reads a sliding row as the torsion it scales the cone for"),
     M("mujoco-friction-scale-not-restored", "graspsim/sim/mujoco_world.py",
       "            self._friction_law.restore(self.model, law)", "            pass",

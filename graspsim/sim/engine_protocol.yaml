@@ -58,6 +58,10 @@ mujoco:
   # (ellipsoid: MuJoCo's cone as it is.) The pyramidal cone cannot be matched by a scale: it
   # bounds |f1|/mu + |f2|/mu + |tau|/gamma, narrower than the disc along the diagonals.
   friction_law: cylinder
+  # steps between the law's updates (the scales hold in between): the update is Python over
+  # the pad contacts, and every step it cost 30 % of MuJoCo's step rate (SAH trials; every
+  # 4th step: 10 %); on the rig every 4th step matches as every step does (within 3 %)
+  friction_law_every: 4
   # condim 4: sliding friction plus torsional (soft-finger) friction, no rolling; hand-object
   # and object-table contacts are explicit pairs carrying pybullet's friction combination
   condim: 4

@@ -45,6 +45,9 @@ __all__ = ["MujocoWorld", "pinch_slip_load", "protocol"]
 # object-table contacts are explicit pairs (their friction is pybullet's combination)
 _HAND, _TABLE, _OBJECT = 2, 4, 8
 _SQRT2 = math.sqrt(2.0)
+#: FrictionCylinder rewrites a pair's cone only when its scale moves by more than this (the
+#: law holds to 1 %; rewriting every pair every step cost a third of the step rate)
+_SCALE_STEP = 0.01
 #: the palm's slides (along the palm link's own axes)
 _PALM_SLIDES = (("palm_x", (1, 0, 0)), ("palm_y", (0, 1, 0)), ("palm_z", (0, 0, 1)))
 
@@ -122,24 +125,28 @@ class FrictionCylinder:
 
     For each step the sliding and torsional coefficients of every pair with torsional
     friction are scaled by ``k = |(u, v)| / max(u, v)`` (1 to sqrt 2), u and v being the
-    fractions of mu N and gamma N its contact used in the last step: the ellipsoid then reaches
+    fractions of mu N and gamma N its contact used at the last update: the ellipsoid reaches
     the cylinder's surface along the load's direction (pure sliding or pure torsion: k = 1,
-    MuJoCo's own cone). A pair with several contacts takes the largest k.
+    MuJoCo's own cone). A pair with several contacts takes the largest k; ``every``: steps
+    between updates (the scales hold in between).
     """
 
-    def __init__(self, model):
+    def __init__(self, model, every: int = 1):
+        self.every = max(1, int(every))  # steps between updates
         self.rebase(model)
 
     def rebase(self, model) -> None:
         """Take the model's pair frictions as the unscaled coefficients."""
         self.base = model.pair_friction.copy()
-        self.pair_of: dict[tuple[int, int], int] = {}
+        n = model.ngeom
+        self.pair_of = np.full(n * n, -1, dtype=int)  # geom1 * ngeom + geom2 -> pair
         for p in np.flatnonzero((self.base[:, 0] > 0) & (self.base[:, 2] > 0)
                                 & (model.pair_dim >= 4)):
             g1, g2 = int(model.pair_geom1[p]), int(model.pair_geom2[p])
-            self.pair_of[g1, g2] = self.pair_of[g2, g1] = int(p)
+            self.pair_of[g1 * n + g2] = self.pair_of[g2 * n + g1] = p
         self.inv_mu = [1.0 / v if v > 0 else 0.0 for v in self.base[:, 0].tolist()]
         self.inv_gamma = [1.0 / v if v > 0 else 0.0 for v in self.base[:, 2].tolist()]
+        self.base_rows = [tuple(row) for row in self.base[:, :3].tolist()]
         self.scaled: dict[int, float] = {}
 
     def save(self) -> dict[int, float]:
@@ -156,33 +163,39 @@ class FrictionCylinder:
     def update(self, model, data) -> None:
         """After a step: scale the pair frictions of the next one by this step's use of sliding
         and torsion (so that a saved state holds the cone its next step will use)."""
-        # plain Python: a hand holds a few to a few tens of contacts, and numpy's per-call
-        # cost on such short arrays was as long as the MuJoCo step itself
+        # the contacts of torsional pairs picked out in numpy, the few of them in plain
+        # Python (numpy's per-call cost on such short arrays outweighs the arithmetic)
         n = data.ncon
         k_of: dict[int, float] = {}
         if n:
             con = data.contact
-            pairs = [self.pair_of.get(g) for g in zip(con.geom1[:n].tolist(),
-                                                      con.geom2[:n].tolist(), strict=True)]
-            if any(p is not None for p in pairs):
-                force = data.efc_force.tolist()
-                for p, a in zip(pairs, con.efc_address[:n].tolist(), strict=True):
-                    if p is None or a < 0:
+            pair = self.pair_of[con.geom1[:n] * model.ngeom + con.geom2[:n]]
+            mine = np.flatnonzero(pair >= 0)
+            if mine.size:
+                force = data.efc_force
+                for p, a in zip(pair[mine].tolist(), con.efc_address[mine].tolist(),
+                                strict=True):
+                    if a < 0:
                         continue
-                    u = math.hypot(force[a + 1], force[a + 2]) * self.inv_mu[p]
-                    v = abs(force[a + 3]) * self.inv_gamma[p]
+                    f1, f2, torque = force[a + 1:a + 4].tolist()
+                    u = math.hypot(f1, f2) * self.inv_mu[p]
+                    v = abs(torque) * self.inv_gamma[p]
                     top = max(u, v)
                     if top > 0.0:
                         k = min(math.hypot(u, v) / top, _SQRT2)
                         if k > k_of.get(p, 1.0):
                             k_of[p] = k
-        friction, base, last = model.pair_friction, self.base, self.scaled
+        friction, base, last = model.pair_friction, self.base_rows, self.scaled
         for p in last.keys() - k_of.keys():
-            friction[p, :3] = base[p, :3]
-        for p, k in k_of.items():
-            if abs(k - last.get(p, 1.0)) > 1e-6:  # unchanged: nothing to write
-                friction[p, :3] = base[p, :3] * k
-        self.scaled = k_of
+            friction[p, :3] = base[p]
+        for p in list(k_of):
+            k, was = k_of[p], last.get(p, 1.0)
+            if abs(k - was) <= _SCALE_STEP:  # within the step: the cone in force stays
+                k_of[p] = was
+                continue
+            mu, mu2, gamma = base[p]
+            friction[p, :3] = (mu * k, mu2 * k, gamma * k)
+        self.scaled = {p: k for p, k in k_of.items() if k != 1.0}
 
 
 def _cylinder(model, cfg: dict) -> FrictionCylinder | None:
@@ -191,7 +204,7 @@ def _cylinder(model, cfg: dict) -> FrictionCylinder | None:
     if law not in ("cylinder", "ellipsoid"):
         raise SimulationError(f"engine_protocol.yaml: friction_law {law!r} is not "
                               f"'cylinder' or 'ellipsoid'")
-    return FrictionCylinder(model) if law == "cylinder" else None
+    return FrictionCylinder(model, cfg["friction_law_every"]) if law == "cylinder" else None
 
 
 def pinch_slip_load(rig, load: str, rate: float, max_time: float, spin: float, slide: float,
@@ -236,7 +249,7 @@ def pinch_slip_load(rig, load: str, rate: float, max_time: float, spin: float, s
         torque, force = (value, hold) if load == "torque" else (hold, value)
         d.xfrc_applied[body] = (0.0, force, 0.0, torque, 0.0, 0.0)
         mujoco.mj_step(m, d)
-        if law is not None:
+        if law is not None and k % law.every == 0:
             law.update(m, d)
         lin, ang = d.qvel[free:free + 3], d.qvel[free + 3:free + 6]
         if load == "torque" and abs(ang[0]) > spin:
@@ -634,14 +647,16 @@ class MujocoWorld:
         m, d = self.model, self.data
         if self.object_id is not None:
             d.xfrc_applied[self.object_id, :3] = 0.0 if object_force is None else object_force
+        law, dt = self._friction_law, m.opt.timestep
+        gain, vmax, target = self._drive_gain, self._drive_vmax, self._drive_target
         for _ in range(n):
             # pybullet's motor law, every step: speed gain * error, at most the velocity limit
-            error = self._drive_target - d.qpos[self._drive_q]
-            d.qvel[self._rotor_v] = np.clip(self._drive_gain * error, -self._drive_vmax,
-                                            self._drive_vmax)
+            # (np.minimum/np.maximum: np.clip's per-call cost shows at MuJoCo's step rate)
+            speed = gain * (target - d.qpos[self._drive_q])
+            d.qvel[self._rotor_v] = np.minimum(np.maximum(speed, -vmax), vmax)
             mujoco.mj_step(m, d)
-            if self._friction_law is not None:  # the cone of the next step
-                self._friction_law.update(m, d)
+            if law is not None and round(d.time / dt) % law.every == 0:
+                law.update(m, d)  # the cone of the next steps
         if self.object_id is not None:
             d.xfrc_applied[self.object_id, :3] = 0.0
         mujoco.mj_kinematics(m, d)

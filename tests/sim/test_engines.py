@@ -245,9 +245,9 @@ def test_mujoco_trials_are_deterministic():
     assert a.to_dict() | drop == b.to_dict() | drop
 
 
-# measured to agree on the shipped plans; the SAH's ball_80 power and can_66 cylindrical
-# (held in PyBullet, slipped in MuJoCo's lift since the library was planned again under the
-# smooth lift) are among the disagreements the agreement report lists
+# measured to agree on the shipped plans (seed 0); the cases that disagree (the human bottle_60
+# power, handle_bar hook and key_plate lateral pinch, the SAH key_plate lateral pinch, ...) are
+# the ones the agreement report lists (README: A second physics engine)
 @pytest.mark.parametrize("hand,obj,grasp", [("bh3", "can_66", "cylindrical"),
                                             ("sah", "box_70", "power")])
 def test_verdicts_agree_between_engines(hand, obj, grasp):
