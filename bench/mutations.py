@@ -50,6 +50,7 @@ TRIAL_TESTS = ("tests/sim/test_verdict.py", "tests/sim/test_disturbance.py",
                "tests/sim/test_trial.py")
 IMPORT_INFERENCE = ("tests/handimport/test_import_inference.py",)
 IMPORT_OFFSETS = ("tests/handimport/test_import_offsets.py",)
+IMPORT_CHOICE = ("tests/handimport/test_import_choice.py",)
 DESIGN_TESTS = ("tests/design/test_study.py", "tests/design/test_build.py",
                 "tests/design/test_design_spec.py")
 REPORT_TESTS = ("tests/experiments/test_report.py",)
@@ -378,6 +379,28 @@ MUTATIONS: tuple[Mutation, ...] = (
       '[round(float(x), 4) + 0.0 for x in v] if k == "offset" else v',
       '[0.0 for x in v] if k == "offset" else v',
       ("tests/handimport/test_import_cli.py",), "the kept offset is written as zeros"),
+    # -- hands import: a wrap posture chosen by planned trials where rule trials are blind ----
+    M("import-choice-never-planned", "graspsim/handimport/choice.py",
+      "if grasp_type not in WRAP_TYPES or not blind:", "if True:",
+      IMPORT_CHOICE, "a wrap posture is chosen by rule trials even where they are blind"),
+    M("import-choice-blind-any-zero", "graspsim/handimport/choice.py",
+      "all(row[j] == 0 for row in held)", "any(row[j] == 0 for row in held)",
+      IMPORT_CHOICE, "an object one candidate misses counts as blind"),
+    M("import-choice-pool-no-first-guesses", "graspsim/handimport/choice.py",
+      "for i in [*firsts, *by_rule]:", "for i in by_rule:",
+      IMPORT_CHOICE, "the first guesses are planned only when their rule trials rank them"),
+    M("import-choice-pool-unbounded", "graspsim/handimport/choice.py",
+      "return pool[:size]", "return pool",
+      IMPORT_CHOICE, "every candidate is planned (the budget ignored)"),
+    M("import-choice-rule-first", "graspsim/handimport/choice.py",
+      "key=lambda i: (scores[i], totals[i], -i)", "key=lambda i: (totals[i], scores[i], -i)",
+      IMPORT_CHOICE, "the planned choice ranks by rule trials first"),
+    M("import-refine-rule-choice", "graspsim/handimport/refine.py",
+      "k = choice.index", "k = max(range(len(scores)), key=lambda i: (scores[i], -i))",
+      IMPORT_CHOICE, "refine keeps the rule choice whatever choice.py says"),
+    M("import-refine-no-other-wrap-guess", "graspsim/handimport/refine.py",
+      "if t != gtype and t in guesses:", "if False:",
+      IMPORT_CHOICE, "a wrap grasp never tries the other wrap type's first guess"),
 )
 
 # -- the second physics engine (issue 24; appended as one block) ---------------------------

@@ -6,7 +6,11 @@ type (the shipped objects whose ``grasp_types`` name it), centred on the first g
 ``postures.py``. Every searched posture and the first guesses are then tried as the type's
 posture on every reference object (rule plans, a few seeds each), and the one holding most
 often is kept (ties: the earlier candidate, the first guesses first): a type has one posture
-for all its objects. Then, for a wrap grasp (power, cylindrical), the approach offset inferred
+for all its objects. A wrap grasp (power, cylindrical) also has the other wrap types' first
+guesses as candidates, and where no candidate's rule plan holds some reference object (the rule
+trials are blind there) its posture is chosen by planned trials instead (``choice.py``: the
+experiment's search, one restart, centred on each candidate of a small pool). Then,
+for a wrap grasp (power, cylindrical), the approach offset inferred
 from the kept posture (``offsets.wrap_offset``: the object's centre where the closed
 fingertips meet) is tried the same way and kept when it holds more often than the default
 rule. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``: the hand
@@ -22,6 +26,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
+from graspsim.handimport.choice import POOL, choose_posture
 from graspsim.handimport.offsets import OFFSET_HOW, WRAP_TYPES, wrap_offset
 from graspsim.handimport.writer import GraspEntry
 
@@ -46,6 +51,11 @@ class RefineConfig:
     trial_seeds: int = 2  # seeds per (candidate posture, object) in the final choice
     max_objects: int = 4  # reference objects per grasp type
     seed: int = 0
+    planned_pool: int = POOL  # candidates planned when a wrap type's rule trials are blind
+    #: the planned trials' search: the experiment's (SearchConfig()), one restart, one try
+    #: (penta5 power on the can: a 96-candidate search held 0/4 where this held 3/4 and the
+    #: experiment's full search 4/4)
+    planned_restarts: int = 1
     approach_variants: bool = True  # also try APPROACH_VARIANTS with the kept posture
 
 
@@ -91,27 +101,72 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                     continue
                 candidates.append((f"the planner's joint-space search on {obj}",
                                    dict(plan.preshape), dict(plan.closed)))
-            scores = []
-            for _, p, c in candidates:
-                held = 0
-                for obj in objects:
-                    for s in range(config.trial_seeds):
-                        r = runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
-                                                    preshape=p, closed=c))
-                        held += bool(r.success)
-                scores.append(held)
-            k = max(range(len(candidates)), key=lambda i: (scores[i], -i))
+            firsts = [0]
+            if gtype in WRAP_TYPES:  # a wrap posture may serve another wrap type
+                for t in WRAP_TYPES:
+                    if t != gtype and t in guesses:
+                        firsts.append(len(candidates))
+                        candidates.append((f"the first guess of the {t} grasp", *guesses[t]))
+            held = [[sum(bool(runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
+                                                      preshape=p, closed=c)).success)
+                         for s in range(config.trial_seeds)) for obj in objects]
+                    for _, p, c in candidates]
+            scores = [sum(row) for row in held]
+
+            def planned(i: int, gtype=gtype, objects=objects, candidates=candidates) -> int:
+                _, p, c = candidates[i]
+                return planned_held(runner, hand, gtype, objects, p, c, config)
+
+            choice = choose_posture(gtype, held, firsts, planned, config.planned_pool)
+            k = choice.index
             total = len(objects) * config.trial_seeds
             tried = ", ".join(f"{s}/{total}" for s in scores)
             how, p, c = candidates[k]
-            entry = GraspEntry(p, c, f"{how}; held {scores[k]}/{total} rule trials on "
-                                     f"{', '.join(objects)} (candidates: {tried})")
+            how = (f"{how}; held {scores[k]}/{total} rule trials on {', '.join(objects)} "
+                   f"(candidates: {tried})")
+            if choice.by_plans:
+                blind = ", ".join(objects[j] for j in choice.blind)
+                how += (f"; chosen by planned trials, the rule trials being blind on {blind}: "
+                        f"held {choice.planned[k]}/{total} searched trials (candidates "
+                        + ", ".join(f"{i + 1}: {n}" for i, n in choice.planned.items()) + ")")
+            entry = GraspEntry(p, c, how)
             if config.approach_variants:
                 entry = _best_approach(runner, hand, gtype, objects, entry, scores[k], config)
             out[gtype] = entry
             if progress:
                 progress(f"{gtype}: {out[gtype].how}")
     return out
+
+
+#: first trial seed of the planned trials (apart from the search's own stage-2 seeds)
+PLANNED_SEED = 100
+
+
+def planned_held(runner, hand: str, gtype: str, objects: list[str], preshape: dict,
+                 closed: dict, config: RefineConfig) -> int:
+    """Planned trials held with ``(preshape, closed)`` as the type's posture: on each object
+    the experiment's search (its posture space and budget, ``config.planned_restarts``
+    restarts, one try) centred on it, its plan then tried ``config.trial_seeds`` seeds; a case
+    the search cannot place holds none."""
+    from graspsim.errors import SimulationError
+    from graspsim.sim.request import TrialRequest, stage2_trials
+    from graspsim.sim.search import SearchConfig, search_grasp
+
+    cfg = SearchConfig(restarts=config.planned_restarts, tries=1)
+    held = 0
+    for obj in objects:
+        request = TrialRequest(hand, obj, gtype, 0, plan="search", search=cfg)
+        world = runner.world(request)
+        try:
+            best, _, _ = search_grasp(world, gtype, cfg, seed=config.seed,
+                                      trial=stage2_trials(request, world),
+                                      prior=(dict(preshape), dict(closed)))
+        except SimulationError:
+            continue
+        for s in range(config.trial_seeds):
+            held += bool(runner.run(TrialRequest(hand, obj, gtype, PLANNED_SEED + s,
+                                                 plan=best.plan)).success)
+    return held
 
 
 def _best_approach(runner, hand: str, gtype: str, objects: list[str], entry: GraspEntry,
