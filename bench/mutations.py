@@ -401,6 +401,9 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("import-refine-no-other-wrap-guess", "graspsim/handimport/refine.py",
       "if t != gtype and t in guesses:", "if False:",
       IMPORT_CHOICE, "a wrap grasp never tries the other wrap type's first guess"),
+    M("import-planned-own-type-only", "graspsim/handimport/refine.py",
+      "postures = {**current, gtype: (p, c)}", "postures = {gtype: (p, c)}",
+      IMPORT_CHOICE, "the planned trials' hand holds only the planned type's posture"),
 )
 
 # -- the second physics engine (issue 24; appended as one block) ---------------------------

@@ -81,6 +81,7 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                        posture_space="joints")
     hand = str(folder)
     out: dict[str, GraspEntry] = {}
+    current = dict(guesses)  # each type's posture so far: kept, else its first guess
     with TrialRunner() as runner:
         for gtype, (pre, closed) in guesses.items():
             objects = reference_objects(gtype, config.max_objects)
@@ -115,7 +116,8 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
 
             def planned(i: int, gtype=gtype, objects=objects, candidates=candidates) -> int:
                 _, p, c = candidates[i]
-                return planned_held(runner, hand, gtype, objects, p, c, config)
+                postures = {**current, gtype: (p, c)}
+                return planned_held(runner, hand, gtype, objects, postures, config)
 
             choice = choose_posture(gtype, held, firsts, planned, config.planned_pool)
             k = choice.index
@@ -133,6 +135,7 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
             if config.approach_variants:
                 entry = _best_approach(runner, hand, gtype, objects, entry, scores[k], config)
             out[gtype] = entry
+            current[gtype] = (entry.preshape, entry.closed)
             if progress:
                 progress(f"{gtype}: {out[gtype].how}")
     return out
@@ -142,27 +145,35 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
 PLANNED_SEED = 100
 
 
-def planned_held(runner, hand: str, gtype: str, objects: list[str], preshape: dict,
-                 closed: dict, config: RefineConfig) -> int:
-    """Planned trials held with ``(preshape, closed)`` as the type's posture: on each object
-    the experiment's search (its posture space and budget, ``config.planned_restarts``
-    restarts, one try) centred on it, its plan then tried ``config.trial_seeds`` seeds; a case
-    the search cannot place holds none."""
+def planned_held(runner, hand: str, gtype: str, objects: list[str],
+                 postures: dict[str, tuple[dict, dict]], config: RefineConfig) -> int:
+    """Planned trials held by the hand with ``postures`` (type -> pre-shape, closed) as its
+    grasp postures: on each object the experiment's search of ``gtype`` (its posture space and
+    budget, ``config.planned_restarts`` restarts, one try), its plan then tried
+    ``config.trial_seeds`` seeds; a case the search cannot place holds none. The hand carries
+    every type's posture, not only ``gtype``'s: the search's posture basis is the principal
+    directions of them all (``sim/stage1.posture_basis``), as in the written hand."""
     from graspsim.errors import SimulationError
+    from graspsim.hands.spec import GraspPosture
     from graspsim.sim.request import TrialRequest, stage2_trials
     from graspsim.sim.search import SearchConfig, search_grasp
 
     cfg = SearchConfig(restarts=config.planned_restarts, tries=1)
+    spec = runner.hand(hand)
+    posed = replace(spec, grasps={t: GraspPosture(dict(p), dict(c), {})
+                                  for t, (p, c) in postures.items()})
     held = 0
     for obj in objects:
         request = TrialRequest(hand, obj, gtype, 0, plan="search", search=cfg)
         world = runner.world(request)
+        world.hand = posed  # the same bodies; the postures searched around and their basis
         try:
             best, _, _ = search_grasp(world, gtype, cfg, seed=config.seed,
-                                      trial=stage2_trials(request, world),
-                                      prior=(dict(preshape), dict(closed)))
+                                      trial=stage2_trials(request, world))
         except SimulationError:
             continue
+        finally:
+            world.hand = spec
         for s in range(config.trial_seeds):
             held += bool(runner.run(TrialRequest(hand, obj, gtype, PLANNED_SEED + s,
                                                  plan=best.plan)).success)

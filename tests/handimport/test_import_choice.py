@@ -98,14 +98,16 @@ def test_refine_keeps_the_planned_choice_of_a_blind_wrap_grasp(monkeypatch, tmp_
     """refine_postures, wired: the power first guess (j=1) holds the ball by rule trials, the
     cylindrical first guess (j=2) nothing, no candidate the can (blind); the searched trials
     hold most with j=2, so power keeps the cylindrical first guess. With the rule choice (the
-    regression) power would keep j=1."""
+    regression) power would keep j=1. The planned trials see every type's posture (the search's
+    posture basis is built from them all)."""
     import graspsim.handimport.refine as refine
     import graspsim.sim.request as request
 
     monkeypatch.setattr(refine, "reference_objects", lambda g, n: ["ball", "can"])
     monkeypatch.setattr(request, "TrialRunner", lambda: _FakeRunner({(1.0, "ball"): 2}))
     monkeypatch.setattr(refine, "planned_held",
-                        lambda runner, hand, g, objs, p, c, cfg: {1.0: 1, 2.0: 3}[c["j"]])
+                        lambda runner, hand, g, objs, postures, cfg:
+                        {1.0: 1, 2.0: 3}[postures[g][1]["j"]] if len(postures) == 2 else 9)
     guesses = {"power": ({"j": 0.0}, {"j": 1.0}), "cylindrical": ({"j": 0.0}, {"j": 2.0})}
     got = refine.refine_postures(tmp_path, guesses,
                                  refine.RefineConfig(approach_variants=False))
