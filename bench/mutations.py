@@ -399,7 +399,7 @@ MUTATIONS: tuple[Mutation, ...] = (
       "k = choice.index", "k = max(range(len(scores)), key=lambda i: (scores[i], -i))",
       IMPORT_CHOICE, "refine keeps the rule choice whatever choice.py says"),
     M("import-refine-no-other-wrap-guess", "graspsim/handimport/refine.py",
-      "if t != gtype and t in guesses:", "if False:",
+      "for t in others_wrap:", "for t in ():",
       IMPORT_CHOICE, "a wrap grasp never tries the other wrap type's first guess"),
     M("import-planned-own-type-only", "graspsim/handimport/refine.py",
       "postures = {**current, gtype: (p, c)}", "postures = {gtype: (p, c)}",

@@ -103,11 +103,11 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                 candidates.append((f"the planner's joint-space search on {obj}",
                                    dict(plan.preshape), dict(plan.closed)))
             firsts = [0]
-            if gtype in WRAP_TYPES:  # a wrap posture may serve another wrap type
-                for t in WRAP_TYPES:
-                    if t != gtype and t in guesses:
-                        firsts.append(len(candidates))
-                        candidates.append((f"the first guess of the {t} grasp", *guesses[t]))
+            others_wrap = [t for t in WRAP_TYPES if gtype in WRAP_TYPES and t != gtype]
+            for t in others_wrap:  # a wrap posture may serve another wrap type
+                if t in guesses:
+                    firsts.append(len(candidates))
+                    candidates.append((f"the first guess of the {t} grasp", *guesses[t]))
             held = [[sum(bool(runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
                                                       preshape=p, closed=c)).success)
                          for s in range(config.trial_seeds)) for obj in objects]
