@@ -6,7 +6,11 @@ type (the shipped objects whose ``grasp_types`` name it), centred on the first g
 ``postures.py``. Every searched posture and the first guesses are then tried as the type's
 posture on every reference object (rule plans, a few seeds each), and the one holding most
 often is kept (ties: the earlier candidate, the first guesses first): a type has one posture
-for all its objects. Then, for a wrap grasp (power, cylindrical), the approach offset inferred
+for all its objects. A wrap grasp (power, cylindrical) also has the other wrap types' first
+guesses as candidates, and where no candidate's rule plan holds some reference object (the rule
+trials are blind there) its posture is chosen by planned trials instead (``choice.py``: the
+experiment's search, one restart, centred on each candidate of a small pool). Then,
+for a wrap grasp (power, cylindrical), the approach offset inferred
 from the kept posture (``offsets.wrap_offset``: the object's centre where the closed
 fingertips meet) is tried the same way and kept when it holds more often than the default
 rule. Last, a few variants of the planner's approach rule (``APPROACH_VARIANTS``: the hand
@@ -22,6 +26,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from graspsim.errors import GraspSimError
+from graspsim.handimport.choice import POOL, choose_posture
 from graspsim.handimport.offsets import OFFSET_HOW, WRAP_TYPES, wrap_offset
 from graspsim.handimport.writer import GraspEntry
 
@@ -46,6 +51,11 @@ class RefineConfig:
     trial_seeds: int = 2  # seeds per (candidate posture, object) in the final choice
     max_objects: int = 4  # reference objects per grasp type
     seed: int = 0
+    planned_pool: int = POOL  # candidates planned when a wrap type's rule trials are blind
+    #: the planned trials' search: the experiment's (SearchConfig()), one restart, one try
+    #: (penta5 power on the can: a 96-candidate search held 0/4 where this held 3/4 and the
+    #: experiment's full search 4/4)
+    planned_restarts: int = 1
     approach_variants: bool = True  # also try APPROACH_VARIANTS with the kept posture
 
 
@@ -71,6 +81,7 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                        posture_space="joints")
     hand = str(folder)
     out: dict[str, GraspEntry] = {}
+    current = dict(guesses)  # each type's posture so far: kept, else its first guess
     with TrialRunner() as runner:
         for gtype, (pre, closed) in guesses.items():
             objects = reference_objects(gtype, config.max_objects)
@@ -91,27 +102,82 @@ def refine_postures(folder: Path, guesses: dict[str, tuple[dict, dict]], config:
                     continue
                 candidates.append((f"the planner's joint-space search on {obj}",
                                    dict(plan.preshape), dict(plan.closed)))
-            scores = []
-            for _, p, c in candidates:
-                held = 0
-                for obj in objects:
-                    for s in range(config.trial_seeds):
-                        r = runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
-                                                    preshape=p, closed=c))
-                        held += bool(r.success)
-                scores.append(held)
-            k = max(range(len(candidates)), key=lambda i: (scores[i], -i))
+            firsts = [0]
+            others_wrap = [t for t in WRAP_TYPES if gtype in WRAP_TYPES and t != gtype]
+            for t in others_wrap:  # a wrap posture may serve another wrap type
+                if t in guesses:
+                    firsts.append(len(candidates))
+                    candidates.append((f"the first guess of the {t} grasp", *guesses[t]))
+            held = [[sum(bool(runner.run(TrialRequest(hand, obj, gtype, s, plan="rule",
+                                                      preshape=p, closed=c)).success)
+                         for s in range(config.trial_seeds)) for obj in objects]
+                    for _, p, c in candidates]
+            scores = [sum(row) for row in held]
+
+            def planned(i: int, gtype=gtype, objects=objects, candidates=candidates) -> int:
+                _, p, c = candidates[i]
+                postures = {**current, gtype: (p, c)}
+                return planned_held(runner, hand, gtype, objects, postures, config)
+
+            choice = choose_posture(gtype, held, firsts, planned, config.planned_pool)
+            k = choice.index
             total = len(objects) * config.trial_seeds
             tried = ", ".join(f"{s}/{total}" for s in scores)
             how, p, c = candidates[k]
-            entry = GraspEntry(p, c, f"{how}; held {scores[k]}/{total} rule trials on "
-                                     f"{', '.join(objects)} (candidates: {tried})")
+            how = (f"{how}; held {scores[k]}/{total} rule trials on {', '.join(objects)} "
+                   f"(candidates: {tried})")
+            if choice.by_plans:
+                blind = ", ".join(objects[j] for j in choice.blind)
+                how += (f"; chosen by planned trials, the rule trials being blind on {blind}: "
+                        f"held {choice.planned[k]}/{total} searched trials (candidates "
+                        + ", ".join(f"{i + 1}: {n}" for i, n in choice.planned.items()) + ")")
+            entry = GraspEntry(p, c, how)
             if config.approach_variants:
                 entry = _best_approach(runner, hand, gtype, objects, entry, scores[k], config)
             out[gtype] = entry
+            current[gtype] = (entry.preshape, entry.closed)
             if progress:
                 progress(f"{gtype}: {out[gtype].how}")
     return out
+
+
+#: first trial seed of the planned trials (apart from the search's own stage-2 seeds)
+PLANNED_SEED = 100
+
+
+def planned_held(runner, hand: str, gtype: str, objects: list[str],
+                 postures: dict[str, tuple[dict, dict]], config: RefineConfig) -> int:
+    """Planned trials held by the hand with ``postures`` (type -> pre-shape, closed) as its
+    grasp postures: on each object the experiment's search of ``gtype`` (its posture space and
+    budget, ``config.planned_restarts`` restarts, one try), its plan then tried
+    ``config.trial_seeds`` seeds; a case the search cannot place holds none. The hand carries
+    every type's posture, not only ``gtype``'s: the search's posture basis is the principal
+    directions of them all (``sim/stage1.posture_basis``), as in the written hand."""
+    from graspsim.errors import SimulationError
+    from graspsim.hands.spec import GraspPosture
+    from graspsim.sim.request import TrialRequest, stage2_trials
+    from graspsim.sim.search import SearchConfig, search_grasp
+
+    cfg = SearchConfig(restarts=config.planned_restarts, tries=1)
+    spec = runner.hand(hand)
+    posed = replace(spec, grasps={t: GraspPosture(dict(p), dict(c), {})
+                                  for t, (p, c) in postures.items()})
+    held = 0
+    for obj in objects:
+        request = TrialRequest(hand, obj, gtype, 0, plan="search", search=cfg)
+        world = runner.world(request)
+        world.hand = posed  # the same bodies; the postures searched around and their basis
+        try:
+            best, _, _ = search_grasp(world, gtype, cfg, seed=config.seed,
+                                      trial=stage2_trials(request, world))
+        except SimulationError:
+            continue
+        finally:
+            world.hand = spec
+        for s in range(config.trial_seeds):
+            held += bool(runner.run(TrialRequest(hand, obj, gtype, PLANNED_SEED + s,
+                                                 plan=best.plan)).success)
+    return held
 
 
 def _best_approach(runner, hand: str, gtype: str, objects: list[str], entry: GraspEntry,
