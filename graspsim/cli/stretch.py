@@ -27,8 +27,11 @@ def register_glove_commands(sub) -> None:
     p = sub.add_parser("personalise", help="bone lengths and thumb offsets from a session",
                        description="Estimate the wearer's bones (GP from the don/doff signal, "
                        "refined over the eight poses) from a stretch-glove session and write "
-                       "the subject file that `graspsim hands build human --bones` reads. The "
-                       "estimator is calibrated on synthetic subjects (--population, --seed).")
+                       "the subject file that `graspsim hands build human --bones` reads, with "
+                       "the wearer's gain per trace and glove-off counts, which `graspsim run "
+                       "--glove stretch --subject` uses (the personal observation). The "
+                       "estimator is calibrated on synthetic subjects (--population, --seed), "
+                       "and the file names that population: the gain is relative to it.")
     p.add_argument("session", help="stretch-glove session recording (raw stretch9, labelled)")
     p.add_argument("-o", "--output", required=True, help="subject YAML to write")
     add_force_arg(p, "an existing subject file")
@@ -63,14 +66,17 @@ def _personalise(args: argparse.Namespace) -> int:
     rec = read_recording(args.session)
     warnings.filterwarnings("ignore", module="sklearn")
     _, pop = synthetic_population(args.population, np.random.default_rng(args.seed))
-    est = StretchEstimator().fit(pop)
+    est = StretchEstimator("personal").fit(pop)  # bones as with counts, plus the wearer's gain
     result = est.personalise(rec)
-    data = subject_yaml(result, str(args.session))
+    data = subject_yaml(result, str(args.session),
+                        {"population": args.population, "seed": args.seed})
     Path(args.output).write_text(yaml.safe_dump(data, sort_keys=False))
     info = {"output": args.output, "group": data["group"],
             "refinement_samples": result["refinement_samples"],
-            "bones_mm": {k: round(v * 1e3, 2) for k, v in data["bones_m"].items()}}
+            "bones_mm": {k: round(v * 1e3, 2) for k, v in data["bones_m"].items()},
+            "observation": data["observation"], "gain": data["gain"]}
     print(json.dumps(info) if args.json else
-          f"wrote {args.output}: {data['group']} hand, "
+          f"wrote {args.output}: {data['group']} hand, personal observation (gain "
+          + " ".join(f"{g:.3f}" for g in data["gain"].values()) + "), "
           + ", ".join(f"{k} {v:.1f} mm" for k, v in info["bones_mm"].items()))
     return 0

@@ -269,22 +269,56 @@ class StretchEstimator:
                 "hand_length_mm": length, "rest_counts": rest_signal(rec),
                 "gain": self.wearer_gain(rec, length),
                 "alpha_abd": self.alpha_abd_, "gamma_roll": self.gamma_roll_,
-                "refinement_samples": int(len(samples))}
+                "refinement_samples": int(len(samples)), "observation": self.observation}
 
     def joint_filter(self, group: str) -> KalmanFilter:
         """A fresh Kalman filter of the group's model."""
         return KalmanFilter(self.kalman_[group])
 
 
-def subject_yaml(result: dict, source: str) -> dict:
-    """The personal-hand file: bones in metres (hand.yaml units), offsets in degrees."""
-    return {"format": "graspsim-subject 1", "source": source, "group": result["group"],
+#: the subject file's versions: 1 bones and thumb offsets; 2 adds the wearer's observation
+#: (per-trace gain, glove-off counts and the calibration population they are relative to)
+SUBJECT_FORMATS = ("graspsim-subject 1", "graspsim-subject 2")
+#: glove-off counts a uint16 ADC can report
+_COUNTS_RANGE = (0.0, 65535.0)
+
+
+def subject_yaml(result: dict, source: str, calibration: dict | None = None) -> dict:
+    """The personal-hand file: bones in metres (hand.yaml units), offsets in degrees; with a
+    personal observation (and its ``calibration`` population) also the wearer's gain per
+    trace and glove-off counts (format 2)."""
+    personal = result.get("observation") == "personal"
+    data = {"format": SUBJECT_FORMATS[1] if personal else SUBJECT_FORMATS[0],
+            "source": source, "group": result["group"],
             "bones_m": {b: round(float(v) / 1e3, 6) for b, v in zip(BONES, result["refined_mm"],
                                                                        strict=True)},
             "initial_bones_m": {b: round(float(v) / 1e3, 6)
                                 for b, v in zip(BONES, result["initial_mm"], strict=True)},
             "alpha_abd_deg": round(float(np.rad2deg(result["alpha_abd"])), 3),
             "gamma_roll_deg": round(float(np.rad2deg(result["gamma_roll"])), 3)}
+    if personal:
+        if calibration is None:
+            raise ValueError("a personal subject file needs its calibration population "
+                             "({'population': n, 'seed': s})")
+        data["observation"] = "personal"
+        data["calibration"] = {"population": int(calibration["population"]),
+                               "seed": int(calibration["seed"])}
+        data["gain"] = {c: round(float(g), 6) for c, g in zip(STRETCH9_CHANNELS, result["gain"],
+                                                               strict=True)}
+        data["rest_counts"] = {c: round(float(v), 3)
+                               for c, v in zip(STRETCH9_CHANNELS, result["rest_counts"],
+                                               strict=True)}
+    return data
+
+
+def _channel_values(path, data: dict, key: str, lo: float, hi: float, what: str) -> None:
+    """Check a per-trace mapping: the nine stretch9 channels, each a number in [lo, hi]."""
+    block = data.get(key)
+    if not isinstance(block, dict) or set(block) != set(STRETCH9_CHANNELS):
+        raise SpecError(path, key, f"expected the nine traces {', '.join(STRETCH9_CHANNELS)}")
+    for c, v in block.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+            raise SpecError(path, f"{key}.{c}", f"expected {what} ({lo:g}..{hi:g}), got {v!r}")
 
 
 def load_subject(path: str | Path) -> dict:
@@ -292,6 +326,10 @@ def load_subject(path: str | Path) -> dict:
     from graspsim.model.fields import read_yaml_mapping
 
     data = read_yaml_mapping(Path(path), "subject (bones_m, alpha_abd_deg, gamma_roll_deg)")
+    fmt = data.get("format", SUBJECT_FORMATS[0])  # hand-written files: bones only
+    if fmt not in SUBJECT_FORMATS:
+        raise SpecError(path, "format", f"expected one of {', '.join(SUBJECT_FORMATS)}, "
+                        f"got {fmt!r}")
     bones = data.get("bones_m")
     if not isinstance(bones, dict) or set(bones) != set(BONES):
         raise SpecError(path, "bones_m", f"expected the ten bones {', '.join(BONES)}")
@@ -302,7 +340,36 @@ def load_subject(path: str | Path) -> dict:
     for key in ("alpha_abd_deg", "gamma_roll_deg"):
         if not isinstance(data.get(key), (int, float)):
             raise SpecError(path, key, "expected a number (degrees)")
+    obs = data.get("observation", "counts")
+    if obs not in ("counts", "personal"):
+        raise SpecError(path, "observation", f"expected counts or personal, got {obs!r}")
+    if obs == "personal":
+        if fmt == SUBJECT_FORMATS[0]:
+            raise SpecError(path, "format", f"{fmt} carries no personal observation "
+                            f"(written as {SUBJECT_FORMATS[1]})")
+        _channel_values(path, data, "gain", *GAIN_RANGE, "a per-trace gain")
+        _channel_values(path, data, "rest_counts", *_COUNTS_RANGE, "glove-off counts")
+        cal = data.get("calibration")
+        if not isinstance(cal, dict):
+            raise SpecError(path, "calibration", "expected population and seed")
+        for key, low in (("population", 4), ("seed", 0)):
+            v = cal.get(key)
+            if isinstance(v, bool) or not isinstance(v, int) or v < low:
+                raise SpecError(path, f"calibration.{key}",
+                                f"expected an integer >= {low}, got {v!r}")
     return data
+
+
+def subject_observation(data: dict) -> dict | None:
+    """The personal observation of a loaded subject file (gain, rest counts, hand length mm,
+    calibration), or None when it has only the counts observation."""
+    if data.get("observation", "counts") != "personal":
+        return None
+    bones = np.array([float(data["bones_m"][b]) for b in BONES]) * 1e3
+    return {"gain": np.array([float(data["gain"][c]) for c in STRETCH9_CHANNELS]),
+            "rest_counts": np.array([float(data["rest_counts"][c]) for c in STRETCH9_CHANNELS]),
+            "hand_length_mm": hand_length_from_bones(bones),
+            "calibration": dict(data["calibration"])}
 
 
 def synthetic_population(n_subjects: int, rng) -> tuple[list, list[PopulationSubject]]:

@@ -2,7 +2,9 @@
 
 The stream's first ``zero_frames`` frames must be the worn hand held flat (the zero pose):
 their median is the sensor bias of Eq. 1, and they are not passed on (a flat hand is not a
-rest posture the grasp segmenter should learn). Each later frame runs one Kalman step; the ten
+rest posture the grasp segmenter should learn). Each later frame runs one Kalman step on the
+estimator's observation (counts minus the bias, or for ``personal`` the linearised elongation
+divided by the wearer's gain, which needs the subject file's gain and glove-off counts); the ten
 estimated joints become the CyberGlove-22 channel names the human hand and the mappings use.
 Unsensed joints follow the seed's synergy rule: ring = 2/3 and little = 2/5 of the middle
 finger's joint angles (and of the index-middle spread); DIP = 2/3 PIP; wrist and palm arch 0.
@@ -46,14 +48,33 @@ def to_human_angles(q: np.ndarray) -> np.ndarray:
 
 
 class StretchAngleStream:
-    """Turn raw stretch9 frames into human-hand angle frames with one group's Kalman filter."""
+    """Turn raw stretch9 frames into human-hand angle frames with one group's Kalman filter.
 
-    def __init__(self, estimator, group: str, zero_frames: int = 60):
+    ``personal``: the wearer's ``gain``, ``rest_counts`` and ``hand_length_mm`` (from
+    ``personal.subject_observation``), required when the estimator's observation is not counts.
+    """
+
+    def __init__(self, estimator, group: str, zero_frames: int = 60,
+                 personal: dict | None = None):
         if group not in estimator.kalman_:
             raise GraspSimError(f"unknown hand-size group {group!r} (known: small, large)")
+        self.observation = getattr(estimator, "observation", "counts")
+        if self.observation != "counts" and personal is None:
+            raise GraspSimError(f"the {self.observation} observation needs the wearer's gain "
+                                "and glove-off counts (a format-2 subject file)")
+        self.estimator = estimator
+        self.personal = personal
         self.filter = estimator.joint_filter(group)
         self.zero_frames = zero_frames
         self.bias: np.ndarray | None = None
+
+    def observe(self, values: np.ndarray) -> np.ndarray:
+        """The Kalman observation of one raw frame (9,), once the bias is known."""
+        if self.observation == "counts":
+            return values - self.bias
+        p = self.personal
+        return self.estimator.observe(values[None], self.bias, p["rest_counts"],
+                                      p["hand_length_mm"], p["gain"])[0]
 
     def __call__(self, frames: Iterator[GloveFrame]) -> Iterator[GloveFrame]:
         """Yield one angle frame per raw frame after the zero-pose frames."""
@@ -67,6 +88,6 @@ class StretchAngleStream:
                 if len(held) >= self.zero_frames:
                     self.bias = np.median(held, axis=0)
                 continue
-            q = self.filter.step(np.asarray(frame.values, float) - self.bias)
+            q = self.filter.step(self.observe(np.asarray(frame.values, float)))
             angles = to_human_angles(q)
             yield GloveFrame(frame.time, frame.seq, angles, CYBERGLOVE22_CHANNELS, "rad")

@@ -4,6 +4,7 @@ strain signals turned into 22-joint human postures by the estimator of ``graspsi
 from __future__ import annotations
 
 import itertools
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -15,14 +16,19 @@ from graspsim.pipeline.sources import SessionSource, _timed, _until_stall
 from graspsim.types import CYBERGLOVE22_CHANNELS, STRETCH9_CHANNELS, GloveFrame  # noqa: F401
 
 
-def _estimator(seed: int = 1, n: int = 13):
+def _estimator(seed: int = 1, n: int = 13, observation: str = "counts"):
     import warnings
 
     from graspsim.estimate.personal import StretchEstimator, synthetic_population
 
     warnings.filterwarnings("ignore", module="sklearn")
     _, pop = synthetic_population(n, np.random.default_rng(seed))
-    return StretchEstimator().fit(pop)
+    return StretchEstimator(observation).fit(pop)
+
+
+def _say(text: str) -> None:
+    """One line on stderr: which observation the stretch stream runs on, and why."""
+    print(f"stretch glove: {text}", file=sys.stderr, flush=True)
 
 
 def open_stretch_source(spec: str, subject: str | None = None, baud: int = 115200,
@@ -32,14 +38,29 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
     if kind not in ("replay", "serial", "emulate"):
         raise GraspSimError(f"--glove stretch --source {spec!r}: expected replay:FILE, "
                             "serial:PORT or emulate")
-    estimator = _estimator()
-    group = None
+    group, personal = None, None
     if subject:
-        from graspsim.estimate.personal import load_subject
+        from graspsim.estimate.personal import load_subject, subject_observation
 
-        group = load_subject(subject).get("group")
+        data = load_subject(subject)
+        group = data.get("group")
         if group not in ("small", "large"):
             raise GraspSimError(f"{subject}: group: expected small or large, got {group!r}")
+        personal = subject_observation(data)
+    if personal is not None:
+        cal = personal["calibration"]
+        estimator = _estimator(cal["seed"], cal["population"], "personal")
+        _say(f"personal observation (the wearer's gain per trace from {subject}; "
+             f"calibration population {cal['population']}, seed {cal['seed']})")
+    elif subject:
+        estimator = _estimator()
+        _say(f"counts observation ({subject} carries no gain: written by an older "
+             "`glove personalise`; run it again for the personal observation)")
+    elif kind == "emulate":  # the emulated wearer is personalised from its own session below
+        estimator = _estimator(observation="personal")
+    else:
+        raise GraspSimError("--glove stretch: name the wearer's --subject file (from "
+                            "`graspsim glove personalise`) for its hand-size group")
     closers = []
     labels = None
     if kind == "replay":
@@ -69,7 +90,12 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
         wearer = ss.make_stretch_subject("emulated", rng)
         if group is None:
             session, _ = ss.session_with_truth(wearer, rng, cycles=1, free_s=0)
-            group = estimator.personalise(session)["group"]
+            res = estimator.personalise(session)
+            group = res["group"]
+            personal = {"gain": res["gain"], "rest_counts": res["rest_counts"],
+                        "hand_length_mm": res["hand_length_mm"]}
+            _say("personal observation (the emulated wearer personalised from its own "
+                 "synthetic session)")
         # the wearer holds the hand flat for 1 s, then performs each grasp type once
         grasps, grasp_labels = ss.grasp_motion(rng)
         jitter = rng.normal(0.0, ss.ANCHOR_STD, 9)
@@ -88,6 +114,6 @@ def open_stretch_source(spec: str, subject: str | None = None, baud: int = 11520
     if group is None:
         raise GraspSimError("--glove stretch: name the wearer's --subject file (from "
                             "`graspsim glove personalise`) for its hand-size group")
-    stream = StretchAngleStream(estimator, group)
+    stream = StretchAngleStream(estimator, group, personal=personal)
     return SessionSource(name, stream(frames), CYBERGLOVE22_CHANNELS, 60.0, "rad", None, False,
                          closers=closers, labels=labels)

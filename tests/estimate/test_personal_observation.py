@@ -82,3 +82,54 @@ def test_centred_kalman_follows_a_system_away_from_zero(tmp_path):
     model.save(tmp_path / "c.npz")
     back = kalman.KalmanFilter(kalman.KalmanModel.load(tmp_path / "c.npz")).run(y[2000:])
     assert np.allclose(back, est)
+
+
+def test_subject_file_carries_the_personal_observation(held_out, tmp_path):
+    """personalise -> subject file (format 2) -> load: the gain and rest counts come back, and
+    the stream's observation of a frame is the estimator's own."""
+    import yaml
+
+    from graspsim.errors import SpecError
+    from graspsim.estimate.personal import load_subject, subject_observation, subject_yaml
+    from graspsim.estimate.stretch_stream import StretchAngleStream
+    from graspsim.types import STRETCH9_CHANNELS, GloveFrame
+
+    _, pop, est, _ = held_out
+    personal = est.with_observation("personal", pop[2:])
+    r = personal.personalise(pop[0].session)
+    data = subject_yaml(r, "s.csv", {"population": 6, "seed": 11})
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(data))
+    obs = subject_observation(load_subject(path))
+    assert np.allclose(obs["gain"], r["gain"], atol=1e-6)
+    assert np.allclose(obs["rest_counts"], r["rest_counts"], atol=1e-3)
+    assert obs["hand_length_mm"] == pytest.approx(r["hand_length_mm"], abs=0.01)
+    assert obs["calibration"] == {"population": 6, "seed": 11}
+    counts_file = subject_yaml(est.personalise(pop[0].session), "s.csv")
+    assert counts_file["format"] == "graspsim-subject 1" and "gain" not in counts_file
+
+    rec = pop[0].session
+    frames = [GloveFrame(i / 60, i, rec.values[i], STRETCH9_CHANNELS) for i in range(300, 400)]
+    stream = StretchAngleStream(personal, r["group"], zero_frames=10, personal=obs)
+    list(stream(iter(frames[:11])))
+    y = personal.observe(rec.values[310:311], stream.bias, obs["rest_counts"],
+                         obs["hand_length_mm"], obs["gain"])
+    assert np.allclose(stream.observe(rec.values[310]), y[0])
+    with pytest.raises(Exception, match="gain"):
+        StretchAngleStream(personal, r["group"])
+
+    too_big = {**data["gain"], "stretch.t_ip": 2.0}
+    for field, value, named in (("gain", too_big, "gain.stretch.t_ip"),
+                                ("rest_counts", {"x": 1.0}, "rest_counts"),
+                                ("calibration", {"population": 6}, "calibration.seed"),
+                                ("format", "graspsim-subject 9", "format"),
+                                ("observation", "linear", "observation")):
+        bad = tmp_path / f"bad_{field}.yaml"
+        bad.write_text(yaml.safe_dump({**data, field: value}))
+        with pytest.raises(SpecError, match=named) as e:
+            load_subject(bad)
+        assert f"bad_{field}.yaml" in str(e.value)
+    old = tmp_path / "old.yaml"
+    old.write_text(yaml.safe_dump({**data, "format": "graspsim-subject 1"}))
+    with pytest.raises(SpecError, match="format"):
+        load_subject(old)  # a version-1 file claiming a personal observation

@@ -2,6 +2,7 @@
 build the personal human hand -> run the pipeline from an emulated stretch glove on it."""
 
 import numpy as np
+import pytest
 import yaml
 
 from graspsim.cli import main
@@ -29,6 +30,12 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
     assert main(["glove", "personalise", str(tmp_path / "live.csv"), "-o", str(out),
                  "--population", "6"]) == 0
     data = yaml.safe_load(out.read_text())
+    assert data["format"] == "graspsim-subject 2" and data["observation"] == "personal"
+    assert data["calibration"] == {"population": 6, "seed": 1}
+    gain = np.array(list(data["gain"].values()))
+    assert len(gain) == 9 and np.all((gain >= 0.7) & (gain <= 1.3)) and gain.std() > 0
+    assert list(data["rest_counts"].values()) == pytest.approx(
+        session.values[120:180].mean(axis=0), abs=30)  # the glove-off frames it began with
     est = np.array([data["bones_m"][b] for b in ss.BONES])
     assert np.abs(est - subject.bones).mean() < 0.004  # within 4 mm on average
     assert main(["hands", "build", "human", "--bones", str(out), "-o",
@@ -44,6 +51,7 @@ def test_emulate_record_personalise_build(tmp_path, capsys):
 
     src = open_stretch_source("emulate", subject=str(out), seed=2, speed=6.0)
     assert src.name.startswith("emulate:/dev/")
+    assert "stretch glove: personal observation" in capsys.readouterr().err
     with Session(SessionConfig(hands=(str(tmp_path / "me"),)), load_model("default")) as s:
         (driver,) = s.drivers.values()
         moved = np.zeros(len(driver.hand.joint_names))  # the farthest each joint went
@@ -111,3 +119,25 @@ def test_emulate_and_record_commands_in_separate_processes(tmp_path):
         emu.terminate()
         emu.wait(timeout=10)
     assert emu.returncode == 0 and "sent" in emu.stderr.read()
+
+
+def test_an_old_subject_file_runs_on_the_counts_observation_and_says_so(tmp_path, capsys):
+    """A format-1 file (no gain) replays through the counts observation, named on stderr."""
+    from graspsim.glove.recording_io import write_recording
+    from graspsim.pipeline.stretch_source import open_stretch_source
+    from graspsim.types import STRETCH9_CHANNELS, Recording
+
+    rng = np.random.default_rng(4)
+    subject = ss.make_stretch_subject("old", rng)
+    q = np.deg2rad(20.0) * np.abs(np.sin(np.linspace(0, 6, 400)))[:, None] * np.ones(10)
+    counts = ss.sensor_counts(subject, np.vstack([np.zeros((60, 10)), q]), rng)
+    write_recording(Recording(np.arange(len(counts)) / 60.0, counts, STRETCH9_CHANNELS, "raw",
+                              "stretch9"), tmp_path / "r.csv")
+    old = tmp_path / "old.yaml"
+    old.write_text(yaml.safe_dump({"format": "graspsim-subject 1", "group": "large",
+                                   "bones_m": {b: 0.03 for b in ss.BONES},
+                                   "alpha_abd_deg": 40.0, "gamma_roll_deg": -70.0}))
+    src = open_stretch_source(f"replay:{tmp_path / 'r.csv'}", subject=str(old))
+    assert "stretch glove: counts observation" in capsys.readouterr().err
+    frames = list(src.frames)
+    assert len(frames) == 400 and np.isfinite([f.values for f in frames]).all()
