@@ -6,6 +6,7 @@ Bones and non-calibration joint angles are leave-one-subject-out; self-calibrati
 a separate free-motion session of calibration subjects. Three Kalman observations: the seed's
 counts, the linearised sensor model and ``personal`` (linearised, divided by the wearer's gain
 per trace from the refinement poses). Run: .venv/bin/python bench/estimate.py [--seed N]
+(``--modes personal --fingertip-subjects 4``: a faster pass for iteration, not for figures).
 """
 
 from __future__ import annotations
@@ -43,7 +44,10 @@ def main() -> int:
     ap.add_argument("--subjects", type=int, default=13)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--fingertip-subjects", type=int, default=13)
+    ap.add_argument("--modes", default=",".join(MODES),
+                    help="observations to measure, comma-separated (default all three)")
     args = ap.parse_args()
+    modes_run = [m for m in MODES if m in args.modes.split(",")]
     warnings.filterwarnings("ignore", module="sklearn")
     rng = np.random.default_rng(args.seed)
     t_start = time.perf_counter()
@@ -57,12 +61,15 @@ def main() -> int:
     trace_fr = np.linspace(0, 1, 6)
     trace = np.zeros((n, len(trace_fr)))
     held = [StretchEstimator().fit([p for j, p in enumerate(pop) if j != i]) for i in range(n)]
+    held_res = []  # bones and group do not depend on the observation: one personalise each
     for i in range(n):
         est = held[i]
         res = est.personalise(pop[i].session)
+        held_res.append(res)
         init[i], fin[i] = res["initial_mm"], res["refined_mm"]
         samples = refinement_signals(pop[i].session)
         traj, _ = refine(init[i], np.diag(est.prior_var_), samples, est.likelihood_)
+        traj = init[i] + est.refine_weight_ * (traj - init[i])  # the weighted step
         idx = np.minimum((trace_fr * len(traj)).astype(int), len(traj) - 1)
         trace[i] = np.abs(traj[idx] - Y[i]).mean(axis=1)
         trace[i, 0] = np.abs(init[i] - Y[i]).mean()
@@ -72,6 +79,7 @@ def main() -> int:
     bones_init = float(np.abs(init - Y).mean())
     bones_ref = float(np.abs(fin - Y).mean())
     bones_lit = float(np.abs(literal - Y).mean())
+    weights = [e.refine_weight_ for e in held]
 
     # -- thumb offsets (motion capture of the thumb poses, Eqs. 2-5) --------------------------
     off = []
@@ -94,7 +102,13 @@ def main() -> int:
                        identify_offsets(rel_meta, rel_prox)))
     modes = {}
     full_counts = StretchEstimator().fit(pop)
-    for mode in MODES:
+    full_res = [full_counts.personalise(p.session) for p in pop]
+
+    def personalised(est, base, i):
+        """``est.personalise(pop[i].session)`` from its bones, with this observation's gain."""
+        return {**base[i], "gain": est.wearer_gain(pop[i].session, base[i]["hand_length_mm"])}
+
+    for mode in modes_run:
         full = full_counts.with_observation(mode, pop)
         held_m = [held[i].with_observation(mode, [p for j, p in enumerate(pop) if j != i])
                   for i in range(n)]
@@ -105,18 +119,18 @@ def main() -> int:
             mask = np.asarray(rec.labels) == "free"
             q = angles[mask]
             zero, rest = zero_pose_signal(rec), rest_signal(rec)
-            r = full.personalise(pop[i].session)
+            r = personalised(full, full_res, i)
             y = full.observe(rec.values[mask], zero, rest, r["hand_length_mm"], r["gain"])
             self_err.append(np.rad2deg(np.abs(full.joint_filter(r["group"]).run(y) - q)).mean(0))
             by_group["self"][subjects[i].group].append(float(self_err[-1].mean()))
-            r = held_m[i].personalise(pop[i].session)
+            r = personalised(held_m[i], held_res, i)
             y = held_m[i].observe(rec.values[mask], zero, rest, r["hand_length_mm"], r["gain"])
             non_err.append(np.rad2deg(np.abs(held_m[i].joint_filter(r["group"]).run(y)
                                              - q)).mean(0))
             by_group["non"][subjects[i].group].append(float(non_err[-1].mean()))
         for i, (q, counts, zero, rest, (a, g)) in enumerate(square):
             s = subjects[i]
-            r = held_m[i].personalise(pop[i].session)
+            r = personalised(held_m[i], held_res, i)
             y = held_m[i].observe(counts, zero, rest, r["hand_length_mm"], r["gain"])
             q_hat = held_m[i].joint_filter(r["group"]).run(y)
             true_tips = fingertip_positions(s.bones * 1e3, s.alpha_abd, s.gamma_roll, q,
@@ -130,10 +144,16 @@ def main() -> int:
         modes[mode] = {"self": float(np.mean(self_err)), "non": float(np.mean(non_err)),
                        "by_group": by_group,
                        "self_joint": np.mean(self_err, axis=0), "tips": tips, "full": full}
-    groups = {i: modes["counts"]["full"].personalise(pop[i].session)["group"] for i in range(n)}
+    groups = {i: full_res[i]["group"] for i in range(n)}
+    none = {"small": None, "large": None}
+    for mode in MODES:  # observations not measured this run (--modes)
+        modes.setdefault(mode, {"self": float("nan"), "non": float("nan"),
+                                "by_group": {"self": none, "non": none},
+                                "self_joint": np.full(len(STRETCH_JOINTS), np.nan),
+                                "tips": none})
 
     # -- per-frame cost: Kalman step + fingertip FK --------------------------------------------
-    full = modes["counts"]["full"]
+    full = full_counts
     kf = full.joint_filter("large")
     fk = FingertipModel(fin[0], subjects[0].alpha_abd, subjects[0].gamma_roll)
     _, y = _free(*tests[0])
@@ -149,7 +169,8 @@ def main() -> int:
                           for t in (modes[mode]["tips"]["small"], modes[mode]["tips"]["large"]))
 
     def tips_max(mode):
-        return max(t for t in modes[mode]["tips"].values() if t is not None)
+        return max((t for t in modes[mode]["tips"].values() if t is not None),
+                   default=float("nan"))
 
     groups_n = {g: sum(1 for v in groups.values() if v == g) for g in ("small", "large")}
     rows = [
@@ -157,6 +178,8 @@ def main() -> int:
         ("bones, refined (Eqs. 6-10 + subject offset), MAE mm", "-8..-16 %",
          f"{bones_ref:.2f} ({100 * (bones_ref / bones_init - 1):+.1f} %)"),
         ("bones, refined (Eqs. 9-10 literal), MAE mm", "", f"{bones_lit:.2f}"),
+        ("  refinement step weight (calibration leave-one-out)", "",
+         f"{min(weights):.2f}..{max(weights):.2f}"),
         ("joint angles, self-calibration, MAE deg", "3.91 / 4.16 (small / large)",
          f"{modes['counts']['self']:.2f}"),
         ("joint angles, non-calibration, MAE deg", "4.69 / 7.14 (small / large)",
@@ -194,6 +217,8 @@ def main() -> int:
            "bones_initial_mae_mm": round(bones_init, 3),
            "bones_refined_mae_mm": round(bones_ref, 3),
            "bones_refined_literal_mae_mm": round(bones_lit, 3),
+           "refine_weight": [round(min(weights), 3), round(max(weights), 3)],
+           "modes": modes_run,
            "joint_self_cal_mae_deg": round(modes["counts"]["self"], 3),
            "joint_non_cal_mae_deg": round(modes["counts"]["non"], 3),
            "joint_mae_by_group_deg": modes["counts"]["by_group"],

@@ -103,6 +103,11 @@ GAIN_RANGE = (0.7, 1.3)
 GAIN_LABELS = (*REFINEMENT_LABELS, "motion")
 
 
+#: the leave-one-out refinements that fit the step weight run on every 10th sample (10x
+#: faster; on seed 2 they reach 1.46 mm where every sample reaches 1.54 mm)
+REFINE_LOO_EVERY = 10
+
+
 def refinement_response(y: np.ndarray) -> np.ndarray:
     """How far each trace moved over the refinement poses: mean |observation| (9,)."""
     return np.abs(np.asarray(y, float)).mean(axis=0)
@@ -196,13 +201,35 @@ class StretchEstimator:
         self.gp_ = BoneLengthGP().fit(X, Y)
         loo, _ = leave_one_out(X, Y)
         self.prior_var_ = np.maximum(((loo - Y) ** 2).mean(axis=0), 1e-4)
-        self.likelihood_ = SignalLikelihood().fit(Y, [refinement_signals(p.session)
-                                                      for p in population])
+        signals = [refinement_signals(p.session) for p in population]
+        self.likelihood_ = SignalLikelihood().fit(Y, signals)
+        self.refine_weight_ = self._fit_refine_weight(Y, signals, loo)
         self.loo_lengths_ = np.array([hand_length_from_bones(b) for b in loo])
         self.group_threshold_mm_ = float(np.median(self.loo_lengths_))
         self.alpha_abd_ = float(np.mean([p.alpha_abd for p in population]))
         self.gamma_roll_ = float(np.mean([p.gamma_roll for p in population]))
         return self.fit_angles(population)
+
+    def _fit_refine_weight(self, Y: np.ndarray, signals: list[np.ndarray],
+                           loo: np.ndarray) -> float:
+        """How much of the refinement's step to take, by leave-one-out on the calibration
+        subjects: refine each from its leave-one-out GP bones with a likelihood fitted
+        without it, and take the least-squares scale of those steps towards its true bones,
+        clipped to 0..1 (0: the refinement never helped; 1: Eqs. 6-10 as they stand)."""
+        steps, wanted = [], []
+        for j in range(len(Y)):
+            keep = [k for k in range(len(Y)) if k != j]
+            if not len(signals[j]):
+                continue
+            lik = SignalLikelihood().fit(Y[keep], [signals[k] for k in keep])
+            traj, _ = refine(loo[j], np.diag(self.prior_var_), signals[j], lik,
+                             every=REFINE_LOO_EVERY)
+            steps.append(traj[-1] - loo[j])
+            wanted.append(Y[j] - loo[j])
+        D, R = np.array(steps), np.array(wanted)
+        if not len(D) or float((D * D).sum()) <= 1e-12:
+            return 1.0
+        return float(np.clip((D * R).sum() / (D * D).sum(), 0.0, 1.0))
 
     def with_observation(self, observation: str,
                          population: list[PopulationSubject]) -> StretchEstimator:
@@ -260,16 +287,17 @@ class StretchEstimator:
         x0 = self.initial_bones(rec)
         samples = refinement_signals(rec)
         refined = x0
-        if len(samples):
+        if len(samples):  # the step of Eqs. 6-10, scaled by the weight fitted in ``fit``
             traj, _ = refine(x0, np.diag(self.prior_var_), samples, self.likelihood_)
-            refined = traj[-1]
+            refined = x0 + self.refine_weight_ * (traj[-1] - x0)
         length = hand_length_from_bones(refined)
         group = self.group_of_length(length)
         return {"initial_mm": x0, "refined_mm": refined, "group": group,
                 "hand_length_mm": length, "rest_counts": rest_signal(rec),
                 "gain": self.wearer_gain(rec, length),
                 "alpha_abd": self.alpha_abd_, "gamma_roll": self.gamma_roll_,
-                "refinement_samples": int(len(samples)), "observation": self.observation}
+                "refinement_samples": int(len(samples)), "observation": self.observation,
+                "refine_weight": self.refine_weight_}
 
     def joint_filter(self, group: str) -> KalmanFilter:
         """A fresh Kalman filter of the group's model."""

@@ -135,3 +135,27 @@ def test_same_population_same_personal_hand_and_filter(population):
     assert np.array_equal(a.kalman_["large"].K, b.kalman_["large"].K)
     again = synthetic_population(8, np.random.default_rng(11))[1]
     assert np.array_equal(again[3].session.values, pop[3].session.values)
+
+
+def test_refinement_step_weight_comes_from_the_calibration_subjects(population):
+    """personalise takes the weighted step of Eqs. 6-10, the weight fitted by leave-one-out on
+    the calibration subjects (measured 0.59 here). With each subject's refinement signals
+    swapped for another's, the steps point nowhere useful and the weight falls (measured 0.06)."""
+    _, pop = population
+    est = StretchEstimator().fit(pop[1:])
+    assert 0.1 < est.refine_weight_ <= 1.0
+    res = est.personalise(pop[0].session)
+    samples = pop[0].session.values[np.isin(np.asarray(pop[0].session.labels),
+                                            list(ss.REFINEMENT_POSES))]
+    traj, _ = refine.refine(res["initial_mm"], np.diag(est.prior_var_), samples,
+                            est.likelihood_)
+    step = traj[-1] - res["initial_mm"]
+    assert np.allclose(res["refined_mm"], res["initial_mm"] + est.refine_weight_ * step)
+    Y = np.array([p.bones_mm for p in pop[1:]])
+    X = np.array([bones.initial_signal(p.session) for p in pop[1:]])
+    loo, _ = bones.leave_one_out(X, Y)
+    signals = [pop[1 + (k + 3) % 7].session.values[np.isin(
+        np.asarray(pop[1 + (k + 3) % 7].session.labels), list(ss.REFINEMENT_POSES))]
+        for k in range(7)]
+    swapped = est._fit_refine_weight(Y, signals, loo)
+    assert 0.0 <= swapped < 0.5 * est.refine_weight_, (swapped, est.refine_weight_)
