@@ -231,9 +231,12 @@ def main() -> int:
            "per_frame_p99_us": round(p99, 2),
            "goals_met": {"bones_initial": bones_init <= 2.06,
                          "bones_refined": bones_ref < bones_init,
-                         "joints_self_cal": modes["counts"]["self"] <= 4.16,
-                         "fingertips_counts": tips_max("counts") <= 4.0,
-                         "fingertips_personal": tips_max("personal") <= 4.0,
+                         "joints_self_cal": (modes["counts"]["self"] <= 4.16
+                                             if "counts" in modes_run else None),
+                         "fingertips_counts": (tips_max("counts") <= 4.0
+                                               if "counts" in modes_run else None),
+                         "fingertips_personal": (tips_max("personal") <= 4.0
+                                                 if "personal" in modes_run else None),
                          "p99": p99 <= 100.0},
            "seconds": round(time.perf_counter() - t_start, 1)}
     print(json.dumps(out))
