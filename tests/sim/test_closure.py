@@ -6,16 +6,21 @@ from graspsim.sim.closure import epsilon_upper_bound
 from graspsim.sim.quality import contact_wrenches, hull_epsilon
 
 
+def _ring_wrenches(rng, k: int, edges: int) -> np.ndarray:
+    """Wrenches of ``k`` contacts at random places on a 20 mm cylinder, pushing inward."""
+    theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.2, size=k)
+    z = rng.uniform(-0.03, 0.03, size=k)
+    points = np.stack([0.02 * np.cos(theta), 0.02 * np.sin(theta), z], axis=1)
+    normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
+    return contact_wrenches(points, normals, np.zeros(3), 0.04, 0.8, edges, 0.0034)
+
+
 def test_the_bound_is_above_the_exact_epsilon_and_certifies_only_true_non_closure():
     rng = np.random.default_rng(5)
     certified = closed = 0
     for _ in range(120):
         k = int(rng.integers(1, 6))
-        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.2, size=k)
-        z = rng.uniform(-0.03, 0.03, size=k)
-        points = np.stack([0.02 * np.cos(theta), 0.02 * np.sin(theta), z], axis=1)
-        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
-        w = contact_wrenches(points, normals, np.zeros(3), 0.04, 0.8, 8, 0.0034)
+        w = _ring_wrenches(rng, k, edges=8)
         exact, _ = hull_epsilon(w)
         bound = epsilon_upper_bound(w)
         if exact > 0:
@@ -115,11 +120,7 @@ def test_the_separation_bound_is_above_the_exact_epsilon_and_certifies_what_the_
     sets, exact, plain = [], [], []
     for _ in range(150):
         k = int(rng.integers(2, 6))
-        theta = rng.uniform(-np.pi, np.pi) + rng.normal(scale=1.2, size=k)
-        z = rng.uniform(-0.03, 0.03, size=k)
-        points = np.stack([0.02 * np.cos(theta), 0.02 * np.sin(theta), z], axis=1)
-        normals = -np.stack([np.cos(theta), np.sin(theta), 0 * z], axis=1)
-        w = contact_wrenches(points, normals, np.zeros(3), 0.04, 0.8, 4, 0.0034)
+        w = _ring_wrenches(rng, k, edges=4)
         sets.append(w)
         exact.append(hull_epsilon(w)[0])
         plain.append(epsilon_upper_bound(w))
