@@ -90,3 +90,29 @@ def test_penalties_count_actuators_joints_and_mass(tmp_path):
     direct = Outcome("b", {}, dof=9, motors=0, mass=0.5, joints=9)
     assert abs(penalty(spec, synergy) - (0.06 + 0.09 + 0.05)) < 1e-12
     assert abs(penalty(spec, direct) - (0.18 + 0.09 + 0.05)) < 1e-12
+
+
+def test_a_designs_score_is_its_training_success_less_its_penalty(tmp_path, monkeypatch):
+    """The score the sampler sees and the pruner's running score both subtract the penalty."""
+    import graspsim.design.evaluate as evaluate
+    from graspsim.design.objective import Tally
+
+    text = TINY.replace("  seeds: 1\n", "  seeds: 1\n  penalties: {dof: 0.01}\n", 1)
+    spec = load_design(write_spec(tmp_path, text))
+    seen = []
+
+    def fake_score_hand(spec, hand, objects, seeds, grasp_types, folder, engine, step=None):
+        tally = Tally()
+        for k, obj in enumerate(objects, 1):
+            tally.add(obj, "chuck", k % 2 == 1)  # every other object held
+            if step is not None and not step(k, tally):
+                return tally, k
+        return tally, len(objects)
+
+    monkeypatch.setattr(evaluate, "score_hand", fake_score_hand)
+    out = evaluate_design(spec, {"spread": 1.2, "thumb_pitch": -60.0}, "d1", tmp_path, Engine(),
+                          after_object=lambda k, score: seen.append(score) or True)
+    cost = evaluate.penalty(spec, out)
+    assert cost > 0 and out.tally.trials > 0
+    assert abs(out.score - (out.tally.rate - cost)) < 1e-12 and out.score < out.tally.rate
+    assert abs(seen[0] - (1.0 - cost)) < 1e-12  # the first object held: its running score
