@@ -62,11 +62,6 @@ class BackgroundReader:
                 return
             yield item
 
-    @property
-    def backlog(self) -> int:
-        """Frames read from the glove and not yet taken."""
-        return self._queue.qsize()
-
     def close(self) -> None:
         """Stop the thread, then release the source (idempotent)."""
         self._stop.set()
